@@ -1,0 +1,85 @@
+//! Named tolerances and small numeric helpers, in one place.
+//!
+//! Every comparison against a tolerance in the crate goes through a constant defined here, so
+//! that a reader can see, and a test can pin, what "zero", "strictly inside" or "on the
+//! boundary" means.
+
+/// A quality at or below this value is *not* force closure: the origin must be strictly inside
+/// the wrench polytope, by more than this distance (wrench-space units, i.e. unit forces and
+/// torques divided by λ). Tested right at the boundary in `quality` and `range`.
+pub const EPS_FORCE_CLOSURE: f64 = 1e-12;
+
+/// Two quality values closer than this (relative to the larger, with an absolute floor of the
+/// same size) are treated as equal when deciding ties and plateaus.
+pub const EPS_QUALITY: f64 = 1e-12;
+
+/// Relative tolerance used when deciding that a linear coefficient (e.g. the τ4 slope of a
+/// determinant) is zero, relative to the size of the terms it was computed from.
+pub const EPS_COEFF: f64 = 1e-13;
+
+/// Relative tolerance (to the polygon's size) for a `point` to count as lying on the boundary.
+pub const EPS_ON_BOUNDARY: f64 = 1e-9;
+
+/// Two force directions whose angles differ by less than this (radians) are parallel: the force
+/// polygon degenerates (two fingers on one edge, or the fourth finger parallel to a fixed one).
+pub const EPS_PARALLEL: f64 = 1e-12;
+
+/// 2D cross product `a × b`.
+#[inline]
+pub fn cross2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// `a - b` for 2D points.
+#[inline]
+pub fn sub2(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+/// 3D cross product.
+#[inline]
+pub fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// 3D dot product.
+#[inline]
+pub fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `a - b` for 3D points.
+#[inline]
+pub fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Euclidean norm of a 3D vector.
+#[inline]
+pub fn norm3(a: [f64; 3]) -> f64 {
+    dot3(a, a).sqrt()
+}
+
+/// Determinant of the 3×3 matrix with columns `a`, `b`, `c` (the triple product `a · (b × c)`).
+#[inline]
+pub fn det3(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
+    dot3(a, cross3(b, c))
+}
+
+/// Maps an angle to `[0, 2π)`.
+#[inline]
+pub fn wrap_angle(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let r = a.rem_euclid(tau);
+    if r >= tau { 0.0 } else { r }
+}
+
+/// Whether `a` and `b` agree to a relative tolerance `rel` (with the same absolute floor).
+#[inline]
+pub fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs()).max(1.0)
+}

@@ -1,0 +1,939 @@
+//! Real roots of polynomials of degree ≤ 4 on an interval, without heap allocation.
+//!
+//! # Algorithm: isolation by recursive derivatives
+//!
+//! For `p` of degree `d ∈ {3, 4}` on a bounded `[lo, hi]`, the real roots of `p'` (found the same
+//! way, recursively, down to the closed-form quadratic) split `[lo, hi]` into pieces on which `p`
+//! is monotone. A monotone piece holds at most one root, and holds one exactly when `p` changes
+//! sign between its ends; it is then found by safeguarded Newton–bisection (Newton while it stays
+//! in the bracket and shrinks fast, bisection otherwise; at most [`MAX_ITER`] steps, stopping early
+//! when the Newton step is below `1e-12` relative or the bracket can no longer be halved).
+//! A critical point `x*` of `p` (a root of `p'`) where `|p(x*)|` is tiny relative to the size
+//! of the terms, `|p(x*)| ≤ 1e-10 · Σ|c_i||x*|^i`, is a double root or a tangency and is
+//! reported as a root; if `|p(x*)|` is even at the rounding-noise level (`≤ 1e-13 · Σ…`), `p(x*)`
+//! is taken to be exactly 0, so that the noise around an exact multiple root is not mistaken
+//! for extra sign changes (the multiple root is then reported once). Degrees 1 and 2 use the
+//! closed forms (the quadratic in its cancellation-free form `q = −(b + sgn(b)√Δ)/2`,
+//! roots `q/a` and `c/q`), with the same tangency rule at the vertex `−b/2a`.
+//!
+//! Why this rather than Ferrari / the resolvent cubic: the closed quartic formulas lose all
+//! accuracy near multiple roots and when the leading coefficient is small, and classify roots
+//! as real or complex by the sign of rounded discriminants — exactly the places where a missed
+//! real root would be a bug here. Derivative isolation never misses a sign change of the rounded
+//! polynomial, reports tangencies by an explicit, scale-free test, polishes every simple root to
+//! (nearly) full precision, and costs at most seven bracketed 1-D solves for a quartic.
+//!
+//! # Pre-processing
+//!
+//! * Non-finite coefficients or bounds, or `lo > hi`: no roots.
+//! * Leading coefficients with `|c_d| ≤ 1e-14 · max|c_i|` are dropped (the degree is lowered);
+//!   a polynomial that is then constant (including the zero polynomial) has no roots.
+//! * Coefficients of extreme size (`max|c_i|` outside `[2^-300, 2^300]`) are multiplied by a
+//!   power of two (exactly) so that `max|c_i| ∈ [1, 2)`.
+//! * Exactly-zero low coefficients are factored out as the root `x = 0` (exact deflation).
+//! * For degrees 3 and 4 the interval is clamped to Fujiwara's root bound (so infinite ends
+//!   are fine and evaluations cannot overflow).
+//! * Interval ends where `|p|` is at the rounding-noise level are reported as roots, so a root
+//!   lying exactly on `lo` or `hi` is never lost to rounding.
+//! * Candidates closer than `1e-12` relative are merged; fixed-capacity buffers throughout.
+
+/// Leading coefficients at or below this fraction of `max|c_i|` are treated as zero.
+const NEGLIGIBLE_LEADING: f64 = 1e-14;
+/// A critical point with `|p| ≤ TINY · Σ|c_i||x|^i` is a (double) root / tangency.
+const TINY: f64 = 1e-10;
+/// A value `|p| ≤ ZEROISH · Σ|c_i||x|^i` is rounding noise: `p` is taken to be exactly 0.
+const ZEROISH: f64 = 1e-13;
+/// Candidates closer than this (relative) are one root.
+const DEDUPE: f64 = 1e-12;
+/// Hard cap on the iterations of one bracketed solve.
+const MAX_ITER: usize = 100;
+/// Newton stops once its step is below this (relative); the result is then accurate to
+/// about the square of it, i.e. to rounding level.
+const RTOL_ROOT: f64 = 1e-12;
+/// The same for critical points, which only need to split the interval and to locate
+/// tangencies to well within `sqrt(TINY)`.
+const RTOL_CRIT: f64 = 1e-8;
+/// Coefficients whose largest magnitude lies in `[SCALE_MIN, SCALE_MAX]` are used as given;
+/// others are first scaled by a power of two.
+const SCALE_MIN: f64 = 4.909093465297727e-91; // 2^-300
+const SCALE_MAX: f64 = 2.037035976334486e90; // 2^300
+/// Capacity of the internal candidate buffers (over-reported near-roots can exceed 4).
+const CAP: usize = 16;
+
+/// Coefficients, lowest degree first, of a polynomial of degree ≤ 4.
+type Coeffs = [f64; 5];
+
+/// Up to 4 real roots, ascending. Fixed capacity, no heap.
+///
+/// Unused slots are kept at `0.0`, so the derived `PartialEq` compares the roots only.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Roots {
+    buf: [f64; 4],
+    len: usize,
+}
+
+impl Roots {
+    /// The roots, ascending.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.buf[..self.len]
+    }
+
+    /// Number of roots (0 to 4).
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are no roots.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The roots, ascending, by value.
+    pub fn iter(&self) -> impl Iterator<Item = f64> + '_ {
+        self.as_slice().iter().copied()
+    }
+}
+
+/// Evaluate `c[0] + c[1] x + ... + c[n] x^n` (Horner). The empty slice is the zero polynomial.
+///
+/// ```
+/// assert_eq!(grasp4::poly::eval(&[1.0, -3.0, 2.0], 2.0), 3.0);
+/// ```
+pub fn eval(c: &[f64], x: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &ci| acc * x + ci)
+}
+
+/// All real roots of `p(x) = c[0] + c[1] x + ... + c[d] x^d` (`d = c.len() - 1 ≤ 4`) that lie
+/// in the closed interval `[lo, hi]`, ascending, each double/near-double root reported once.
+///
+/// * `lo` may be `-∞` and `hi` `+∞` (Fujiwara's bound is used then).
+/// * Leading coefficients with `|c[d]| ≤ 1e-14 · max|c|` lower the degree; the zero polynomial
+///   and constants have no roots. A polynomial whose degree is still above 4 after that has no
+///   roots reported (outside the contract).
+/// * A critical point where `|p(x)| ≤ 1e-10 · Σ|c_i||x|^i` (a double root or tangency) counts
+///   as a root. Near-roots may be over-reported; every real root in `[lo, hi]` is reported.
+/// * Simple roots are accurate to a few ulps (relative), up to their conditioning.
+/// * Never panics: NaN or infinite coefficients, a NaN bound or `lo > hi` give no roots.
+///
+/// No heap allocation; each bracketed solve is capped at 100 iterations.
+///
+/// # Examples
+///
+/// ```
+/// use grasp4::poly::real_roots_in;
+///
+/// // (x - 1)(x - 2)(x - 3) = x³ - 6x² + 11x - 6
+/// let c = [-6.0, 11.0, -6.0, 1.0];
+/// assert_eq!(real_roots_in(&c, 1.5, 10.0).as_slice(), &[2.0, 3.0]);
+/// // Ends of the interval are included.
+/// assert_eq!(real_roots_in(&c, 1.0, 2.0).as_slice(), &[1.0, 2.0]);
+/// // A double root is reported once: (x - 1)² (x + 1) = x³ - x² - x + 1.
+/// let r = real_roots_in(&[1.0, -1.0, -1.0, 1.0], f64::NEG_INFINITY, f64::INFINITY);
+/// assert_eq!(r.len(), 2);
+/// assert!((r.as_slice()[0] + 1.0).abs() < 1e-12 && (r.as_slice()[1] - 1.0).abs() < 1e-7);
+/// // x⁴ + 1 has no real roots.
+/// assert!(real_roots_in(&[1.0, 0.0, 0.0, 0.0, 1.0], -10.0, 10.0).is_empty());
+/// ```
+pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
+    let mut res = Roots::default();
+    if lo.is_nan() || hi.is_nan() || lo > hi {
+        return res;
+    }
+    let mut m = 0.0f64;
+    for &ci in c {
+        if !ci.is_finite() {
+            return res;
+        }
+        m = m.max(ci.abs());
+    }
+    if m == 0.0 {
+        return res;
+    }
+    // Degree after dropping negligible leading coefficients.
+    let mut d = c.len() - 1;
+    while d > 0 && c[d].abs() <= NEGLIGIBLE_LEADING * m {
+        d -= 1;
+    }
+    if d == 0 || d > 4 {
+        return res;
+    }
+    let mut q = scale_pow2(&c[..=d], m);
+
+    // Exact deflation of x = 0.
+    let mut k = 0;
+    while k < d && q[k] == 0.0 {
+        k += 1;
+    }
+    let mut cand = Cands::new();
+    let zero_root = k > 0;
+    if zero_root {
+        if lo <= 0.0 && 0.0 <= hi {
+            cand.push(0.0);
+        }
+        for i in 0..=d - k {
+            q[i] = q[i + k];
+        }
+        for qi in q.iter_mut().skip(d - k + 1) {
+            *qi = 0.0;
+        }
+        d -= k;
+    }
+
+    if d > 0 {
+        // Degrees 1 and 2 are closed forms and need no bound; higher degrees search
+        // [lo, hi] ∩ [-B, B] with B Fujiwara's root bound.
+        let (lo_e, hi_e) = if d <= 2 {
+            (lo, hi)
+        } else {
+            let b = fujiwara_bound(&q, d);
+            (lo.max(-b), hi.min(b))
+        };
+        if lo_e <= hi_e {
+            match d {
+                1 => push_in(&mut cand, -q[0] / q[1], lo_e, hi_e),
+                2 => quadratic(&q, lo_e, hi_e, &mut cand),
+                _ => general(&q, d, lo_e, hi_e, RTOL_ROOT, &mut cand),
+            }
+            // Roots on an end of the interval, up to rounding.
+            if lo_e == lo && on_root(&q, d, lo) {
+                cand.push(lo);
+            }
+            if hi_e == hi && hi != lo && on_root(&q, d, hi) {
+                cand.push(hi);
+            }
+        }
+    }
+
+    // Residual used to pick between merged candidates (0 for the deflated exact root).
+    let resid = |x: f64| -> f64 {
+        if zero_root && x == 0.0 {
+            0.0
+        } else {
+            let s = magnitude(&q, d, x);
+            if s > 0.0 {
+                horner(&q, d, x).abs() / s
+            } else {
+                0.0
+            }
+        }
+    };
+
+    // Sort (insertion sort, at most CAP items).
+    let n = cand.len;
+    let v = &mut cand.buf;
+    for i in 1..n {
+        let x = v[i];
+        let mut j = i;
+        while j > 0 && v[j - 1] > x {
+            v[j] = v[j - 1];
+            j -= 1;
+        }
+        v[j] = x;
+    }
+    // Merge near-duplicates, keeping the better one.
+    let mut out = [0.0f64; CAP];
+    let mut len = 0usize;
+    for &x in &v[..n] {
+        if len > 0 && close(out[len - 1], x) {
+            if resid(x) < resid(out[len - 1]) {
+                out[len - 1] = x;
+            }
+        } else {
+            out[len] = x;
+            len += 1;
+        }
+    }
+    // More than 4 candidates only happens with over-reported near-roots: drop the worst.
+    while len > 4 {
+        let mut worst = 0;
+        let mut worst_r = resid(out[0]);
+        for (i, &x) in out[..len].iter().enumerate().skip(1) {
+            let r = resid(x);
+            if r > worst_r {
+                worst = i;
+                worst_r = r;
+            }
+        }
+        for i in worst..len - 1 {
+            out[i] = out[i + 1];
+        }
+        len -= 1;
+    }
+    res.buf[..len].copy_from_slice(&out[..len]);
+    res.len = len;
+    res
+}
+
+/// Convenience: all real roots on the whole line; see [`real_roots_in`].
+///
+/// ```
+/// let r = grasp4::poly::real_roots(&[4.0, 0.0, -5.0, 0.0, 1.0]); // x⁴ - 5x² + 4
+/// assert_eq!(r.as_slice(), &[-2.0, -1.0, 1.0, 2.0]);
+/// ```
+pub fn real_roots(c: &[f64]) -> Roots {
+    real_roots_in(c, f64::NEG_INFINITY, f64::INFINITY)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Internals
+// ---------------------------------------------------------------------------------------------
+
+/// Fixed-capacity candidate list.
+#[derive(Clone, Copy)]
+struct Cands {
+    buf: [f64; CAP],
+    len: usize,
+}
+
+impl Cands {
+    const fn new() -> Self {
+        Cands {
+            buf: [0.0; CAP],
+            len: 0,
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, x: f64) {
+        if self.len < CAP {
+            self.buf[self.len] = x;
+            self.len += 1;
+        }
+    }
+
+    /// Push `x` (candidates arrive ascending) unless it duplicates the last one.
+    #[inline]
+    fn push_dedupe(&mut self, x: f64) {
+        if self.len > 0 && close(self.buf[self.len - 1], x) {
+            return;
+        }
+        self.push(x);
+    }
+}
+
+#[inline]
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= DEDUPE * a.abs().max(b.abs())
+}
+
+/// Whether `p(x)` is zero up to rounding noise (false for infinite or overflowing `x`).
+#[inline]
+fn on_root(c: &Coeffs, d: usize, x: f64) -> bool {
+    let v = horner(c, d, x);
+    let s = magnitude(c, d, x);
+    s.is_finite() && v.abs() <= ZEROISH * s
+}
+
+#[inline]
+fn push_in(out: &mut Cands, x: f64, lo: f64, hi: f64) {
+    if x >= lo && x <= hi {
+        out.push(x);
+    }
+}
+
+/// `c` as an array; multiplied by a power of two (exactly) so that the largest magnitude `m`
+/// lands in `[1, 2)` when `m` is outside `[2^-300, 2^300]`, to keep evaluations far from
+/// overflow and underflow. Moderate coefficients are left untouched, so that tiny low-order
+/// coefficients do not underflow.
+fn scale_pow2(c: &[f64], m: f64) -> Coeffs {
+    let mut q = [0.0; 5];
+    q[..c.len()].copy_from_slice(c);
+    if (SCALE_MIN..=SCALE_MAX).contains(&m) {
+        return q;
+    }
+    let mut pre = 1.0;
+    let mut mm = m;
+    if mm < 1e-300 {
+        pre = 2f64.powi(600);
+        mm *= pre;
+    }
+    let e = ((mm.to_bits() >> 52) & 0x7ff) as i32 - 1023; // mm is normal here
+    let e1 = e / 2;
+    let e2 = e - e1;
+    let s1 = 2f64.powi(-e1);
+    let s2 = 2f64.powi(-e2);
+    for qi in q.iter_mut() {
+        *qi = *qi * pre * s1 * s2;
+    }
+    q
+}
+
+/// Fujiwara's bound on the magnitude of the roots (with a small safety margin).
+fn fujiwara_bound(c: &Coeffs, d: usize) -> f64 {
+    let inv = 1.0 / c[d].abs();
+    let mut b = 0.0f64;
+    for i in 1..=d {
+        let mut r = c[d - i].abs() * inv;
+        if i == d {
+            r *= 0.5;
+        }
+        let t = match i {
+            1 => r,
+            2 => r.sqrt(),
+            3 => r.cbrt(),
+            _ => r.sqrt().sqrt(),
+        };
+        b = b.max(t);
+    }
+    2.0 * b * (1.0 + 1e-9) + f64::MIN_POSITIVE
+}
+
+#[inline(always)]
+fn horner(c: &Coeffs, d: usize, x: f64) -> f64 {
+    let mut p = c[d];
+    for i in (0..d).rev() {
+        p = p * x + c[i];
+    }
+    p
+}
+
+/// `(p(x), p'(x))`.
+#[inline(always)]
+fn horner_d(c: &Coeffs, d: usize, x: f64) -> (f64, f64) {
+    let mut p = c[d];
+    let mut dp = 0.0;
+    for i in (0..d).rev() {
+        dp = dp * x + p;
+        p = p * x + c[i];
+    }
+    (p, dp)
+}
+
+/// `Σ |c_i| |x|^i`, the size of the terms (scale of the rounding error of `p(x)`).
+#[inline(always)]
+fn magnitude(c: &Coeffs, d: usize, x: f64) -> f64 {
+    let ax = x.abs();
+    let mut s = c[d].abs();
+    for i in (0..d).rev() {
+        s = s * ax + c[i].abs();
+    }
+    s
+}
+
+/// Roots in `[lo, hi]` of `c0 + c1 x + c2 x²`, `c2 ≠ 0`, ascending.
+fn quadratic(c: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
+    let (c0, c1, c2) = (c[0], c[1], c[2]);
+    let xs = -c1 / (c2 + c2);
+    let fs = horner(c, 2, xs);
+    let ss = magnitude(c, 2, xs);
+    if fs.abs() <= ZEROISH * ss {
+        // Double root, up to rounding.
+        push_in(out, xs, lo, hi);
+    } else if (fs < 0.0) == (c2 > 0.0) {
+        // The vertex value and the leading coefficient differ in sign: two real roots.
+        let disc = (c1 * c1 - 4.0 * c2 * c0).max(0.0);
+        let q = -0.5 * (c1 + disc.sqrt().copysign(c1));
+        let (r1, r2) = if q != 0.0 {
+            (q / c2, c0 / q)
+        } else {
+            let r = (-c0 / c2).sqrt();
+            (-r, r)
+        };
+        let (r1, r2) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
+        push_in(out, r1, lo, hi);
+        push_in(out, r2, lo, hi);
+    } else if fs.abs() <= TINY * ss {
+        // Tangency: |p| has a tiny local minimum at the vertex.
+        push_in(out, xs, lo, hi);
+    }
+}
+
+/// Roots in `[lo, hi]` (finite, `lo ≤ hi`) of the degree-`d` polynomial `c`, `d ∈ {3, 4}`,
+/// `c[d] ≠ 0`, ascending and de-duplicated, appended to `out`.
+fn general(c: &Coeffs, d: usize, lo: f64, hi: f64, rtol: f64, out: &mut Cands) {
+    let mut dc = [0.0; 5];
+    for i in 1..=d {
+        dc[i - 1] = c[i] * i as f64;
+    }
+    let mut crit = Cands::new();
+    if d == 3 {
+        quadratic(&dc, lo, hi, &mut crit);
+    } else {
+        general(&dc, d - 1, lo, hi, RTOL_CRIT, &mut crit);
+    }
+    let n = crit.len;
+
+    // Split points t (lo, critical points, hi) with the values of p there.
+    let mut t = [0.0; CAP + 2];
+    let mut f = [0.0; CAP + 2];
+    let mut tiny = [false; CAP + 2];
+    t[0] = lo;
+    f[0] = horner(c, d, lo);
+    for k in 0..n {
+        let x = crit.buf[k];
+        let fx = horner(c, d, x);
+        let s = magnitude(c, d, x);
+        t[k + 1] = x;
+        tiny[k + 1] = fx.abs() <= TINY * s;
+        f[k + 1] = if fx.abs() <= ZEROISH * s { 0.0 } else { fx };
+    }
+    t[n + 1] = hi;
+    f[n + 1] = horner(c, d, hi);
+
+    // One root per monotone piece with a strict sign change.
+    let mut root = [0.0; CAP + 1];
+    let mut found = [false; CAP + 1];
+    for j in 0..=n {
+        if (f[j] < 0.0 && f[j + 1] > 0.0) || (f[j] > 0.0 && f[j + 1] < 0.0) {
+            root[j] = solve(c, d, t[j], f[j], t[j + 1], f[j + 1], rtol);
+            found[j] = true;
+        }
+    }
+
+    // Assemble ascending: a tiny critical point is a root unless p crosses zero on both sides
+    // of it (then the two crossings are the roots and the critical point is not one).
+    for j in 0..=n {
+        if j >= 1 && tiny[j] && !(found[j - 1] && found[j]) {
+            out.push_dedupe(t[j]);
+        }
+        if found[j] {
+            out.push_dedupe(root[j]);
+        }
+    }
+}
+
+/// The root of `c` in `[a, b]`, where `p(a) = fa` and `p(b) = fb` are non-zero and of opposite
+/// signs: safeguarded Newton–bisection, at most `MAX_ITER` evaluations.
+fn solve(c: &Coeffs, d: usize, mut a: f64, fa: f64, mut b: f64, fb: f64, rtol: f64) -> f64 {
+    let a_neg = fa < 0.0;
+    // Start from the secant (regula falsi) point, computed from the end nearer to it.
+    let mut x = if fa.abs() < fb.abs() {
+        a - fa * ((b - a) / (fb - fa))
+    } else {
+        b - fb * ((b - a) / (fb - fa))
+    };
+    if !(x > a && x < b) {
+        x = bisect(a, b);
+    }
+    let mut dx_old = b - a;
+    let mut dx = dx_old;
+    for _ in 0..MAX_ITER {
+        let (fx, dfx) = horner_d(c, d, x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx < 0.0) == a_neg {
+            a = x;
+        } else {
+            b = x;
+        }
+        let step = fx / dfx;
+        let xn = x - step;
+        if xn >= a && xn <= b && step.abs() <= rtol * x.abs() {
+            return xn;
+        }
+        if xn > a && xn < b && (step + step).abs() <= dx_old.abs() {
+            dx_old = dx;
+            dx = step;
+            x = xn;
+        } else {
+            let mid = bisect(a, b);
+            if !(mid > a && mid < b) {
+                return x; // the bracket is two adjacent floats
+            }
+            dx_old = dx;
+            dx = mid - x;
+            x = mid;
+        }
+    }
+    x
+}
+
+/// The splitting point of the bracket `[a, b]`: the geometric mean when both ends have one sign
+/// and differ by more than a factor 16 (so a huge bracket narrows to the root's order of
+/// magnitude in a few steps), the midpoint otherwise.
+#[inline]
+fn bisect(a: f64, b: f64) -> f64 {
+    if a > 0.0 && b > 16.0 * a {
+        a.sqrt() * b.sqrt()
+    } else if b < 0.0 && a < 16.0 * b {
+        -((-a).sqrt() * (-b).sqrt())
+    } else {
+        a + 0.5 * (b - a)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// SplitMix64.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next_u64(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        /// Uniform in [0, 1).
+        fn unit(&mut self) -> f64 {
+            (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        }
+        /// Uniform in [lo, hi).
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+        fn sign(&mut self) -> f64 {
+            if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
+        }
+    }
+
+    /// Coefficients (ascending) of `lead · Π (x - r_i)`.
+    fn from_roots(roots: &[f64], lead: f64) -> Vec<f64> {
+        let mut c = vec![lead];
+        for &r in roots {
+            let mut n = vec![0.0; c.len() + 1];
+            for (i, &ci) in c.iter().enumerate() {
+                n[i + 1] += ci;
+                n[i] -= r * ci;
+            }
+            c = n;
+        }
+        c
+    }
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+    }
+
+    fn assert_roots(got: Roots, want: &[f64], tol: f64) {
+        assert_eq!(got.len(), want.len(), "got {got:?}, want {want:?}");
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (g - w).abs() <= tol * w.abs().max(1e-300),
+                "got {got:?}, want {want:?}"
+            );
+        }
+    }
+
+    /// Relative residual `|p(x)| / Σ|c_i||x|^i`.
+    fn resid(c: &[f64], x: f64) -> f64 {
+        let s: f64 = c
+            .iter()
+            .enumerate()
+            .map(|(i, ci)| ci.abs() * x.abs().powi(i as i32))
+            .sum();
+        if s == 0.0 { 0.0 } else { eval(c, x).abs() / s }
+    }
+
+    #[test]
+    fn roots_struct_and_eval() {
+        let r = real_roots(&[-2.0, 1.0]);
+        assert_eq!(r.as_slice(), &[2.0]);
+        assert_eq!(r.len(), 1);
+        assert!(!r.is_empty());
+        assert_eq!(r.iter().collect::<Vec<_>>(), vec![2.0]);
+        assert!(Roots::default().is_empty());
+        assert_eq!(eval(&[], 3.0), 0.0);
+        assert_eq!(eval(&[1.0, 2.0, 3.0], 2.0), 17.0);
+        assert_eq!(eval(&[4.0, 0.0, -5.0, 0.0, 1.0], 2.0), 0.0);
+    }
+
+    #[test]
+    fn known_roots_random() {
+        let mut rng = Rng(0x1234_5678);
+        let mut max_err = 0.0f64;
+        let mut cases = 0;
+        for deg in 1..=4usize {
+            // Keep the spread of coefficients within the 1e-14 negligible-leading rule.
+            let emax = (12 / deg).min(6) as f64;
+            let mut done = 0;
+            while done < 5000 {
+                let rs = 10f64.powf(rng.range(-emax, emax));
+                let lead = rng.sign() * 10f64.powf(rng.range(-6.0, 6.0));
+                let mut r: Vec<f64> = (0..deg)
+                    .map(|_| rng.sign() * rs * rng.range(0.1, 1.0))
+                    .collect();
+                r.sort_by(f64::total_cmp);
+                if r.windows(2).any(|w| w[1] - w[0] < 0.05 * rs) {
+                    continue;
+                }
+                done += 1;
+                let c = from_roots(&r, lead);
+                let got = real_roots(&c);
+                assert_eq!(got.len(), deg, "roots {r:?}, coeffs {c:?}, got {got:?}");
+                for (g, w) in got.iter().zip(&r) {
+                    let e = rel(g, *w);
+                    assert!(e <= 1e-9, "roots {r:?}, got {got:?}");
+                    max_err = max_err.max(e);
+                }
+                // Interval exactly [r_first, r_last]: both ends included.
+                let got = real_roots_in(&c, r[0], r[deg - 1]);
+                assert_eq!(got.len(), deg, "roots {r:?}, clipped, got {got:?}");
+                // An interval strictly between roots excludes the outer ones.
+                if deg >= 3 {
+                    let lo = 0.5 * (r[0] + r[1]);
+                    let hi = 0.5 * (r[deg - 2] + r[deg - 1]);
+                    let got = real_roots_in(&c, lo, hi);
+                    assert_eq!(got.len(), deg - 2, "roots {r:?}, inner, got {got:?}");
+                }
+                cases += 1;
+            }
+        }
+        println!("known_roots_random: {cases} cases, max relative error {max_err:e}");
+    }
+
+    #[test]
+    fn multiple_roots() {
+        // (x-1)^2 (x-2)(x+3)
+        let c = from_roots(&[1.0, 1.0, 2.0, -3.0], 1.0);
+        assert_roots(real_roots(&c), &[-3.0, 1.0, 2.0], 1e-9);
+        // (x-1)^3 (x+2)
+        let c = from_roots(&[1.0, 1.0, 1.0, -2.0], 1.0);
+        assert_roots(real_roots(&c), &[-2.0, 1.0], 1e-9);
+        // (x-0.5)^4
+        let c = from_roots(&[0.5; 4], 1.0);
+        assert_roots(real_roots(&c), &[0.5], 1e-9);
+        // (x-3)^2 (x+1)^2, scaled
+        let c = from_roots(&[3.0, 3.0, -1.0, -1.0], -2.5e4);
+        assert_roots(real_roots(&c), &[-1.0, 3.0], 1e-9);
+        // Double root of a quadratic and a cubic.
+        assert_roots(real_roots(&[1.0, -2.0, 1.0]), &[1.0], 1e-15);
+        assert_roots(real_roots(&from_roots(&[2.0; 3], 1.0)), &[2.0], 1e-9);
+        // Double root at zero (deflated exactly) and on the interval end.
+        assert_roots(real_roots(&[0.0, 0.0, -1.0, 1.0]), &[0.0, 1.0], 0.0);
+        let c = from_roots(&[1.0, 1.0, 2.0, -3.0], 1.0);
+        assert_roots(real_roots_in(&c, 1.0, 1.5), &[1.0], 1e-9);
+        assert_roots(real_roots_in(&c, 0.0, 1.0), &[1.0], 1e-9);
+    }
+
+    #[test]
+    fn random_multiple_roots_reported_once() {
+        let mut rng = Rng(99);
+        let mut max_err = 0.0f64;
+        for _ in 0..3000 {
+            let rs = 10f64.powf(rng.range(-2.0, 2.0));
+            let a = rng.sign() * rs * rng.range(0.1, 1.0);
+            let b = rng.sign() * rs * rng.range(0.1, 1.0);
+            let e = rng.sign() * rs * rng.range(0.1, 1.0);
+            if (a - b).abs() < 0.05 * rs || (a - e).abs() < 0.05 * rs || (b - e).abs() < 0.05 * rs {
+                continue;
+            }
+            let lead = rng.sign() * 10f64.powf(rng.range(-3.0, 3.0));
+            // Double a, simple b, e.
+            let c = from_roots(&[a, a, b, e], lead);
+            let got = real_roots(&c);
+            let mut want = [a, b, e];
+            want.sort_by(f64::total_cmp);
+            assert_eq!(got.len(), 3, "double {a}, simple {b} {e}: got {got:?}");
+            for (g, w) in got.iter().zip(&want) {
+                let tol = if *w == a { 1e-6 } else { 1e-9 };
+                assert!(rel(g, *w) <= tol, "double {a}, simple {b} {e}: got {got:?}");
+                if *w == a {
+                    max_err = max_err.max(rel(g, *w));
+                }
+            }
+            // Double a and double b (tangent at both).
+            let c = from_roots(&[a, a, b, b], lead);
+            let got = real_roots(&c);
+            let mut want = [a, b];
+            want.sort_by(f64::total_cmp);
+            assert_eq!(got.len(), 2, "doubles {a} {b}: got {got:?}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!(rel(g, *w) <= 1e-6, "doubles {a} {b}: got {got:?}");
+            }
+            // Triple a, simple b.
+            let c = from_roots(&[a, a, a, b], lead);
+            let got = real_roots(&c);
+            assert!(
+                (1..=2).contains(&got.len())
+                    && got.iter().any(|g| rel(g, a) <= 1e-4)
+                    && got.iter().any(|g| rel(g, b) <= 1e-9),
+                "triple {a}, simple {b}: got {got:?}"
+            );
+            // Tangency with a complex pair: (x-a)^2 (x^2 + b^2).
+            let c = from_roots(&[a, a], lead);
+            let c = [c[0] * b * b, c[1] * b * b, c[0] + c[2] * b * b, c[1], c[2]];
+            let got = real_roots(&c);
+            assert!(
+                got.len() == 1 && rel(got.as_slice()[0], a) <= 1e-6,
+                "{got:?} vs {a}"
+            );
+        }
+        println!("random double roots: max relative error {max_err:e}");
+    }
+
+    #[test]
+    fn special_polynomials() {
+        assert_roots(
+            real_roots(&[4.0, 0.0, -5.0, 0.0, 1.0]),
+            &[-2.0, -1.0, 1.0, 2.0],
+            1e-15,
+        );
+        assert!(real_roots(&[1.0, 0.0, 0.0, 0.0, 1.0]).is_empty());
+        assert!(real_roots(&[1.0, 0.0, 1.0]).is_empty());
+        // Negligible leading coefficient lowers the degree.
+        assert_roots(
+            real_roots(&[-1.0, 0.0, 1.0, 0.0, 1e-18]),
+            &[-1.0, 1.0],
+            1e-15,
+        );
+        assert_roots(real_roots(&[-2.0, 1.0, 1e-15 * 0.5]), &[2.0], 1e-15);
+        // Small but not negligible: both roots of 1e-12 x^2 + x - 1 (≈ 1 and ≈ -1e12).
+        let r = real_roots(&[-1.0, 1.0, 1e-12]);
+        assert_eq!(r.len(), 2);
+        assert!(rel(r.as_slice()[0], -1e12 - 1.0) < 1e-12 && rel(r.as_slice()[1], 1.0) < 1e-11);
+        // Zero, all-negligible and constant polynomials.
+        assert!(real_roots(&[]).is_empty());
+        assert!(real_roots(&[0.0; 5]).is_empty());
+        assert!(real_roots(&[0.0]).is_empty());
+        assert!(real_roots(&[3.0]).is_empty());
+        assert!(real_roots(&[3.0, 1e-20, 0.0, 1e-16]).is_empty());
+        // Pure powers: root 0 once.
+        assert_roots(real_roots(&[0.0, 0.0, 0.0, 0.0, 2.0]), &[0.0], 0.0);
+        assert_roots(real_roots(&[0.0, 5.0]), &[0.0], 0.0);
+        // Trailing zeros beyond degree 4 are fine; a true degree 5 gives nothing.
+        assert_roots(
+            real_roots(&[-1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            &[1.0],
+            0.0,
+        );
+        assert!(real_roots(&[-1.0, 0.0, 0.0, 0.0, 0.0, 1.0]).is_empty());
+        // Tiny roots and huge coefficients.
+        assert_roots(real_roots(&[1e-30, 1.0]), &[-1e-30], 1e-15);
+        // 1e-10 is negligible next to 1e300: a constant, no roots.
+        assert!(real_roots(&[-1e300, 1e-10]).is_empty());
+        let c = from_roots(&[1e-150, -3e-150], 1.0);
+        assert_roots(real_roots(&c), &[-3e-150, 1e-150], 1e-14);
+        let c = from_roots(&[1e-150, -3e-150], 1e200);
+        assert_roots(real_roots(&c), &[-3e-150, 1e-150], 1e-14);
+        let c = from_roots(&[1.0, 2.0, 3.0, 4.0], 1e300);
+        assert_roots(real_roots(&c), &[1.0, 2.0, 3.0, 4.0], 1e-13);
+        let c = from_roots(&[1.0, 2.0, 3.0, 4.0], 1e-300);
+        assert_roots(real_roots(&c), &[1.0, 2.0, 3.0, 4.0], 1e-13);
+        // Near-double roots: resolvable pair, and pair at the noise level (once).
+        let r = real_roots(&[1.0 - 1e-10, -2.0, 1.0]); // (x-1)^2 - 1e-10
+        assert_roots(r, &[1.0 - 1e-5, 1.0 + 1e-5], 1e-10);
+        let r = real_roots(&[1.0 - 1e-15, -2.0, 1.0, 0.0]);
+        assert_roots(r, &[1.0], 1e-7);
+        let r = real_roots(&[1.0 + 1e-12, -2.0, 1.0]); // (x-1)^2 + 1e-12: tangency-like
+        assert_roots(r, &[1.0], 1e-15);
+        assert!(real_roots(&[1.0 + 1e-6, -2.0, 1.0]).is_empty());
+    }
+
+    #[test]
+    fn interval_clipping() {
+        let c = [-6.0, 11.0, -6.0, 1.0]; // (x-1)(x-2)(x-3)
+        assert_roots(real_roots_in(&c, 1.0, 3.0), &[1.0, 2.0, 3.0], 1e-15);
+        assert_roots(real_roots_in(&c, 1.5, 2.5), &[2.0], 1e-15);
+        assert_roots(real_roots_in(&c, 2.0, 2.0), &[2.0], 0.0);
+        assert!(real_roots_in(&c, 2.1, 2.1).is_empty());
+        assert_roots(real_roots_in(&c, 2.5, 3.0), &[3.0], 0.0);
+        assert_roots(real_roots_in(&c, f64::NEG_INFINITY, 1.0), &[1.0], 0.0);
+        assert_roots(real_roots_in(&c, 3.0, f64::INFINITY), &[3.0], 0.0);
+        assert!(real_roots_in(&c, 3.5, f64::INFINITY).is_empty());
+        assert!(real_roots_in(&c, 2.5, 2.4).is_empty());
+        assert!(real_roots_in(&c, f64::INFINITY, f64::INFINITY).is_empty());
+        assert_roots(real_roots_in(&c, -1e300, 1e300), &[1.0, 2.0, 3.0], 1e-15);
+        assert_roots(real_roots_in(&c, -1e40, 1e40), &[1.0, 2.0, 3.0], 1e-15);
+        // Inexact roots on the ends.
+        let c = from_roots(&[0.1, 0.7, 0.3, -0.9], 3.0);
+        assert_roots(real_roots_in(&c, 0.1, 0.7), &[0.1, 0.3, 0.7], 1e-14);
+        assert_roots(real_roots_in(&c, -0.9, 0.1), &[-0.9, 0.1], 1e-14);
+        let c = from_roots(&[0.1, 0.7], 3.0);
+        assert_roots(real_roots_in(&c, 0.1, 0.7), &[0.1, 0.7], 1e-14);
+        assert_roots(real_roots_in(&[-0.3, 3.0], 0.1, 0.1), &[0.1], 1e-14);
+        // Zero root clipped.
+        assert!(real_roots_in(&[0.0, -1.0, 1.0], 0.5, 2.0).as_slice() == [1.0]);
+    }
+
+    #[test]
+    fn bad_inputs_never_panic() {
+        let c = [-6.0, 11.0, -6.0, 1.0];
+        assert!(real_roots_in(&c, f64::NAN, 1.0).is_empty());
+        assert!(real_roots_in(&c, 0.0, f64::NAN).is_empty());
+        assert!(real_roots(&[1.0, f64::NAN]).is_empty());
+        assert!(real_roots(&[1.0, f64::INFINITY, 1.0]).is_empty());
+        assert!(real_roots(&[f64::NEG_INFINITY]).is_empty());
+        assert!(real_roots(&[f64::MIN_POSITIVE * 1e-10, -5e-324]).len() == 1);
+        assert!(real_roots(&[f64::MAX, -f64::MAX, f64::MAX, -f64::MAX, f64::MAX]).is_empty());
+        let r = real_roots(&[-f64::MAX, 0.0, f64::MAX]);
+        assert_roots(r, &[-1.0, 1.0], 1e-15);
+    }
+
+    /// Real eigenvalues of the companion matrix (nalgebra Schur), compared with ours.
+    #[test]
+    fn cross_check_against_schur() {
+        use nalgebra::{Matrix4, Schur};
+        let mut rng = Rng(2024);
+        let (mut checked, mut skipped, mut schur_roots) = (0usize, 0usize, 0usize);
+        let mut max_err = 0.0f64;
+        let mut max_resid = 0.0f64;
+        for inst in 0..12_000 {
+            let mut c = [0.0; 5];
+            for ci in c.iter_mut() {
+                *ci = rng.range(-1.0, 1.0);
+                if inst % 3 == 1 {
+                    *ci *= 10f64.powf(rng.range(-3.0, 3.0));
+                }
+            }
+            if inst % 3 == 2 {
+                // Quartic with known real roots plus noise: many real roots.
+                let r: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
+                let p = from_roots(&r, rng.range(0.5, 2.0) * rng.sign());
+                c.copy_from_slice(&p);
+            }
+            if c[4].abs() < 1e-3 {
+                continue;
+            }
+            let got = real_roots(&c);
+            for x in got.iter() {
+                let e = resid(&c, x);
+                assert!(e <= 1e-9, "coeffs {c:?}: root {x} residual {e}");
+                max_resid = max_resid.max(e);
+            }
+            let m = Matrix4::new(
+                0.0,
+                0.0,
+                0.0,
+                -c[0] / c[4],
+                1.0,
+                0.0,
+                0.0,
+                -c[1] / c[4],
+                0.0,
+                1.0,
+                0.0,
+                -c[2] / c[4],
+                0.0,
+                0.0,
+                1.0,
+                -c[3] / c[4],
+            );
+            let Some(s) = Schur::try_new(m, f64::EPSILON, 1000) else {
+                skipped += 1;
+                continue;
+            };
+            let ev = s.complex_eigenvalues();
+            checked += 1;
+            for (i, z) in ev.iter().enumerate() {
+                let size = z.re.abs().max(1.0);
+                if z.im.abs() >= 1e-7 * size {
+                    continue;
+                }
+                let separated = ev
+                    .iter()
+                    .enumerate()
+                    .all(|(k, w)| k == i || (w - z).norm() > 1e-3 * size);
+                if !separated {
+                    continue;
+                }
+                schur_roots += 1;
+                let best = got
+                    .iter()
+                    .map(|x| (x - z.re).abs() / size)
+                    .fold(f64::INFINITY, f64::min);
+                assert!(best <= 1e-8, "coeffs {c:?}: Schur root {z}, ours {got:?}");
+                max_err = max_err.max(best);
+            }
+        }
+        assert!(checked > 10_000);
+        println!(
+            "schur: {checked} quartics ({skipped} skipped), {schur_roots} separated real \
+             roots, max |ours - schur| / max(1,|x|) = {max_err:e}, max residual {max_resid:e}"
+        );
+    }
+}

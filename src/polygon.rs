@@ -1,0 +1,1006 @@
+//! Simple planar polygons: the grasped object of the paper.
+//!
+//! Cornellà and Suárez, *On 2D 4-finger frictionless optimal grasps*, section III-C and Fig. 3:
+//! a rigid planar polygonal object is touched by frictionless fingers, each of which pushes
+//! along the inward normal of the edge it touches.
+//!
+//! # Conventions
+//!
+//! * **Edges.** A polygon with `n` vertices has `n` edges; edge `i` runs from `vertices[i]` to
+//!   `vertices[(i + 1) % n]`. Either orientation (counter-clockwise or clockwise) is accepted;
+//!   [`Polygon::is_ccw`] tells which one was given. Vertices are never reordered.
+//! * **Normals.** [`Polygon::inward_normal`] is the unit normal of an edge pointing *into* the
+//!   polygon, whatever the orientation: for a counter-clockwise polygon it is the edge direction
+//!   turned left by 90°, for a clockwise one turned right. This is the direction of the force
+//!   a frictionless finger applies.
+//! * **Angles.** [`Polygon::normal_angle`] is the angle α of the inward normal,
+//!   `atan2(n_y, n_x)` wrapped to `[0, 2π)`.
+//! * **Positions on an edge.** A boundary point is `(edge, at)` with `at ∈ [0, 1]`, the point
+//!   `start + at · (end − start)` ([`Polygon::point_at`], [`Polygon::locate`]).
+//! * **Torque.** The torque of a unit force `n` applied at `p` about the centre `c` is
+//!   `τ = ((p − c) × n) / λ` ([`torque`]), with `×` the 2D cross product and `λ > 0` a length
+//!   that normalises torques to force units (1, or the radius of gyration
+//!   [`Polygon::radius_of_gyration`]).
+//!
+//! Area, centroid and second moment are computed in coordinates translated to the bounding-box
+//! centre, so that a polygon far from the origin gives the same shape quantities as the same
+//! polygon near it. Simplicity is checked with the exact orientation predicate of the `robust`
+//! crate.
+
+use crate::math::{EPS_ON_BOUNDARY, cross2, sub2, wrap_angle};
+
+/// A polygon whose area is at most `EPS_ZERO_AREA · diameter_scale()²` is rejected as
+/// [`PolygonError::ZeroArea`]. Exactly collinear vertex sets are always rejected; this catches
+/// slivers whose area is lost in rounding (the shoelace sum carries an error of roughly
+/// `n · 1e-16 · diameter²`).
+pub const EPS_ZERO_AREA: f64 = 1e-12;
+
+/// Why a vertex list is not a valid simple polygon.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PolygonError {
+    /// Fewer than three vertices were given.
+    #[error("polygon needs at least 3 vertices, found {found}")]
+    TooFewVertices {
+        /// The number of vertices given.
+        found: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex} has a non-finite coordinate")]
+    NonFinite {
+        /// Index of the offending vertex.
+        vertex: usize,
+    },
+    /// `vertices[vertex] == vertices[(vertex + 1) % n]`: edge `vertex` has zero length.
+    #[error("vertex {vertex} coincides with the next vertex (zero-length edge {vertex})")]
+    DuplicateVertex {
+        /// Index of the first of the two coincident consecutive vertices (= the edge index).
+        vertex: usize,
+    },
+    /// Two edges cross, touch or overlap other than adjacent edges at their shared vertex
+    /// (this includes a vertex repeated non-consecutively, and adjacent edges folding back onto
+    /// each other). `edge_a < edge_b`.
+    #[error("polygon is self-intersecting: edges {edge_a} and {edge_b} intersect")]
+    SelfIntersecting {
+        /// The lower edge index of the first offending pair found.
+        edge_a: usize,
+        /// The higher edge index of that pair.
+        edge_b: usize,
+    },
+    /// The signed area is negligible (see [`EPS_ZERO_AREA`]), e.g. all vertices collinear.
+    #[error("polygon has zero area")]
+    ZeroArea,
+}
+
+/// Why a point could not be placed on the polygon boundary by [`Polygon::locate`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LocateError {
+    /// No edge is within the boundary tolerance of the point.
+    #[error("point is not on the polygon boundary (nearest edge is {distance} away)")]
+    OffBoundary {
+        /// Distance to the nearest edge (infinite for a non-finite point).
+        distance: f64,
+    },
+    /// The requested edge is not within the boundary tolerance of the point.
+    #[error("point is not on edge {edge} ({distance} away)")]
+    NotOnEdge {
+        /// The requested edge.
+        edge: usize,
+        /// Distance from the point to that edge (infinite for a non-finite point).
+        distance: f64,
+    },
+    /// No edge was given and the point is (within tolerance) a vertex, shared by two edges.
+    #[error(
+        "point is vertex {vertex}, shared by edges {} and {}: give `edge` to choose",
+        edges[0],
+        edges[1]
+    )]
+    AtVertex {
+        /// The vertex index.
+        vertex: usize,
+        /// The edge ending at the vertex, then the edge starting at it.
+        edges: [usize; 2],
+    },
+    /// The requested edge index is not below the number of edges.
+    #[error("edge {edge} is out of range (the polygon has {edges} edges)")]
+    EdgeOutOfRange {
+        /// The requested edge.
+        edge: usize,
+        /// The number of edges of the polygon.
+        edges: usize,
+    },
+}
+
+/// A validated simple polygon with non-zero area, in either orientation.
+///
+/// Construct with [`Polygon::new`]. Shape quantities (area, centroid, radius of gyration, size
+/// scale) are computed once at construction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polygon {
+    vertices: Vec<[f64; 2]>,
+    ccw: bool,
+    area: f64,
+    centroid: [f64; 2],
+    radius_of_gyration: f64,
+    diameter_scale: f64,
+}
+
+impl Polygon {
+    /// Validates and builds a polygon.
+    ///
+    /// Checks, in this order: at least 3 vertices ([`PolygonError::TooFewVertices`]), finite
+    /// coordinates ([`PolygonError::NonFinite`]), no zero-length edge
+    /// ([`PolygonError::DuplicateVertex`]), not all vertices collinear
+    /// ([`PolygonError::ZeroArea`]), simple — no two edges intersecting except adjacent edges at
+    /// their shared vertex, decided with exact predicates from the `robust` crate
+    /// ([`PolygonError::SelfIntersecting`]) — and non-negligible area
+    /// ([`PolygonError::ZeroArea`], see [`EPS_ZERO_AREA`]). Either orientation is accepted.
+    ///
+    /// The simplicity test is O(n²) with a bounding-box pre-filter; a few thousand vertices are
+    /// fine.
+    pub fn new(vertices: Vec<[f64; 2]>) -> Result<Polygon, PolygonError> {
+        let n = vertices.len();
+        if n < 3 {
+            return Err(PolygonError::TooFewVertices { found: n });
+        }
+        if let Some(vertex) = vertices
+            .iter()
+            .position(|v| !(v[0].is_finite() && v[1].is_finite()))
+        {
+            return Err(PolygonError::NonFinite { vertex });
+        }
+        if let Some(vertex) = (0..n).find(|&i| vertices[i] == vertices[(i + 1) % n]) {
+            return Err(PolygonError::DuplicateVertex { vertex });
+        }
+        // vertices[0] != vertices[1] here, so they define a line.
+        if vertices[2..]
+            .iter()
+            .all(|&v| orient(vertices[0], vertices[1], v) == 0.0)
+        {
+            return Err(PolygonError::ZeroArea);
+        }
+        if let Some((edge_a, edge_b)) = find_self_intersection(&vertices) {
+            return Err(PolygonError::SelfIntersecting { edge_a, edge_b });
+        }
+
+        let (lo, hi) = bounding_box(&vertices);
+        let diameter_scale = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+        let reference = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+
+        // Shoelace sums in translated coordinates.
+        let mut twice_area = 0.0;
+        let mut cx = 0.0;
+        let mut cy = 0.0;
+        let mut j12 = 0.0;
+        for i in 0..n {
+            let p = sub2(vertices[i], reference);
+            let q = sub2(vertices[(i + 1) % n], reference);
+            let cr = cross2(p, q);
+            twice_area += cr;
+            cx += (p[0] + q[0]) * cr;
+            cy += (p[1] + q[1]) * cr;
+            j12 += cr
+                * (p[0] * p[0]
+                    + p[0] * q[0]
+                    + q[0] * q[0]
+                    + p[1] * p[1]
+                    + p[1] * q[1]
+                    + q[1] * q[1]);
+        }
+        let signed_area = 0.5 * twice_area;
+        if signed_area.is_nan()
+            || signed_area.abs() <= EPS_ZERO_AREA * diameter_scale * diameter_scale
+        {
+            return Err(PolygonError::ZeroArea);
+        }
+        let c = [cx / (3.0 * twice_area), cy / (3.0 * twice_area)];
+        // Polar second moment about the (translated) origin, then about the centroid.
+        let j_origin = j12 / 12.0;
+        let j_centroid = j_origin - signed_area * (c[0] * c[0] + c[1] * c[1]);
+        let radius_of_gyration = (j_centroid / signed_area).max(0.0).sqrt();
+
+        Ok(Polygon {
+            ccw: signed_area > 0.0,
+            area: signed_area.abs(),
+            centroid: [c[0] + reference[0], c[1] + reference[1]],
+            radius_of_gyration,
+            diameter_scale,
+            vertices,
+        })
+    }
+
+    /// The vertices, in the order given to [`Polygon::new`].
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices
+    }
+
+    /// The number of vertices, which is also the number of edges.
+    pub fn len(&self) -> usize {
+        self.vertices.len()
+    }
+
+    /// Always `false`: a valid polygon has at least three vertices.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Whether the vertices are in counter-clockwise order (positive signed area).
+    pub fn is_ccw(&self) -> bool {
+        self.ccw
+    }
+
+    /// The (positive) area.
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// The area centroid (centre of mass for uniform density).
+    pub fn centroid(&self) -> [f64; 2] {
+        self.centroid
+    }
+
+    /// The radius of gyration about the centroid, `sqrt(J_c / A)`, with `J_c` the polar second
+    /// moment of area about the centroid (uniform density). A natural choice for λ in [`torque`].
+    pub fn radius_of_gyration(&self) -> f64 {
+        self.radius_of_gyration
+    }
+
+    /// A size scale of the polygon: the diagonal of its axis-aligned bounding box (> 0).
+    /// Boundary tolerances are relative to it.
+    pub fn diameter_scale(&self) -> f64 {
+        self.diameter_scale
+    }
+
+    /// Edge `i` as `(start, end)` = `(vertices[i], vertices[(i + 1) % n])`.
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn edge(&self, i: usize) -> ([f64; 2], [f64; 2]) {
+        let n = self.vertices.len();
+        assert!(i < n, "edge index {i} out of range (polygon has {n} edges)");
+        (self.vertices[i], self.vertices[(i + 1) % n])
+    }
+
+    /// The length of edge `i` (> 0).
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn edge_length(&self, i: usize) -> f64 {
+        let (a, b) = self.edge(i);
+        let d = sub2(b, a);
+        d[0].hypot(d[1])
+    }
+
+    /// The unit normal of edge `i` pointing into the polygon (the direction of a finger's force
+    /// on that edge), for either orientation.
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn inward_normal(&self, i: usize) -> [f64; 2] {
+        let (a, b) = self.edge(i);
+        let d = sub2(b, a);
+        let len = d[0].hypot(d[1]);
+        if self.ccw {
+            [-d[1] / len, d[0] / len]
+        } else {
+            [d[1] / len, -d[0] / len]
+        }
+    }
+
+    /// The angle α of the inward normal of edge `i`, `atan2(n_y, n_x)` wrapped to `[0, 2π)`.
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn normal_angle(&self, i: usize) -> f64 {
+        let nrm = self.inward_normal(i);
+        wrap_angle(nrm[1].atan2(nrm[0]))
+    }
+
+    /// The point `start + at · (end − start)` of edge `i` (`at` is not clamped).
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn point_at(&self, i: usize, at: f64) -> [f64; 2] {
+        let (a, b) = self.edge(i);
+        [a[0] + at * (b[0] - a[0]), a[1] + at * (b[1] - a[1])]
+    }
+
+    /// Where a boundary point lies: `Ok((edge, at))` with `at ∈ [0, 1]`.
+    ///
+    /// A point within `EPS_ON_BOUNDARY · diameter_scale()` of an edge counts as on it, and is
+    /// snapped: `at` is the projection parameter of `p` onto the edge, clamped to `[0, 1]`.
+    ///
+    /// * With `edge = Some(e)`: `p` must be on edge `e`
+    ///   ([`LocateError::EdgeOutOfRange`] if `e >= len()`, [`LocateError::NotOnEdge`] if too
+    ///   far). This is how a point at a vertex is assigned to one of its two edges.
+    /// * With `edge = None`: if `p` is within the tolerance of a vertex it is on two edges and
+    ///   the answer is ambiguous: [`LocateError::AtVertex`]. Otherwise the nearest edge within
+    ///   tolerance is returned (lowest index on a tie), or [`LocateError::OffBoundary`] with the
+    ///   distance to the nearest edge.
+    ///
+    /// A non-finite `p` is never on the boundary (reported distance: infinity).
+    pub fn locate(&self, p: [f64; 2], edge: Option<usize>) -> Result<(usize, f64), LocateError> {
+        let n = self.vertices.len();
+        let tol = EPS_ON_BOUNDARY * self.diameter_scale;
+        let finite = p[0].is_finite() && p[1].is_finite();
+        if let Some(e) = edge {
+            if e >= n {
+                return Err(LocateError::EdgeOutOfRange { edge: e, edges: n });
+            }
+            if !finite {
+                return Err(LocateError::NotOnEdge {
+                    edge: e,
+                    distance: f64::INFINITY,
+                });
+            }
+            let (a, b) = self.edge(e);
+            let (distance, at) = project(p, a, b);
+            return if distance <= tol {
+                Ok((e, at))
+            } else {
+                Err(LocateError::NotOnEdge { edge: e, distance })
+            };
+        }
+        if !finite {
+            return Err(LocateError::OffBoundary {
+                distance: f64::INFINITY,
+            });
+        }
+
+        // At a vertex (nearest one within tolerance)?
+        let mut nearest_vertex: Option<(usize, f64)> = None;
+        for (k, &v) in self.vertices.iter().enumerate() {
+            let d = sub2(p, v);
+            let dist = d[0].hypot(d[1]);
+            if dist <= tol && nearest_vertex.is_none_or(|(_, best)| dist < best) {
+                nearest_vertex = Some((k, dist));
+            }
+        }
+        if let Some((vertex, _)) = nearest_vertex {
+            return Err(LocateError::AtVertex {
+                vertex,
+                edges: [(vertex + n - 1) % n, vertex],
+            });
+        }
+
+        let mut best: Option<(usize, f64, f64)> = None;
+        for e in 0..n {
+            let (a, b) = self.edge(e);
+            let (dist, at) = project(p, a, b);
+            if best.is_none_or(|(_, d, _)| dist < d) {
+                best = Some((e, dist, at));
+            }
+        }
+        match best {
+            Some((e, dist, at)) if dist <= tol => Ok((e, at)),
+            Some((_, distance, _)) => Err(LocateError::OffBoundary { distance }),
+            None => Err(LocateError::OffBoundary {
+                distance: f64::INFINITY,
+            }),
+        }
+    }
+}
+
+/// The torque of a unit force `n` applied at `p` about the centre `c`, in normalised units:
+/// `τ = ((p − c) × n) / λ` (2D cross product; positive = counter-clockwise). `lambda` is a
+/// length, expected `> 0` (1, or e.g. [`Polygon::radius_of_gyration`]).
+pub fn torque(p: [f64; 2], n: [f64; 2], c: [f64; 2], lambda: f64) -> f64 {
+    cross2(sub2(p, c), n) / lambda
+}
+
+/// Exact orientation of `c` relative to the directed line `a → b`: > 0 left, < 0 right,
+/// 0 collinear.
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    robust::orient2d(
+        robust::Coord { x: a[0], y: a[1] },
+        robust::Coord { x: b[0], y: b[1] },
+        robust::Coord { x: c[0], y: c[1] },
+    )
+}
+
+/// Axis-aligned bounding box `(min, max)` of a non-empty point set.
+fn bounding_box(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// Distance from `p` to segment `a b` (with `a != b`) and the clamped projection parameter.
+fn project(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
+    let d = sub2(b, a);
+    let w = sub2(p, a);
+    let at = ((w[0] * d[0] + w[1] * d[1]) / (d[0] * d[0] + d[1] * d[1])).clamp(0.0, 1.0);
+    let q = [a[0] + at * d[0], a[1] + at * d[1]];
+    let r = sub2(p, q);
+    (r[0].hypot(r[1]), at)
+}
+
+/// Whether `p`, known to be collinear with `a` and `b`, lies on the closed segment `a b`.
+fn on_collinear_segment(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
+    (a[0].min(b[0])..=a[0].max(b[0])).contains(&p[0])
+        && (a[1].min(b[1])..=a[1].max(b[1])).contains(&p[1])
+}
+
+/// Whether the closed segments `a b` and `c d` share any point (exact).
+fn segments_touch(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    let o1 = orient(a, b, c);
+    let o2 = orient(a, b, d);
+    let o3 = orient(c, d, a);
+    let o4 = orient(c, d, b);
+    let opposite = |x: f64, y: f64| (x > 0.0 && y < 0.0) || (x < 0.0 && y > 0.0);
+    (opposite(o1, o2) && opposite(o3, o4))
+        || (o1 == 0.0 && on_collinear_segment(a, b, c))
+        || (o2 == 0.0 && on_collinear_segment(a, b, d))
+        || (o3 == 0.0 && on_collinear_segment(c, d, a))
+        || (o4 == 0.0 && on_collinear_segment(c, d, b))
+}
+
+/// Whether adjacent edges `a → b` and `b → c` (sharing only `b`, with `a != b != c`) overlap
+/// beyond `b`, i.e. are collinear and fold back onto each other.
+fn folds_back(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> bool {
+    if orient(a, b, c) != 0.0 {
+        return false;
+    }
+    // Exactly collinear: `a − b` and `c − b` are parallel, so the dot product has no
+    // cancellation and its sign is reliable.
+    let u = sub2(a, b);
+    let v = sub2(c, b);
+    u[0] * v[0] + u[1] * v[1] > 0.0
+}
+
+/// The first pair of edges `(i, j)`, `i < j`, that intersect other than adjacent edges at
+/// their shared vertex, if any. Requires `n >= 3` and no zero-length edge.
+fn find_self_intersection(v: &[[f64; 2]]) -> Option<(usize, usize)> {
+    let n = v.len();
+    let boxes: Vec<([f64; 2], [f64; 2])> = (0..n)
+        .map(|i| bounding_box(&[v[i], v[(i + 1) % n]]))
+        .collect();
+    for i in 0..n {
+        let (a, b) = (v[i], v[(i + 1) % n]);
+        for j in (i + 1)..n {
+            let (c, d) = (v[j], v[(j + 1) % n]);
+            if j == i + 1 {
+                // Edge i ends where edge j starts.
+                if folds_back(a, b, d) {
+                    return Some((i, j));
+                }
+            } else if i == 0 && j == n - 1 {
+                // Edge n−1 ends where edge 0 starts.
+                if folds_back(c, a, b) {
+                    return Some((i, j));
+                }
+            } else {
+                let (lo_i, hi_i) = boxes[i];
+                let (lo_j, hi_j) = boxes[j];
+                let disjoint = hi_i[0] < lo_j[0]
+                    || hi_j[0] < lo_i[0]
+                    || hi_i[1] < lo_j[1]
+                    || hi_j[1] < lo_i[1];
+                if !disjoint && segments_touch(a, b, c, d) {
+                    return Some((i, j));
+                }
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    fn approx(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * a.abs().max(b.abs()).max(1.0)
+    }
+
+    fn approx2(a: [f64; 2], b: [f64; 2], tol: f64) -> bool {
+        approx(a[0], b[0], tol) && approx(a[1], b[1], tol)
+    }
+
+    fn square_ccw() -> Polygon {
+        Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).expect("valid square")
+    }
+
+    fn hexagon(r: f64, centre: [f64; 2]) -> Vec<[f64; 2]> {
+        (0..6)
+            .map(|k| {
+                let t = k as f64 * PI / 3.0 + 0.1;
+                [centre[0] + r * t.cos(), centre[1] + r * t.sin()]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn unit_square() {
+        let s = square_ccw();
+        assert_eq!(s.len(), 4);
+        assert!(!s.is_empty());
+        assert!(s.is_ccw());
+        assert!(approx(s.area(), 1.0, 1e-15));
+        assert!(approx2(s.centroid(), [0.5, 0.5], 1e-15));
+        assert!(approx(s.radius_of_gyration(), (1.0f64 / 6.0).sqrt(), 1e-14));
+        assert!(approx(s.diameter_scale(), 2f64.sqrt(), 1e-15));
+        assert_eq!(s.edge(0), ([0.0, 0.0], [1.0, 0.0]));
+        assert_eq!(s.edge(3), ([0.0, 1.0], [0.0, 0.0]));
+        assert_eq!(s.edge_length(2), 1.0);
+        assert_eq!(s.inward_normal(0), [0.0, 1.0]);
+        assert_eq!(s.inward_normal(1), [-1.0, 0.0]);
+        assert_eq!(s.inward_normal(2), [0.0, -1.0]);
+        assert_eq!(s.inward_normal(3), [1.0, 0.0]);
+        assert!(approx(s.normal_angle(0), FRAC_PI_2, 1e-15));
+        assert!(approx(s.normal_angle(1), PI, 1e-15));
+        assert!(approx(s.normal_angle(2), 1.5 * PI, 1e-15));
+        assert_eq!(s.normal_angle(3), 0.0);
+        assert_eq!(s.point_at(1, 0.25), [1.0, 0.25]);
+        assert_eq!(s.vertices().len(), 4);
+    }
+
+    #[test]
+    #[should_panic(expected = "out of range")]
+    fn edge_out_of_range_panics() {
+        let _ = square_ccw().edge(4);
+    }
+
+    #[test]
+    fn cw_and_ccw_agree() {
+        let ccw = square_ccw();
+        let cw = Polygon::new(vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]]).expect("cw");
+        assert!(!cw.is_ccw());
+        assert_eq!(cw.area(), ccw.area());
+        assert!(approx2(cw.centroid(), ccw.centroid(), 1e-15));
+        assert!(approx(
+            cw.radius_of_gyration(),
+            ccw.radius_of_gyration(),
+            1e-14
+        ));
+        // cw edge 0 is the left side x = 0: inward is +x.
+        assert_eq!(cw.inward_normal(0), [1.0, 0.0]);
+        assert_eq!(cw.inward_normal(1), [0.0, -1.0]);
+        assert_eq!(cw.inward_normal(2), [-1.0, 0.0]);
+        assert_eq!(cw.inward_normal(3), [0.0, 1.0]);
+        // Every inward normal points towards the centroid from the edge midpoint.
+        for p in [&ccw, &cw] {
+            for i in 0..p.len() {
+                let m = p.point_at(i, 0.5);
+                let to_c = sub2(p.centroid(), m);
+                let nrm = p.inward_normal(i);
+                assert!(to_c[0] * nrm[0] + to_c[1] * nrm[1] > 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn l_bracket() {
+        let v = vec![
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+        ];
+        let p = Polygon::new(v.clone()).expect("L");
+        assert!(approx(p.area(), 3.0, 1e-15));
+        assert!(approx2(p.centroid(), [5.0 / 6.0, 5.0 / 6.0], 1e-14));
+        // Two rectangles + parallel axis theorem: J_c = 11/6, k² = 11/18.
+        assert!(approx(
+            p.radius_of_gyration(),
+            (11.0f64 / 18.0).sqrt(),
+            1e-14
+        ));
+        // Concave corner edge 2 (from (2,1) to (1,1)) has inward normal -y.
+        assert_eq!(p.inward_normal(2), [0.0, -1.0]);
+        assert_eq!(p.inward_normal(3), [-1.0, 0.0]);
+        // Reversed order: same shape.
+        let mut r = v;
+        r.reverse();
+        let q = Polygon::new(r).expect("L reversed");
+        assert!(!q.is_ccw());
+        assert!(approx(q.area(), 3.0, 1e-15));
+        assert!(approx2(q.centroid(), p.centroid(), 1e-14));
+        assert!(approx(
+            q.radius_of_gyration(),
+            p.radius_of_gyration(),
+            1e-14
+        ));
+    }
+
+    #[test]
+    fn right_triangle() {
+        let t = Polygon::new(vec![[0.0, 0.0], [3.0, 0.0], [0.0, 4.0]]).expect("triangle");
+        assert!(approx(t.area(), 6.0, 1e-15));
+        assert!(approx2(t.centroid(), [1.0, 4.0 / 3.0], 1e-14));
+        // I_x = b h³/36 = 16/3, I_y = h b³/36 = 3, J = 25/3, k² = 25/18.
+        assert!(approx(
+            t.radius_of_gyration(),
+            (25.0f64 / 18.0).sqrt(),
+            1e-14
+        ));
+        assert_eq!(t.edge_length(1), 5.0);
+        let nrm = t.inward_normal(1);
+        assert!(approx2(nrm, [-0.8, -0.6], 1e-15));
+    }
+
+    #[test]
+    fn regular_hexagon() {
+        let r = 2.0;
+        let h = Polygon::new(hexagon(r, [0.0, 0.0])).expect("hexagon");
+        assert!(approx(h.area(), 1.5 * 3f64.sqrt() * r * r, 1e-14));
+        assert!(h.centroid()[0].abs() < 1e-14 && h.centroid()[1].abs() < 1e-14);
+        // J = 5√3/8 r⁴, A = 3√3/2 r², k² = 5/12 r².
+        assert!(approx(
+            h.radius_of_gyration(),
+            r * (5.0f64 / 12.0).sqrt(),
+            1e-14
+        ));
+        for i in 0..6 {
+            assert!(approx(h.edge_length(i), r, 1e-14));
+            let nrm = h.inward_normal(i);
+            assert!(approx(nrm[0].hypot(nrm[1]), 1.0, 1e-15));
+            // Inward normal of a regular polygon points at the centre from the edge midpoint.
+            let m = h.point_at(i, 0.5);
+            assert!(approx(cross2(nrm, m), 0.0, 1e-14));
+            assert!(nrm[0] * m[0] + nrm[1] * m[1] < 0.0);
+            let a = h.normal_angle(i);
+            assert!((0.0..std::f64::consts::TAU).contains(&a));
+        }
+    }
+
+    #[test]
+    fn shifted_far_is_stable() {
+        let shift = [1e6, 1e6];
+        for base in [
+            vec![
+                [0.0, 0.0],
+                [2.0, 0.0],
+                [2.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 2.0],
+                [0.0, 2.0],
+            ],
+            hexagon(1.0, [0.3, -0.2]),
+        ] {
+            let near = Polygon::new(base.clone()).expect("near");
+            let far_v: Vec<[f64; 2]> = base
+                .iter()
+                .map(|v| [v[0] + shift[0], v[1] + shift[1]])
+                .collect();
+            let far = Polygon::new(far_v).expect("far");
+            assert!(approx(far.area(), near.area(), 1e-9));
+            let off = sub2(far.centroid(), shift);
+            assert!(approx2(off, near.centroid(), 1e-9), "{off:?}");
+            assert!(approx(
+                far.radius_of_gyration(),
+                near.radius_of_gyration(),
+                1e-9
+            ));
+            assert!(approx(far.diameter_scale(), near.diameter_scale(), 1e-9));
+        }
+    }
+
+    #[test]
+    fn error_too_few_and_nan() {
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0]]),
+            Err(PolygonError::TooFewVertices { found: 2 })
+        );
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, f64::NAN]]),
+            Err(PolygonError::NonFinite { vertex: 2 })
+        );
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [f64::INFINITY, 0.0], [1.0, 1.0]]),
+            Err(PolygonError::NonFinite { vertex: 1 })
+        );
+    }
+
+    #[test]
+    fn error_duplicate_vertex() {
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]]),
+            Err(PolygonError::DuplicateVertex { vertex: 1 })
+        );
+        // Closing vertex repeated (last == first).
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]),
+            Err(PolygonError::DuplicateVertex { vertex: 3 })
+        );
+    }
+
+    #[test]
+    fn error_bow_tie() {
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]),
+            Err(PolygonError::SelfIntersecting {
+                edge_a: 0,
+                edge_b: 2
+            })
+        );
+    }
+
+    #[test]
+    fn error_repeated_vertex_non_consecutive() {
+        // (1,1) appears as vertices 2 and 5: a pinch, edges 1 and 4 touch there.
+        assert_eq!(
+            Polygon::new(vec![
+                [0.0, 0.0],
+                [2.0, 0.0],
+                [1.0, 1.0],
+                [2.0, 2.0],
+                [0.0, 2.0],
+                [1.0, 1.0],
+            ]),
+            Err(PolygonError::SelfIntersecting {
+                edge_a: 1,
+                edge_b: 4
+            })
+        );
+    }
+
+    #[test]
+    fn error_touching_vertex_on_edge() {
+        // Vertex 4 = (1, 0) lies inside edge 0: non-adjacent edges 0 and 3 touch.
+        assert_eq!(
+            Polygon::new(vec![
+                [0.0, 0.0],
+                [2.0, 0.0],
+                [2.0, 2.0],
+                [1.5, 2.0],
+                [1.0, 0.0],
+                [0.5, 2.0],
+                [0.0, 2.0],
+            ]),
+            Err(PolygonError::SelfIntersecting {
+                edge_a: 0,
+                edge_b: 3
+            })
+        );
+    }
+
+    #[test]
+    fn error_fold_back() {
+        // Edge 1 goes back along edge 0.
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.0], [1.0, 1.0]]),
+            Err(PolygonError::SelfIntersecting {
+                edge_a: 0,
+                edge_b: 1
+            })
+        );
+        // A spike going up from (1,2) to (1,3) and back down to (1,2.5).
+        assert_eq!(
+            Polygon::new(vec![
+                [0.0, 0.0],
+                [2.0, 0.0],
+                [2.0, 2.0],
+                [1.0, 2.0],
+                [1.0, 3.0],
+                [1.0, 2.5],
+                [0.0, 2.0],
+            ]),
+            Err(PolygonError::SelfIntersecting {
+                edge_a: 3,
+                edge_b: 4
+            })
+        );
+        // Fold at vertex 0, between the last edge and edge 0.
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 1.0], [2.0, 0.0]]),
+            Err(PolygonError::SelfIntersecting {
+                edge_a: 0,
+                edge_b: 3
+            })
+        );
+    }
+
+    #[test]
+    fn collinear_vertices_are_not_self_intersection_when_straight() {
+        // A vertex in the middle of a straight side is fine.
+        let p = Polygon::new(vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [0.0, 1.0],
+        ])
+        .expect("straight collinear vertex");
+        assert!(approx(p.area(), 2.0, 1e-15));
+    }
+
+    #[test]
+    fn error_zero_area() {
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]),
+            Err(PolygonError::ZeroArea)
+        );
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]]),
+            Err(PolygonError::ZeroArea)
+        );
+        // A sliver whose area is below the tolerance.
+        assert_eq!(
+            Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [0.5, 1e-14]]),
+            Err(PolygonError::ZeroArea)
+        );
+    }
+
+    #[test]
+    fn error_messages() {
+        let msg = |e: PolygonError| e.to_string();
+        assert_eq!(
+            msg(PolygonError::TooFewVertices { found: 2 }),
+            "polygon needs at least 3 vertices, found 2"
+        );
+        assert_eq!(
+            msg(PolygonError::NonFinite { vertex: 3 }),
+            "vertex 3 has a non-finite coordinate"
+        );
+        assert_eq!(
+            msg(PolygonError::DuplicateVertex { vertex: 2 }),
+            "vertex 2 coincides with the next vertex (zero-length edge 2)"
+        );
+        assert_eq!(
+            msg(PolygonError::SelfIntersecting {
+                edge_a: 1,
+                edge_b: 4
+            }),
+            "polygon is self-intersecting: edges 1 and 4 intersect"
+        );
+        assert_eq!(msg(PolygonError::ZeroArea), "polygon has zero area");
+        assert_eq!(
+            LocateError::OffBoundary { distance: 0.25 }.to_string(),
+            "point is not on the polygon boundary (nearest edge is 0.25 away)"
+        );
+        assert_eq!(
+            LocateError::NotOnEdge {
+                edge: 2,
+                distance: 0.5
+            }
+            .to_string(),
+            "point is not on edge 2 (0.5 away)"
+        );
+        assert_eq!(
+            LocateError::AtVertex {
+                vertex: 3,
+                edges: [2, 3]
+            }
+            .to_string(),
+            "point is vertex 3, shared by edges 2 and 3: give `edge` to choose"
+        );
+        assert_eq!(
+            LocateError::EdgeOutOfRange { edge: 5, edges: 4 }.to_string(),
+            "edge 5 is out of range (the polygon has 4 edges)"
+        );
+    }
+
+    #[test]
+    fn locate_on_edge() {
+        let s = square_ccw();
+        assert_eq!(s.locate([0.25, 0.0], None), Ok((0, 0.25)));
+        assert_eq!(s.locate([1.0, 0.75], None), Ok((1, 0.75)));
+        assert_eq!(s.locate([0.0, 0.25], None), Ok((3, 0.75)));
+        assert_eq!(s.locate([0.25, 0.0], Some(0)), Ok((0, 0.25)));
+    }
+
+    #[test]
+    fn locate_at_vertex() {
+        let s = square_ccw();
+        assert_eq!(
+            s.locate([1.0, 0.0], None),
+            Err(LocateError::AtVertex {
+                vertex: 1,
+                edges: [0, 1]
+            })
+        );
+        assert_eq!(
+            s.locate([0.0, 0.0], None),
+            Err(LocateError::AtVertex {
+                vertex: 0,
+                edges: [3, 0]
+            })
+        );
+        // Within tolerance of a vertex still counts as the vertex.
+        assert_eq!(
+            s.locate([1.0 + 1e-12, -1e-12], None),
+            Err(LocateError::AtVertex {
+                vertex: 1,
+                edges: [0, 1]
+            })
+        );
+        // The hint chooses the edge.
+        assert_eq!(s.locate([1.0, 0.0], Some(0)), Ok((0, 1.0)));
+        assert_eq!(s.locate([1.0, 0.0], Some(1)), Ok((1, 0.0)));
+        assert_eq!(s.locate([1.0 + 1e-12, 0.0], Some(0)), Ok((0, 1.0)));
+        assert_eq!(
+            s.locate([1.0, 0.0], Some(2)),
+            Err(LocateError::NotOnEdge {
+                edge: 2,
+                distance: 1.0
+            })
+        );
+        assert_eq!(
+            s.locate([1.0, 0.0], Some(4)),
+            Err(LocateError::EdgeOutOfRange { edge: 4, edges: 4 })
+        );
+    }
+
+    #[test]
+    fn locate_off_and_near_boundary() {
+        let s = square_ccw();
+        assert_eq!(
+            s.locate([0.5, 0.25], None),
+            Err(LocateError::OffBoundary { distance: 0.25 })
+        );
+        assert_eq!(
+            s.locate([0.5, -0.5], Some(0)),
+            Err(LocateError::NotOnEdge {
+                edge: 0,
+                distance: 0.5
+            })
+        );
+        match s.locate([0.5, 1e-6], None) {
+            Err(LocateError::OffBoundary { distance }) => assert!(approx(distance, 1e-6, 1e-9)),
+            other => panic!("expected OffBoundary, got {other:?}"),
+        }
+        // Within EPS_ON_BOUNDARY · diameter: snapped, inside or outside.
+        assert_eq!(s.locate([0.5, 1e-12], None), Ok((0, 0.5)));
+        assert_eq!(s.locate([0.5, -1e-12], None), Ok((0, 0.5)));
+        assert_eq!(s.locate([1.0 + 1e-12, 0.5], Some(1)), Ok((1, 0.5)));
+        assert_eq!(
+            s.locate([f64::NAN, 0.0], None),
+            Err(LocateError::OffBoundary {
+                distance: f64::INFINITY
+            })
+        );
+        assert!(matches!(
+            s.locate([f64::NAN, 0.0], Some(0)),
+            Err(LocateError::NotOnEdge { edge: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn locate_round_trip_far_away() {
+        let v: Vec<[f64; 2]> = hexagon(1.0, [1e6, -1e6]);
+        let h = Polygon::new(v).expect("far hexagon");
+        for i in 0..h.len() {
+            let p = h.point_at(i, 0.3);
+            let (e, at) = h.locate(p, None).expect("on boundary");
+            assert_eq!(e, i);
+            assert!(approx(at, 0.3, 1e-6));
+        }
+    }
+
+    #[test]
+    fn torque_sign() {
+        let s = square_ccw();
+        let c = [0.5, 0.5];
+        let nrm = s.inward_normal(0);
+        assert_eq!(nrm, [0.0, 1.0]);
+        assert_eq!(torque([1.0, 0.0], nrm, c, 1.0), 0.5);
+        assert_eq!(torque([0.0, 0.0], nrm, c, 1.0), -0.5);
+        assert_eq!(torque([1.0, 0.0], nrm, c, 0.5), 1.0);
+        // A force through the centre has no torque.
+        assert_eq!(torque([0.5, 0.0], nrm, c, 1.0), 0.0);
+    }
+
+    #[test]
+    fn many_vertices_is_fast_enough() {
+        let n = 3000;
+        let v: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let t = k as f64 * std::f64::consts::TAU / n as f64;
+                let r = if k % 2 == 0 { 1.0 } else { 0.9 };
+                [r * t.cos(), r * t.sin()]
+            })
+            .collect();
+        let p = Polygon::new(v).expect("star");
+        assert_eq!(p.len(), n);
+        assert!(p.area() > 0.0);
+    }
+}

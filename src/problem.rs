@@ -1,0 +1,320 @@
+//! From an object and its contacts to the wrench-space problem of §III (paper §III-C, Fig. 3).
+//!
+//! Polygon mode: the user gives the polygon, λ, the centre of mass and the three contacts as
+//! `(edge, at)` or boundary points; this module derives for each contact its inward normal
+//! direction α and its torque τ = ((p − c) × n)/λ, and for the fourth edge its torque range
+//! R_edge (shrunk by the security margin at both ends, §III-C). Wrench mode: the user gives α and
+//! τ directly, and the range of the fourth edge (this is how the paper's tables are given).
+
+use crate::error::{Error, ErrorKind};
+use crate::polygon::{Polygon, torque};
+use crate::range::Interval;
+use crate::solver::FourthFinger;
+use crate::wrench::Wrench;
+
+/// λ of the wrench metric.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Lambda {
+    /// A given length > 0 (the paper uses 1).
+    Value(f64),
+    /// The polygon's radius of gyration about its centroid.
+    Gyration,
+}
+
+/// How a contact is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactSpec {
+    /// A fraction `at` ∈ [0, 1] along edge `edge` from `vertices[edge]`.
+    At {
+        /// Edge index.
+        edge: usize,
+        /// Fraction along it.
+        at: f64,
+    },
+    /// A boundary point, optionally with the edge it is on (needed at a vertex).
+    Point {
+        /// The edge, if given.
+        edge: Option<usize>,
+        /// The point.
+        point: [f64; 2],
+    },
+}
+
+/// A problem in polygon mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolygonProblem {
+    /// The object.
+    pub polygon: Polygon,
+    /// λ.
+    pub lambda: Lambda,
+    /// Centre of mass; `None` = area centroid.
+    pub center: Option<[f64; 2]>,
+    /// The three fixed contacts.
+    pub fingers: Vec<ContactSpec>,
+    /// The edge for the fourth finger.
+    pub fourth_edge: usize,
+    /// Security distance kept free at both ends of the fourth edge (object units).
+    pub margin: f64,
+}
+
+/// A contact resolved on the polygon.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Edge index.
+    pub edge: usize,
+    /// Fraction along the edge.
+    pub at: f64,
+    /// The point.
+    pub point: [f64; 2],
+    /// Its wrench.
+    pub wrench: Wrench,
+}
+
+/// The torque of a unit inward force along an edge, τ(at) = τ_start + at (τ_end − τ_start).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeTorque {
+    /// Edge index.
+    pub edge: usize,
+    /// α of its inward normal.
+    pub alpha: f64,
+    /// τ at `at = 0`.
+    pub tau_start: f64,
+    /// τ at `at = 1`.
+    pub tau_end: f64,
+    /// Usable fractions after the margin.
+    pub at_min: f64,
+    /// Usable fractions after the margin.
+    pub at_max: f64,
+}
+
+impl EdgeTorque {
+    /// R_edge: the torques of the usable part of the edge.
+    pub fn range(&self) -> Interval {
+        let a = self.tau(self.at_min);
+        let b = self.tau(self.at_max);
+        Interval::new(a.min(b), a.max(b))
+    }
+
+    /// τ at a fraction.
+    pub fn tau(&self, at: f64) -> f64 {
+        self.tau_start + at * (self.tau_end - self.tau_start)
+    }
+
+    /// The fraction producing torque `tau` (clamped to the usable part).
+    pub fn at(&self, tau: f64) -> f64 {
+        let at = (tau - self.tau_start) / (self.tau_end - self.tau_start);
+        at.clamp(self.at_min, self.at_max)
+    }
+}
+
+/// A polygon-mode problem resolved into wrench space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prepared {
+    /// The wrench-space problem.
+    pub problem: FourthFinger,
+    /// The three fixed contacts.
+    pub contacts: [Contact; 3],
+    /// The fourth edge.
+    pub fourth: EdgeTorque,
+    /// λ used.
+    pub lambda: f64,
+    /// Centre used.
+    pub center: [f64; 2],
+}
+
+impl Prepared {
+    /// The contact of the fourth finger producing torque `tau`.
+    pub fn fourth_contact(&self, polygon: &Polygon, tau: f64) -> Contact {
+        let at = self.fourth.at(tau);
+        Contact {
+            edge: self.fourth.edge,
+            at,
+            point: polygon.point_at(self.fourth.edge, at),
+            wrench: Wrench::new(self.fourth.alpha, tau),
+        }
+    }
+}
+
+fn finite(field: &str, x: f64) -> Result<f64, Error> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::new(field, ErrorKind::NonFinite(x)))
+    }
+}
+
+fn check_edge(field: String, edge: usize, polygon: &Polygon) -> Result<usize, Error> {
+    if edge < polygon.len() {
+        Ok(edge)
+    } else {
+        Err(Error::new(
+            field,
+            ErrorKind::EdgeOutOfRange {
+                edge,
+                edges: polygon.len(),
+            },
+        ))
+    }
+}
+
+/// The torque map of edge `e` with a margin.
+pub fn edge_torque(
+    polygon: &Polygon,
+    e: usize,
+    center: [f64; 2],
+    lambda: f64,
+    margin: f64,
+) -> Result<EdgeTorque, ErrorKind> {
+    let n = polygon.inward_normal(e);
+    let (a, b) = polygon.edge(e);
+    let len = polygon.edge_length(e);
+    if 2.0 * margin > len {
+        return Err(ErrorKind::MarginTooLarge {
+            margin,
+            edge: e,
+            length: len,
+        });
+    }
+    let m = margin / len;
+    Ok(EdgeTorque {
+        edge: e,
+        alpha: polygon.normal_angle(e),
+        tau_start: torque(a, n, center, lambda),
+        tau_end: torque(b, n, center, lambda),
+        at_min: m,
+        at_max: 1.0 - m,
+    })
+}
+
+/// Resolves a contact on the polygon.
+pub fn resolve_contact(
+    polygon: &Polygon,
+    spec: ContactSpec,
+    center: [f64; 2],
+    lambda: f64,
+    field: &str,
+) -> Result<Contact, Error> {
+    let (edge, at) = match spec {
+        ContactSpec::At { edge, at } => {
+            let edge = check_edge(format!("{field}.edge"), edge, polygon)?;
+            let at = finite(&format!("{field}.at"), at)?;
+            if !(0.0..=1.0).contains(&at) {
+                return Err(Error::new(
+                    format!("{field}.at"),
+                    ErrorKind::AtOutOfRange(at),
+                ));
+            }
+            (edge, at)
+        }
+        ContactSpec::Point { edge, point } => {
+            finite(&format!("{field}.point"), point[0])?;
+            finite(&format!("{field}.point"), point[1])?;
+            if let Some(e) = edge {
+                check_edge(format!("{field}.edge"), e, polygon)?;
+            }
+            polygon
+                .locate(point, edge)
+                .map_err(|e| Error::new(format!("{field}.point"), e.into()))?
+        }
+    };
+    let point = polygon.point_at(edge, at);
+    let n = polygon.inward_normal(edge);
+    Ok(Contact {
+        edge,
+        at,
+        point,
+        wrench: Wrench::new(polygon.normal_angle(edge), torque(point, n, center, lambda)),
+    })
+}
+
+/// Resolves a polygon-mode problem into wrench space.
+///
+/// # Errors
+/// An [`Error`] naming the field: wrong finger count, an edge out of range, `at` outside [0, 1],
+/// a point off the boundary, λ ≤ 0, a non-finite centre or margin, a margin that leaves nothing
+/// of the fourth edge.
+pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
+    let polygon = &p.polygon;
+    if p.fingers.len() != 3 {
+        return Err(Error::new(
+            "fingers",
+            ErrorKind::FingerCount(p.fingers.len()),
+        ));
+    }
+    let lambda = match p.lambda {
+        Lambda::Value(l) => {
+            finite("lambda", l)?;
+            if l <= 0.0 {
+                return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
+            }
+            l
+        }
+        Lambda::Gyration => polygon.radius_of_gyration(),
+    };
+    let center = match p.center {
+        Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
+        None => polygon.centroid(),
+    };
+    let mut contacts = [Contact {
+        edge: 0,
+        at: 0.0,
+        point: [0.0; 2],
+        wrench: Wrench::new(0.0, 0.0),
+    }; 3];
+    for (i, spec) in p.fingers.iter().enumerate() {
+        contacts[i] = resolve_contact(polygon, *spec, center, lambda, &format!("fingers[{i}]"))?;
+    }
+    let e = check_edge("fourth.edge".into(), p.fourth_edge, polygon)?;
+    let margin = finite("fourth.margin", p.margin)?;
+    if margin < 0.0 {
+        return Err(Error::new("fourth.margin", ErrorKind::Negative(margin)));
+    }
+    let fourth = edge_torque(polygon, e, center, lambda, margin)
+        .map_err(|k| Error::new("fourth.margin", k))?;
+    Ok(Prepared {
+        problem: FourthFinger {
+            fixed: [contacts[0].wrench, contacts[1].wrench, contacts[2].wrench],
+            alpha: fourth.alpha,
+            edge_range: fourth.range(),
+        },
+        contacts,
+        fourth,
+        lambda,
+        center,
+    })
+}
+
+/// A wrench-mode problem (the paper's tables): validates and builds the [`FourthFinger`].
+///
+/// # Errors
+/// Wrong finger count, non-finite values, a reversed `tau_range`.
+pub fn wrench_problem(
+    fingers: &[(f64, f64)],
+    alpha4: f64,
+    tau_range: [f64; 2],
+) -> Result<FourthFinger, Error> {
+    if fingers.len() != 3 {
+        return Err(Error::new("fingers", ErrorKind::FingerCount(fingers.len())));
+    }
+    let mut fixed = [Wrench::new(0.0, 0.0); 3];
+    for (i, &(a, t)) in fingers.iter().enumerate() {
+        fixed[i] = Wrench::new(
+            finite(&format!("fingers[{i}].alpha"), a)?,
+            finite(&format!("fingers[{i}].tau"), t)?,
+        );
+    }
+    let alpha = finite("fourth.alpha", alpha4)?;
+    let lo = finite("fourth.tau_range", tau_range[0])?;
+    let hi = finite("fourth.tau_range", tau_range[1])?;
+    if lo > hi {
+        return Err(Error::new(
+            "fourth.tau_range",
+            ErrorKind::Reversed { min: lo, max: hi },
+        ));
+    }
+    Ok(FourthFinger {
+        fixed,
+        alpha,
+        edge_range: Interval::new(lo, hi),
+    })
+}

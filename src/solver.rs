@@ -1,0 +1,374 @@
+//! The optimal fourth finger: the true global maximiser of Q over R_edge ∩ R_fc
+//! (paper §III-B and §III-C, extended to the fixed face).
+//!
+//! On R_fc every face distance is positive, and each D_p = (a + bτ)/sqrt(q(τ)) has exactly one
+//! stationary point (eq. (11)), so on the set where it is positive it is *quasi-concave*
+//! (increasing then decreasing, or monotone). The true quality
+//!
+//! ```text
+//! Q(τ4) = min(D1(τ4), D2(τ4), D3(τ4), D0)        (D0: the fixed face w1 w2 w3)
+//! ```
+//!
+//! is a minimum of quasi-concave functions, hence quasi-concave on the feasible interval
+//! `F = R_edge ∩ R_fc`, and its maximum over the compact F lies at an end of F, at a stationary
+//! point of one D_p (eqs. (23), (26)), or where two of them cross (eqs. (20)–(22), (24)–(25)).
+//! The solver evaluates *all* of these candidates — it never relies on the case analysis to
+//! skip one — and keeps the best. That is what makes it exact where the paper's shortcut is not.
+//!
+//! Faces whose distance does not depend on τ4 are treated as constants alongside D0: the fixed
+//! face, a face whose two fixed fingers push in the same direction (two fingers on one edge),
+//! and a face containing a fixed finger parallel to f4 (constant on R_fc). When such a constant
+//! binds, Q is flat over an interval of τ4 (a *plateau*); the solver reports the plateau and
+//! returns the τ4 in it that maximises the remaining, varying distances — the most robust
+//! position among the optimal ones.
+
+use crate::cases::{Classification, PaperOutcome, classify, paper_procedure};
+use crate::force::{ForceSpace, chord_distance, same_direction};
+use crate::math::{EPS_FORCE_CLOSURE, EPS_QUALITY};
+use crate::poly::real_roots_in;
+use crate::range::{EmptyRange, ForceClosureRange, Interval, force_closure_range};
+use crate::wrench::{FaceDistance, Wrench, plane_distance};
+
+/// The problem of §III in wrench space: three fixed wrenches, the direction of the fourth force
+/// and the torque range of the fourth edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FourthFinger {
+    /// w1, w2, w3.
+    pub fixed: [Wrench; 3],
+    /// α4, the direction of the fourth (inward) force.
+    pub alpha: f64,
+    /// R_edge: the torques τ4 the fourth edge can produce (after any security margin).
+    pub edge_range: Interval,
+}
+
+/// Why no force-closure position exists on the fourth edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoForceClosure {
+    /// The four forces do not positively span the plane (Q_f = 0): no torques can help.
+    ForcesDoNotSpan,
+    /// The three fixed wrenches are coplanar with the origin.
+    FixedCoplanar,
+    /// No τ4 on the whole line gives force closure (R_fc is empty).
+    RangeEmpty,
+    /// R_edge ∩ R_fc is empty: force closure needs a torque this edge cannot produce.
+    EdgeOutsideRange,
+    /// R_edge only touches R_fc at an end, where Q = 0.
+    TouchesBoundary,
+}
+
+impl NoForceClosure {
+    /// A sentence for users.
+    pub fn describe(self) -> &'static str {
+        match self {
+            NoForceClosure::ForcesDoNotSpan => {
+                "the four forces do not positively span the plane (Q_f = 0)"
+            }
+            NoForceClosure::FixedCoplanar => {
+                "the three fixed wrenches are coplanar with the origin"
+            }
+            NoForceClosure::RangeEmpty => "no torque of the fourth finger gives force closure",
+            NoForceClosure::EdgeOutsideRange => {
+                "R_edge and R_fc do not intersect: the edge cannot produce a force-closure torque"
+            }
+            NoForceClosure::TouchesBoundary => "R_edge touches R_fc only at its end, where Q = 0",
+        }
+    }
+}
+
+/// Where a candidate τ4 came from (faces are 0-based: face p is opposite fixed finger p).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// An end of R_edge ∩ R_fc.
+    End,
+    /// The stationary point of D_p (eq. (11)).
+    Stationary(usize),
+    /// D_p = D_q.
+    Crossing(usize, usize),
+    /// D_p equal to the binding constant (plateau end).
+    Level(usize),
+}
+
+/// A candidate τ4 with the true Q there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// Its origin.
+    pub source: Source,
+    /// τ4.
+    pub tau: f64,
+    /// The true Q(τ4).
+    pub quality: f64,
+}
+
+/// The solution of one fourth-finger problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Whether a force-closure position exists (Q > 0 at `tau`).
+    pub force_closure: bool,
+    /// Why not, when `force_closure` is false.
+    pub reason: Option<NoForceClosure>,
+    /// Proposition 3's case and internal bound (whenever the forces positively span and R_fc
+    /// exists).
+    pub class: Option<Classification>,
+    /// The optimal τ4.
+    pub tau: Option<f64>,
+    /// The true Ferrari–Canny Q at `tau` (0 without force closure).
+    pub quality: f64,
+    /// R_fc on the whole line.
+    pub r_fc: Option<ForceClosureRange>,
+    /// R_edge.
+    pub r_edge: Interval,
+    /// R_edge ∩ R_fc.
+    pub feasible: Option<Interval>,
+    /// The interval of τ4 where Q equals its maximum, when it has positive length.
+    pub plateau: Option<Interval>,
+    /// The force polygon and Q_f.
+    pub force: ForceSpace,
+    /// D0, the distance to the fixed face w1 w2 w3 (independent of τ4).
+    pub fixed_face: Option<f64>,
+    /// D1, D2, D3 (faces opposite fixed fingers 1, 2, 3) and D0 at `tau`.
+    pub distances: Option<[f64; 4]>,
+    /// Every candidate evaluated, sorted by τ4.
+    pub candidates: Vec<Candidate>,
+    /// What the paper's efficient procedure alone returns.
+    pub paper: Option<PaperOutcome>,
+    /// The true Q at the paper's τ4.
+    pub paper_quality: Option<f64>,
+}
+
+/// The face distances D_p of the faces through w4 (0-based p: the face opposite fixed finger
+/// p), oriented positive inside.
+pub fn faces(fixed: &[Wrench; 3], alpha4: f64, sign: f64) -> [FaceDistance; 3] {
+    // β_p = s_p det(a, b, w4) with s = (+, −, +) (see `range`).
+    [
+        FaceDistance::new(fixed[1], fixed[2], alpha4, sign),
+        FaceDistance::new(fixed[0], fixed[2], alpha4, -sign),
+        FaceDistance::new(fixed[0], fixed[1], alpha4, sign),
+    ]
+}
+
+/// The two fixed fingers of face p.
+fn face_fingers(p: usize) -> (usize, usize) {
+    match p {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    }
+}
+
+/// Value of a face distance that does not vary with τ4 on R_fc, if it is one.
+fn constant_face(fixed: &[Wrench; 3], alpha4: f64, face: &FaceDistance, p: usize) -> Option<f64> {
+    let (a, b) = face_fingers(p);
+    let (aa, ab) = (fixed[a].alpha, fixed[b].alpha);
+    if same_direction(aa, ab) {
+        // Vertical plane through f_a (= f_b) and f4: exactly constant.
+        return Some(face.eval(0.0));
+    }
+    if same_direction(aa, alpha4) || same_direction(ab, alpha4) {
+        // Vertical plane through f_a and f_b on R_fc (eq. (3) is piecewise constant).
+        return Some(chord_distance(aa, ab));
+    }
+    None
+}
+
+/// Solves the fourth-finger problem: the τ4 in R_edge that maximises the true Q.
+///
+/// # Behaviour
+/// Never fails: a problem without force closure is a [`Solution`] with `force_closure` false and
+/// a `reason`.
+pub fn solve(problem: &FourthFinger) -> Solution {
+    let fixed = &problem.fixed;
+    let alphas = [
+        fixed[0].alpha,
+        fixed[1].alpha,
+        fixed[2].alpha,
+        problem.alpha,
+    ];
+    let force = ForceSpace::new(&alphas);
+    let mut sol = Solution {
+        force_closure: false,
+        reason: None,
+        class: None,
+        tau: None,
+        quality: 0.0,
+        r_fc: None,
+        r_edge: problem.edge_range,
+        feasible: None,
+        plateau: None,
+        force,
+        fixed_face: None,
+        distances: None,
+        candidates: Vec::new(),
+        paper: None,
+        paper_quality: None,
+    };
+    if !sol.force.positively_spans() {
+        sol.reason = Some(NoForceClosure::ForcesDoNotSpan);
+        return sol;
+    }
+    let r_fc = match force_closure_range(fixed, problem.alpha) {
+        Ok(r) => r,
+        Err(EmptyRange::FixedCoplanar) => {
+            sol.reason = Some(NoForceClosure::FixedCoplanar);
+            return sol;
+        }
+        Err(EmptyRange::NoTorque) => {
+            sol.reason = Some(NoForceClosure::RangeEmpty);
+            return sol;
+        }
+    };
+    sol.r_fc = Some(r_fc);
+    sol.class = classify(&r_fc, &sol.force);
+    let d0 = plane_distance(
+        fixed[0].vector(),
+        fixed[1].vector(),
+        fixed[2].vector(),
+        [0.0; 3],
+    )
+    .abs();
+    sol.fixed_face = Some(d0);
+    let Some(feasible) = r_fc.range.intersect(&problem.edge_range) else {
+        sol.reason = Some(NoForceClosure::EdgeOutsideRange);
+        return sol;
+    };
+    sol.feasible = Some(feasible);
+    let faces = faces(fixed, problem.alpha, r_fc.sign);
+    let opt = optimise(fixed, problem.alpha, &faces, d0, feasible);
+    sol.candidates = opt.candidates;
+    let q = opt.quality;
+    let eval_all = |t: f64| [faces[0].eval(t), faces[1].eval(t), faces[2].eval(t), d0];
+    sol.distances = Some(eval_all(opt.tau));
+    if q > EPS_FORCE_CLOSURE {
+        sol.force_closure = true;
+        sol.tau = Some(opt.tau);
+        sol.quality = q;
+        sol.plateau = opt.plateau;
+    } else {
+        sol.reason = Some(NoForceClosure::TouchesBoundary);
+    }
+    if let Some(class) = sol.class {
+        let paper = paper_procedure(&faces, &r_fc, class, feasible);
+        sol.paper_quality = Some(true_quality(&faces, d0, paper.tau));
+        sol.paper = Some(paper);
+    }
+    sol
+}
+
+/// Q(τ4) = max(0, min(D1, D2, D3, D0)).
+fn true_quality(faces: &[FaceDistance; 3], d0: f64, t: f64) -> f64 {
+    let m = faces.iter().map(|f| f.eval(t)).fold(d0, f64::min);
+    m.max(0.0)
+}
+
+struct Optimum {
+    tau: f64,
+    quality: f64,
+    plateau: Option<Interval>,
+    candidates: Vec<Candidate>,
+}
+
+/// The complete candidate search on the compact interval `f`.
+fn optimise(
+    fixed: &[Wrench; 3],
+    alpha4: f64,
+    faces: &[FaceDistance; 3],
+    d0: f64,
+    f: Interval,
+) -> Optimum {
+    // Split the faces into varying ones and constants (the binding constant c includes D0).
+    let mut varying: [usize; 3] = [0; 3];
+    let mut nv = 0;
+    let mut c = d0;
+    for (p, face) in faces.iter().enumerate() {
+        match constant_face(fixed, alpha4, face, p) {
+            Some(v) => c = c.min(v),
+            None => {
+                varying[nv] = p;
+                nv += 1;
+            }
+        }
+    }
+    let varying = &varying[..nv];
+    let h = |t: f64| {
+        varying
+            .iter()
+            .map(|&p| faces[p].eval(t))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let quality_at = |t: f64| true_quality(faces, d0, t);
+    let mut cands: Vec<Candidate> = Vec::with_capacity(12);
+    let push = |source: Source, tau: f64, cands: &mut Vec<Candidate>| {
+        if f.contains(tau) {
+            cands.push(Candidate {
+                source,
+                tau,
+                quality: quality_at(tau),
+            });
+        }
+    };
+    push(Source::End, f.min, &mut cands);
+    if f.max > f.min {
+        push(Source::End, f.max, &mut cands);
+    }
+    for (n, &p) in varying.iter().enumerate() {
+        if let Some(t) = faces[p].stationary() {
+            push(Source::Stationary(p), t, &mut cands);
+        }
+        for &q in &varying[n + 1..] {
+            let poly = faces[p].crossing_poly(&faces[q]);
+            for t in real_roots_in(&poly, f.min, f.max).iter() {
+                push(Source::Crossing(p, q), t, &mut cands);
+            }
+        }
+    }
+    // τ_h: the maximiser of the varying part h (unique where h is not flat); ties → smallest τ.
+    let mut best_tau = f.min;
+    let mut best_h = f64::NEG_INFINITY;
+    for cand in &cands {
+        let v = h(cand.tau);
+        if v > best_h || (v == best_h && cand.tau < best_tau) {
+            best_h = v;
+            best_tau = cand.tau;
+        }
+    }
+    if varying.is_empty() {
+        // Q is constant on F: all of F is the plateau; take its centre.
+        let mid = 0.5 * (f.min + f.max);
+        cands.sort_by(|a, b| a.tau.total_cmp(&b.tau));
+        return Optimum {
+            tau: mid,
+            quality: c.max(0.0),
+            plateau: (f.max > f.min).then_some(f),
+            candidates: cands,
+        };
+    }
+    let tol = EPS_QUALITY * c.abs().max(1.0);
+    let mut plateau = None;
+    let quality;
+    if best_h > c + tol {
+        // The constant binds: Q = c on {τ ∈ F : h(τ) ≥ c}, an interval around τ_h.
+        quality = c.max(0.0);
+        let (mut lo, mut hi) = (f.min, f.max);
+        for &p in varying {
+            for t in real_roots_in(&faces[p].level_poly(c), f.min, f.max).iter() {
+                push(Source::Level(p), t, &mut cands);
+                if t <= best_tau {
+                    lo = lo.max(t);
+                } else {
+                    hi = hi.min(t);
+                }
+            }
+        }
+        if hi > lo {
+            plateau = Some(Interval::new(lo, hi));
+        }
+    } else {
+        quality = best_h.min(c).max(0.0);
+    }
+    cands.sort_by(|a, b| a.tau.total_cmp(&b.tau));
+    Optimum {
+        tau: best_tau,
+        quality,
+        plateau,
+        candidates: cands,
+    }
+}

@@ -1,0 +1,321 @@
+//! Wrench space (paper §II-A, eqs. (1)–(11)).
+//!
+//! A frictionless finger pushing with a unit force of direction α produces the wrench
+//! `w = (cos α, sin α, τ)` (paper: cylindrical coordinates of w_i), where τ is its torque about
+//! the centre of mass divided by λ. Four wrenches span the polytope `P_f = conv{w_i}` of eq. (1),
+//! and the Ferrari–Canny quality (eq. (2)) is the smallest distance from the origin to a face of
+//! `P_f`.
+//!
+//! The distance from the origin to the plane through `w1, w2, w3` as a function of the torque τ3
+//! of the third wrench is eq. (3),
+//!
+//! ```text
+//! D(τ3) = (k1 + k2 τ3) / sqrt((k3 + k4 τ3)² + (k5 + k6 τ3)² + k7²)
+//! ```
+//!
+//! with the constants of eqs. (4)–(10) (the OCR of the paper garbles them; the reading used here
+//! is derived in `docs/method.md` and checked in this module's tests against the direct
+//! plane-distance formula):
+//!
+//! | paper | code |
+//! |---|---|
+//! | k1 = sin(α3−α2)τ1 + sin(α1−α3)τ2 | `k[0]` |
+//! | k2 = sin(α2−α1) | `k[1]` |
+//! | k3 = (sin α3 − sin α2)τ1 + (sin α1 − sin α3)τ2 | `k[2]` |
+//! | k4 = sin α2 − sin α1 | `k[3]` |
+//! | k5 = (cos α3 − cos α2)τ1 + (cos α1 − cos α3)τ2 | `k[4]` |
+//! | k6 = cos α2 − cos α1 | `k[5]` |
+//! | k7 = sin(α2−α1) + sin(α3−α2) + sin(α1−α3) | `k[6]` |
+//! | L (property 3) | [`FaceDistance::limit`] |
+//! | M, τ_M (eq. (11)) | [`FaceDistance::stationary`] |
+//!
+//! The numerator `k1 + k2 τ3` is the determinant `det(w1, w2, w3)` and the denominator is the
+//! norm of the face normal `(w2 − w1) × (w3 − w1)`, so D is a *signed* distance; the crate
+//! multiplies it by an orientation sign so that it is positive when the origin is on the inner
+//! side of the face (see [`FaceDistance::new`]).
+
+use crate::math::{cross3, det3, dot3, norm3, sub3};
+
+/// A frictionless contact in wrench space: a unit force of direction `alpha` (radians) with
+/// normalised torque `tau` (torque divided by λ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wrench {
+    /// Direction of the (inward) force, radians.
+    pub alpha: f64,
+    /// Torque of the unit force about the centre of mass, divided by λ.
+    pub tau: f64,
+}
+
+impl Wrench {
+    /// A wrench from its force direction and normalised torque.
+    pub fn new(alpha: f64, tau: f64) -> Self {
+        Wrench { alpha, tau }
+    }
+
+    /// The unit force `(cos α, sin α)`.
+    #[inline]
+    pub fn force(&self) -> [f64; 2] {
+        [self.alpha.cos(), self.alpha.sin()]
+    }
+
+    /// The wrench as a point of R³: `(cos α, sin α, τ)`.
+    #[inline]
+    pub fn vector(&self) -> [f64; 3] {
+        [self.alpha.cos(), self.alpha.sin(), self.tau]
+    }
+}
+
+/// Signed distance from the origin to the plane through two fixed wrenches and a third whose
+/// torque τ varies (eq. (3)), oriented so that positive means "origin on the inner side".
+///
+/// Stored as the numerator `n(τ) = a + b τ` and the squared-norm quadratic
+/// `q(τ) = q0 + q1 τ + q2 τ²` of the face normal, with `D(τ) = n(τ) / sqrt(q(τ))`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceDistance {
+    /// The paper's k1…k7 (eqs. (4)–(10)), already multiplied by the orientation sign where they
+    /// enter the numerator (k1, k2).
+    pub k: [f64; 7],
+}
+
+impl FaceDistance {
+    /// The face through `w1`, `w2` and a third wrench of direction `alpha3` and free torque,
+    /// with the sign `sign` (±1) applied to the numerator (eq. (3) gives the distance up to sign:
+    /// "the sign of k1 and k2 must be taken together").
+    pub fn new(w1: Wrench, w2: Wrench, alpha3: f64, sign: f64) -> Self {
+        let (a1, a2, a3) = (w1.alpha, w2.alpha, alpha3);
+        let (t1, t2) = (w1.tau, w2.tau);
+        let (s1, s2, s3) = (a1.sin(), a2.sin(), a3.sin());
+        let (c1, c2, c3) = (a1.cos(), a2.cos(), a3.cos());
+        let k1 = (a3 - a2).sin() * t1 + (a1 - a3).sin() * t2;
+        let k2 = (a2 - a1).sin();
+        let k3 = (s3 - s2) * t1 + (s1 - s3) * t2;
+        let k4 = s2 - s1;
+        let k5 = (c3 - c2) * t1 + (c1 - c3) * t2;
+        let k6 = c2 - c1;
+        let k7 = (a2 - a1).sin() + (a3 - a2).sin() + (a1 - a3).sin();
+        FaceDistance {
+            k: [sign * k1, sign * k2, k3, k4, k5, k6, k7],
+        }
+    }
+
+    /// Numerator coefficients `[a, b]` of `a + b τ` (signed determinant).
+    #[inline]
+    pub fn numerator(&self) -> [f64; 2] {
+        [self.k[0], self.k[1]]
+    }
+
+    /// Coefficients `[q0, q1, q2]` of the squared norm of the face normal,
+    /// `(k3 + k4 τ)² + (k5 + k6 τ)² + k7²`.
+    #[inline]
+    pub fn norm_sq(&self) -> [f64; 3] {
+        let k = &self.k;
+        [
+            k[2] * k[2] + k[4] * k[4] + k[6] * k[6],
+            2.0 * (k[2] * k[3] + k[4] * k[5]),
+            k[3] * k[3] + k[5] * k[5],
+        ]
+    }
+
+    /// D(τ) of eq. (3). Where the face degenerates (normal of zero length) it returns 0: the
+    /// origin is then on the boundary of the (flat) polytope.
+    #[inline]
+    pub fn eval(&self, tau: f64) -> f64 {
+        let k = &self.k;
+        let num = k[0] + k[1] * tau;
+        let u = k[2] + k[3] * tau;
+        let v = k[4] + k[5] * tau;
+        let den = (u * u + v * v + k[6] * k[6]).sqrt();
+        if den > 0.0 { num / den } else { 0.0 }
+    }
+
+    /// L of property 3: the limit of D(τ) as τ → +∞ (the limit at −∞ is −L). By Proposition 1 it
+    /// is the distance from the origin to the line through the two fixed forces. `None` when the
+    /// two fixed forces are parallel (then D does not depend on τ at all).
+    pub fn limit(&self) -> Option<f64> {
+        let q2 = self.norm_sq()[2];
+        if q2 > 0.0 {
+            Some(self.k[1] / q2.sqrt())
+        } else {
+            None
+        }
+    }
+
+    /// τ_M of eq. (11): the single stationary point of D (its maximum M = D(τ_M) when D rises
+    /// above its limit L, otherwise a minimum). `None` when D has no stationary point.
+    ///
+    /// With `n = a + bτ` and `q = q0 + q1 τ + q2 τ²`, `D' = 0` reduces to the *linear* equation
+    /// `(b q1/2 − a q2) τ + (b q0 − a q1/2) = 0`, which is eq. (11).
+    pub fn stationary(&self) -> Option<f64> {
+        let [a, b] = self.numerator();
+        let [q0, q1, q2] = self.norm_sq();
+        let num = b * q0 - a * q1 * 0.5;
+        let den = a * q2 - b * q1 * 0.5;
+        let t = num / den;
+        if den != 0.0 && t.is_finite() {
+            Some(t)
+        } else {
+            None
+        }
+    }
+
+    /// Coefficients (ascending) of the quartic whose real roots contain every τ with
+    /// `D_self(τ) = D_other(τ)` (eqs. (20)–(22), (24)–(25) after squaring):
+    /// `n_s² q_o − n_o² q_s = 0`. Roots where the two numerators have opposite signs are
+    /// spurious (they solve `D_s = −D_o`); callers evaluate candidates exactly.
+    pub fn crossing_poly(&self, other: &FaceDistance) -> [f64; 5] {
+        let ns = sq_lin(self.numerator());
+        let no = sq_lin(other.numerator());
+        let qs = self.norm_sq();
+        let qo = other.norm_sq();
+        let a = mul_quad(ns, qo);
+        let b = mul_quad(no, qs);
+        [
+            a[0] - b[0],
+            a[1] - b[1],
+            a[2] - b[2],
+            a[3] - b[3],
+            a[4] - b[4],
+        ]
+    }
+
+    /// Coefficients of the quadratic whose roots contain every τ with `D(τ) = d` for a constant
+    /// `d` (used for the fixed face and for plateaus): `n² − d² q = 0`.
+    pub fn level_poly(&self, d: f64) -> [f64; 3] {
+        let n = sq_lin(self.numerator());
+        let q = self.norm_sq();
+        let d2 = d * d;
+        [n[0] - d2 * q[0], n[1] - d2 * q[1], n[2] - d2 * q[2]]
+    }
+}
+
+/// `(a + b x)²` as ascending coefficients.
+fn sq_lin([a, b]: [f64; 2]) -> [f64; 3] {
+    [a * a, 2.0 * a * b, b * b]
+}
+
+/// Product of two quadratics, ascending coefficients.
+fn mul_quad(p: [f64; 3], q: [f64; 3]) -> [f64; 5] {
+    [
+        p[0] * q[0],
+        p[0] * q[1] + p[1] * q[0],
+        p[0] * q[2] + p[1] * q[1] + p[2] * q[0],
+        p[1] * q[2] + p[2] * q[1],
+        p[2] * q[2],
+    ]
+}
+
+/// Signed distance from the origin to the plane through three points `a, b, c` of R³, positive
+/// when the origin is on the same side as `inner` (a point known to be inside). Returns 0 for a
+/// degenerate (collinear) triple. This is the direct formula that eq. (3) rewrites; it is used
+/// for the fixed face w1 w2 w3 and in tests.
+pub fn plane_distance(a: [f64; 3], b: [f64; 3], c: [f64; 3], inner: [f64; 3]) -> f64 {
+    let n = cross3(sub3(b, a), sub3(c, a));
+    let len = norm3(n);
+    if len == 0.0 {
+        return 0.0;
+    }
+    // Distance of the origin along n: n·(0 − a) = −n·a; side of `inner`: n·(inner − a).
+    let side = dot3(n, sub3(inner, a));
+    let s = if side >= 0.0 { 1.0 } else { -1.0 };
+    s * (-dot3(n, a)) / len
+}
+
+/// `det(w1, w2, w3)` of three wrenches: the numerator of eq. (3) for the plane through them.
+#[inline]
+pub fn det_wrenches(w1: Wrench, w2: Wrench, w3: Wrench) -> f64 {
+    det3(w1.vector(), w2.vector(), w3.vector())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+
+    /// The reading of k1…k7 reproduces the direct distance |det| / |normal| (eq. (3)).
+    #[test]
+    fn k_constants_match_direct_plane_distance() {
+        let mut s = 7u64;
+        for _ in 0..10_000 {
+            let w1 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
+            let w2 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
+            let a3 = lcg(&mut s) * 6.3;
+            let t3 = lcg(&mut s) * 10.0 - 5.0;
+            let w3 = Wrench::new(a3, t3);
+            let d = FaceDistance::new(w1, w2, a3, 1.0);
+            let n = cross3(
+                sub3(w2.vector(), w1.vector()),
+                sub3(w3.vector(), w1.vector()),
+            );
+            let direct = det_wrenches(w1, w2, w3) / norm3(n);
+            assert!((d.eval(t3) - direct).abs() <= 1e-12 * (1.0 + direct.abs()));
+        }
+    }
+
+    /// Property 3 / Proposition 1: D tends to the distance from the origin to the line through
+    /// the two fixed forces.
+    #[test]
+    fn limit_is_distance_to_force_line() {
+        let w1 = Wrench::new(0.3, 0.7);
+        let w2 = Wrench::new(2.1, -0.4);
+        let d = FaceDistance::new(w1, w2, 4.0, 1.0);
+        let l = d.limit().unwrap();
+        let chord = ((2.1f64 - 0.3) / 2.0).cos().abs();
+        assert!((l.abs() - chord).abs() < 1e-12);
+        assert!((d.eval(1e9) - l).abs() < 1e-6);
+        assert!((d.eval(-1e9) + l).abs() < 1e-6);
+    }
+
+    /// Eq. (11): the stationary point is where the derivative vanishes.
+    #[test]
+    fn stationary_point_has_zero_derivative() {
+        let mut s = 11u64;
+        for _ in 0..1000 {
+            let w1 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
+            let w2 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
+            let d = FaceDistance::new(w1, w2, lcg(&mut s) * 6.3, 1.0);
+            if let Some(t) = d.stationary() {
+                if t.abs() > 1e4 {
+                    continue;
+                }
+                let h = 1e-5 * (1.0 + t.abs());
+                let deriv = (d.eval(t + h) - d.eval(t - h)) / (2.0 * h);
+                let scale = (d.eval(t + h).abs() + d.eval(t - h).abs()) / h;
+                assert!(deriv.abs() <= 1e-6 * scale.max(1.0), "D'({t}) = {deriv}");
+            }
+        }
+    }
+
+    #[test]
+    fn crossing_poly_vanishes_at_crossings() {
+        let d1 = FaceDistance::new(Wrench::new(0.0, 0.2), Wrench::new(2.0, -0.5), 4.1, 1.0);
+        let d2 = FaceDistance::new(Wrench::new(1.0, 0.4), Wrench::new(2.0, -0.5), 4.1, -1.0);
+        let p = d1.crossing_poly(&d2);
+        for t in [-3.0, -1.0, 0.5, 2.0] {
+            let lhs = crate::poly::eval(&p, t);
+            let direct = {
+                let n1 = d1.k[0] + d1.k[1] * t;
+                let n2 = d2.k[0] + d2.k[1] * t;
+                n1 * n1 * crate::poly::eval(&d2.norm_sq(), t)
+                    - n2 * n2 * crate::poly::eval(&d1.norm_sq(), t)
+            };
+            assert!((lhs - direct).abs() < 1e-9 * (1.0 + direct.abs()));
+        }
+    }
+
+    #[test]
+    fn plane_distance_signs() {
+        let a = [1.0, 0.0, 0.0];
+        let b = [0.0, 1.0, 0.0];
+        let c = [0.0, 0.0, 1.0];
+        let d = plane_distance(a, b, c, [0.0, 0.0, 0.0]);
+        assert!((d - 1.0 / 3f64.sqrt()).abs() < 1e-15);
+        let d = plane_distance(a, b, c, [1.0, 1.0, 1.0]);
+        assert!((d + 1.0 / 3f64.sqrt()).abs() < 1e-15);
+    }
+}
