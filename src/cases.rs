@@ -18,7 +18,6 @@
 //! `docs/method.md`.
 
 use crate::force::ForceSpace;
-use crate::poly::real_roots_in;
 use crate::range::{ForceClosureRange, Interval, RangeType};
 use crate::wrench::FaceDistance;
 
@@ -115,6 +114,8 @@ pub struct PaperOutcome {
     pub tau: f64,
     /// The candidates it computed, in order.
     pub candidates: Vec<PaperCandidate>,
+    /// Set when the procedure's rules do not determine τ4 and a fallback was used.
+    pub fallback: Option<&'static str>,
 }
 
 fn min3(faces: &[FaceDistance; 3], t: f64) -> f64 {
@@ -127,10 +128,9 @@ fn min3(faces: &[FaceDistance; 3], t: f64) -> f64 {
 /// Roots of `D_a = D_b` in `range` where both are positive (true crossings of the positive
 /// branches).
 fn crossings(faces: &[FaceDistance; 3], a: usize, b: usize, range: Interval) -> Vec<f64> {
-    let p = faces[a].crossing_poly(&faces[b]);
-    real_roots_in(&p, range.min, range.max)
+    faces[a]
+        .crossings(&faces[b], range.min, range.max)
         .iter()
-        .filter(|&t| faces[a].eval(t) > 0.0 && faces[b].eval(t) > 0.0)
         .collect()
 }
 
@@ -159,6 +159,7 @@ pub fn paper_procedure(
         });
     };
     let k = class.k;
+    let mut fallback = None;
     let tau_opt = match class.case {
         Case::One => toward_infinity,
         _ => {
@@ -185,6 +186,8 @@ pub fn paper_procedure(
                     }
                 }
             } else {
+                fallback =
+                    Some("step 2 undefined: the face vanishing at the finite end of R_fc is D_k");
                 // Step 2 is undefined (the face that vanishes at the finite end is the one
                 // that tends to C_ij): fall back to D_k against both others.
                 for x in (0..3).filter(|&x| x != kk) {
@@ -211,7 +214,10 @@ pub fn paper_procedure(
                 (Some(b), _) => b.tau,
                 (None, Case::Four) => toward_infinity,
                 // No candidate in R_fc: the rules give nothing; take the centre of R_fc.
-                (None, _) => 0.5 * (range.min + range.max),
+                (None, _) => {
+                    fallback = Some("no candidate in R_fc: the centre of R_fc is used");
+                    0.5 * (range.min + range.max)
+                }
             }
         }
     };
@@ -222,5 +228,6 @@ pub fn paper_procedure(
         tau_unconstrained: tau_opt,
         tau,
         candidates: cands,
+        fallback,
     }
 }

@@ -55,13 +55,25 @@ pub fn run() -> Result<ExitCode> {
         Ok(cli) => cli,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
-            e.print()?;
+            // A closed stderr/stdout must not turn a usage error into success (or a panic).
+            let _ = e.print();
             return Ok(ExitCode::from(code));
         }
     };
-    match cli.command {
+    let result = match cli.command {
         Command::Solve(args) => solve(args),
-    }
+    };
+    // Report failures here rather than in `main`, whose `eprintln!` panics when stderr is a
+    // closed pipe. A broken stdout pipe (e.g. `grasp4 solve … | head`) ends quietly.
+    result.or_else(|err| {
+        if let Some(io) = err.downcast_ref::<std::io::Error>()
+            && io.kind() == std::io::ErrorKind::BrokenPipe
+        {
+            return Ok(ExitCode::from(0));
+        }
+        let _ = writeln!(std::io::stderr(), "grasp4: {err:#}");
+        Ok(ExitCode::from(2))
+    })
 }
 
 fn read_source(path: &PathBuf, stdin_format: InputFormat) -> Result<(String, InputFormat)> {
@@ -88,7 +100,8 @@ fn solve(args: SolveArgs) -> Result<ExitCode> {
         let loaded = match loaded {
             Ok(l) => l,
             Err(e) => {
-                eprintln!("grasp4: {name}: {e:#}");
+                // Not `eprintln!`: it panics when stderr is a closed pipe.
+                let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
                 worst = worst.max(Outcome::Bad);
                 continue;
             }
@@ -105,7 +118,8 @@ fn solve(args: SolveArgs) -> Result<ExitCode> {
                 if let Some(p) = args.precision {
                     output::round_json(&mut v, p);
                 }
-                serde_json::to_writer(&mut out, &v)?;
+                // Unwrap the I/O error, so that `main` recognises a broken pipe.
+                serde_json::to_writer(&mut out, &v).map_err(std::io::Error::from)?;
                 writeln!(out)?;
             }
             Format::Table => {

@@ -66,6 +66,44 @@ impl<'de> Deserialize<'de> for RawLambda {
     }
 }
 
+/// `[x, y]`: exactly two numbers. (`[f64; 2]` would do for JSON, but the TOML parser lets it
+/// silently drop a third element, so `[1, 0, 5]` was read as `[1, 0]`.)
+#[derive(Debug, Clone, Copy)]
+struct Pair([f64; 2]);
+
+impl<'de> Deserialize<'de> for Pair {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Pair;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an array of 2 numbers")
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<Pair, A::Error> {
+                let x: f64 = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let y: f64 = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                let mut n = 2;
+                while seq.next_element::<IgnoredAny>()?.is_some() {
+                    n += 1;
+                }
+                if n != 2 {
+                    return Err(de::Error::invalid_length(n, &self));
+                }
+                Ok(Pair([x, y]))
+            }
+        }
+        d.deserialize_seq(V)
+    }
+}
+
+fn pair(p: Option<Pair>) -> Option<[f64; 2]> {
+    p.map(|p| p.0)
+}
+
 /// `fourth.edge`: an index or `"any"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EdgeSel {
@@ -110,7 +148,7 @@ impl<'de> Deserialize<'de> for EdgeSel {
 struct RawFinger {
     edge: Option<usize>,
     at: Option<f64>,
-    point: Option<[f64; 2]>,
+    point: Option<Pair>,
     alpha: Option<f64>,
     tau: Option<f64>,
 }
@@ -121,16 +159,16 @@ struct RawFourth {
     edge: Option<EdgeSel>,
     margin: Option<f64>,
     alpha: Option<f64>,
-    tau_range: Option<[f64; 2]>,
+    tau_range: Option<Pair>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawProblem {
     name: Option<String>,
-    vertices: Option<Vec<[f64; 2]>>,
+    vertices: Option<Vec<Pair>>,
     lambda: Option<RawLambda>,
-    center: Option<[f64; 2]>,
+    center: Option<Pair>,
     fingers: Option<Vec<RawFinger>>,
     fourth: Option<RawFourth>,
     /// Settings of `grasp4 synth`; accepted and not used by `solve`.
@@ -166,19 +204,69 @@ fn parse(text: &str, format: InputFormat) -> Result<RawProblem> {
         InputFormat::Toml => {
             toml::from_str(text).map_err(|e| anyhow!("{}", e.to_string().trim_end()))
         }
-        InputFormat::Json => {
-            serde_json::from_str(text).map_err(|e| anyhow!("JSON parse error: {e}"))
-        }
+        InputFormat::Json => serde_json::from_str(text).map_err(|e| json_error(text, &e)),
     }
+}
+
+/// A JSON error shown like the TOML parser's: position, the offending line with a caret (so
+/// that the key is in view: serde_json's message alone does not name the field), then the
+/// message.
+fn json_error(text: &str, e: &serde_json::Error) -> anyhow::Error {
+    // A top-level array or number would be read as a struct "by position", with a baffling
+    // message; say what is expected instead.
+    if let Ok(v) = serde_json::from_str::<serde_json::Value>(text)
+        && !v.is_object()
+    {
+        return anyhow!(
+            "JSON parse error at line 1, column 1: expected an object {{...}} at the top level"
+        );
+    }
+    let (line, col) = (e.line(), e.column());
+    let msg = e.to_string();
+    // serde_json appends " at line L column C"; the position is given up front instead.
+    let msg = msg
+        .strip_suffix(&format!(" at line {line} column {col}"))
+        .unwrap_or(&msg);
+    let Some(src) = line.checked_sub(1).and_then(|i| text.lines().nth(i)) else {
+        return anyhow!("JSON parse error: {msg}");
+    };
+    // Columns are bytes; show at most ~60 characters before the error and 20 after.
+    let at = col.saturating_sub(1).min(src.len());
+    let at = (0..=at)
+        .rev()
+        .find(|&i| src.is_char_boundary(i))
+        .unwrap_or(0);
+    let start = src[..at]
+        .char_indices()
+        .rev()
+        .nth(59)
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    let end = src[at..]
+        .char_indices()
+        .nth(20)
+        .map(|(i, _)| at + i)
+        .unwrap_or(src.len());
+    let (pre, post) = if start > 0 { ("...", "") } else { ("", "") };
+    let post = if end < src.len() { "..." } else { post };
+    let shown = format!("{pre}{}{post}", &src[start..end]);
+    let caret = pre.len() + src[start..at].chars().count();
+    let w = line.to_string().len();
+    anyhow!(
+        "JSON parse error at line {line}, column {col}\n{:w$} |\n{line} | {shown}\n{:w$} | {:caret$}^\n{msg}",
+        "",
+        "",
+        ""
+    )
 }
 
 /// Parses and validates one problem.
 pub fn load(text: &str, format: InputFormat) -> Result<Loaded> {
     let raw = parse(text, format)?;
     let kind = build(
-        raw.vertices,
+        raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
         raw.lambda,
-        raw.center,
+        pair(raw.center),
         raw.fingers,
         raw.fourth,
     )
@@ -220,7 +308,10 @@ fn build(
                 }
                 let spec = match (f.edge, f.at, f.point) {
                     (Some(edge), Some(at), None) => ContactSpec::At { edge, at },
-                    (edge, None, Some(point)) => ContactSpec::Point { edge, point },
+                    (edge, None, Some(point)) => ContactSpec::Point {
+                        edge,
+                        point: point.0,
+                    },
                     (_, Some(_), Some(_)) => {
                         return Err(err(&field, "give either `at` or `point`, not both"));
                     }
@@ -301,9 +392,7 @@ fn build(
                 ));
             }
             let alpha = fourth.alpha.ok_or_else(|| err("fourth.alpha", "missing"))?;
-            let range = fourth
-                .tau_range
-                .ok_or_else(|| err("fourth.tau_range", "missing"))?;
+            let range = pair(fourth.tau_range).ok_or_else(|| err("fourth.tau_range", "missing"))?;
             Ok(Kind::Wrench(problem::wrench_problem(&fixed, alpha, range)?))
         }
     }

@@ -223,7 +223,12 @@ impl<'a> Report<'a> {
         let s = &self.sol;
         let f = |x: f64| {
             if x.is_finite() {
-                format!("{x:.p$}")
+                let s = format!("{x:.p$}");
+                // A roundoff-sized negative (-5.6e-17) would print as "-0.0000".
+                match s.strip_prefix('-') {
+                    Some(abs) if abs.bytes().all(|b| b == b'0' || b == b'.') => abs.to_string(),
+                    _ => s,
+                }
             } else if x > 0.0 {
                 "+inf".to_string()
             } else {

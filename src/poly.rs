@@ -47,12 +47,11 @@ const ZEROISH: f64 = 1e-13;
 const DEDUPE: f64 = 1e-12;
 /// Hard cap on the iterations of one bracketed solve.
 const MAX_ITER: usize = 100;
-/// Newton stops once its step is below this (relative); the result is then accurate to
-/// about the square of it, i.e. to rounding level.
-const RTOL_ROOT: f64 = 1e-12;
-/// The same for critical points, which only need to split the interval and to locate
-/// tangencies to well within `sqrt(TINY)`.
-const RTOL_CRIT: f64 = 1e-8;
+/// Target relative accuracy of a root (rounding level).
+const TOL_ROOT: f64 = f64::EPSILON;
+/// Target relative accuracy of a critical point: it only splits the interval and locates
+/// tangencies, for which an error δ changes `p` by `O(δ²)`.
+const TOL_CRIT: f64 = 1e-10;
 /// Coefficients whose largest magnitude lies in `[SCALE_MIN, SCALE_MAX]` are used as given;
 /// others are first scaled by a power of two.
 const SCALE_MIN: f64 = 4.909093465297727e-91; // 2^-300
@@ -91,6 +90,14 @@ impl Roots {
     /// The roots, ascending, by value.
     pub fn iter(&self) -> impl Iterator<Item = f64> + '_ {
         self.as_slice().iter().copied()
+    }
+
+    /// Appends a value (callers keep the order); ignored once 4 are held.
+    pub fn push(&mut self, x: f64) {
+        if self.len < 4 {
+            self.buf[self.len] = x;
+            self.len += 1;
+        }
     }
 }
 
@@ -192,7 +199,8 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
             match d {
                 1 => push_in(&mut cand, -q[0] / q[1], lo_e, hi_e),
                 2 => quadratic(&q, lo_e, hi_e, &mut cand),
-                _ => general(&q, d, lo_e, hi_e, RTOL_ROOT, &mut cand),
+                3 => cubic(&q, lo_e, hi_e, TOL_ROOT, &mut cand),
+                _ => quartic(&q, lo_e, hi_e, &mut cand),
             }
             // Roots on an end of the interval, up to rounding.
             if lo_e == lo && on_root(&q, d, lo) {
@@ -358,7 +366,9 @@ fn scale_pow2(c: &[f64], m: f64) -> Coeffs {
     q
 }
 
-/// Fujiwara's bound on the magnitude of the roots (with a small safety margin).
+/// Fujiwara's bound on the magnitude of the roots, `2 max_i |c_{d-i} / c_d|^{1/i}` (the last
+/// term halved), with each `i`-th root rounded up to a power of two (no `cbrt`; at most a
+/// factor 2 looser).
 fn fujiwara_bound(c: &Coeffs, d: usize) -> f64 {
     let inv = 1.0 / c[d].abs();
     let mut b = 0.0f64;
@@ -367,55 +377,94 @@ fn fujiwara_bound(c: &Coeffs, d: usize) -> f64 {
         if i == d {
             r *= 0.5;
         }
-        let t = match i {
-            1 => r,
-            2 => r.sqrt(),
-            3 => r.cbrt(),
-            _ => r.sqrt().sqrt(),
-        };
-        b = b.max(t);
+        b = b.max(pow2_root_upper(r, i as i32));
     }
-    2.0 * b * (1.0 + 1e-9) + f64::MIN_POSITIVE
+    2.0 * b
 }
 
+/// A power of two `≥ r^(1/i)` and `< 2 r^(1/i)` (`r ≥ 0` finite, `1 ≤ i ≤ 4`).
+fn pow2_root_upper(r: f64, i: i32) -> f64 {
+    if r == 0.0 {
+        return 0.0;
+    }
+    if r < f64::MIN_POSITIVE {
+        return 2f64.powi(-1022 / i + 1);
+    }
+    // r < 2^(e+1), so r^(1/i) < 2^((e+1)/i) ≤ 2^k with k = ceil((e+1)/i).
+    let e = ((r.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let k = (e + 1).div_euclid(i) + i32::from((e + 1).rem_euclid(i) != 0);
+    f64::from_bits(((k + 1023) as u64) << 52)
+}
+
+/// `p(x)` for the degree-`D` polynomial `c` (Horner, unrolled).
 #[inline(always)]
-fn horner(c: &Coeffs, d: usize, x: f64) -> f64 {
-    let mut p = c[d];
-    for i in (0..d).rev() {
+fn horner_n<const D: usize>(c: &Coeffs, x: f64) -> f64 {
+    let mut p = c[D];
+    let mut i = D;
+    while i > 0 {
+        i -= 1;
         p = p * x + c[i];
     }
     p
 }
 
-/// `(p(x), p'(x))`.
+/// `(p(x), p'(x), p''(x) / 2)` for the degree-`D` polynomial `c`.
 #[inline(always)]
-fn horner_d(c: &Coeffs, d: usize, x: f64) -> (f64, f64) {
-    let mut p = c[d];
-    let mut dp = 0.0;
-    for i in (0..d).rev() {
-        dp = dp * x + p;
+fn horner3<const D: usize>(c: &Coeffs, x: f64) -> (f64, f64, f64) {
+    let mut p = c[D];
+    let mut d1 = 0.0;
+    let mut h = 0.0;
+    let mut i = D;
+    while i > 0 {
+        i -= 1;
+        h = h * x + d1;
+        d1 = d1 * x + p;
         p = p * x + c[i];
     }
-    (p, dp)
+    (p, d1, h)
 }
 
-/// `Σ |c_i| |x|^i`, the size of the terms (scale of the rounding error of `p(x)`).
+/// `Σ |c_i| |x|^i` for the degree-`D` polynomial `c` (the scale of the rounding error of `p(x)`).
 #[inline(always)]
-fn magnitude(c: &Coeffs, d: usize, x: f64) -> f64 {
+fn magnitude_n<const D: usize>(c: &Coeffs, x: f64) -> f64 {
     let ax = x.abs();
-    let mut s = c[d].abs();
-    for i in (0..d).rev() {
+    let mut s = c[D].abs();
+    let mut i = D;
+    while i > 0 {
+        i -= 1;
         s = s * ax + c[i].abs();
     }
     s
+}
+
+/// `p(x)` for a runtime degree `d ≤ 4`.
+fn horner(c: &Coeffs, d: usize, x: f64) -> f64 {
+    match d {
+        0 => c[0],
+        1 => horner_n::<1>(c, x),
+        2 => horner_n::<2>(c, x),
+        3 => horner_n::<3>(c, x),
+        _ => horner_n::<4>(c, x),
+    }
+}
+
+/// `Σ |c_i| |x|^i` for a runtime degree `d ≤ 4`.
+fn magnitude(c: &Coeffs, d: usize, x: f64) -> f64 {
+    match d {
+        0 => c[0].abs(),
+        1 => magnitude_n::<1>(c, x),
+        2 => magnitude_n::<2>(c, x),
+        3 => magnitude_n::<3>(c, x),
+        _ => magnitude_n::<4>(c, x),
+    }
 }
 
 /// Roots in `[lo, hi]` of `c0 + c1 x + c2 x²`, `c2 ≠ 0`, ascending.
 fn quadratic(c: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
     let (c0, c1, c2) = (c[0], c[1], c[2]);
     let xs = -c1 / (c2 + c2);
-    let fs = horner(c, 2, xs);
-    let ss = magnitude(c, 2, xs);
+    let fs = horner_n::<2>(c, xs);
+    let ss = magnitude_n::<2>(c, xs);
     if fs.abs() <= ZEROISH * ss {
         // Double root, up to rounding.
         push_in(out, xs, lo, hi);
@@ -438,45 +487,88 @@ fn quadratic(c: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
     }
 }
 
-/// Roots in `[lo, hi]` (finite, `lo ≤ hi`) of the degree-`d` polynomial `c`, `d ∈ {3, 4}`,
-/// `c[d] ≠ 0`, ascending and de-duplicated, appended to `out`.
-fn general(c: &Coeffs, d: usize, lo: f64, hi: f64, rtol: f64, out: &mut Cands) {
+/// Derivative coefficients of the degree-`d` polynomial `c`.
+#[inline(always)]
+fn derivative(c: &Coeffs, d: usize) -> Coeffs {
     let mut dc = [0.0; 5];
     for i in 1..=d {
         dc[i - 1] = c[i] * i as f64;
     }
-    let mut crit = Cands::new();
-    if d == 3 {
-        quadratic(&dc, lo, hi, &mut crit);
-    } else {
-        general(&dc, d - 1, lo, hi, RTOL_CRIT, &mut crit);
-    }
-    let n = crit.len;
+    dc
+}
 
-    // Split points t (lo, critical points, hi) with the values of p there.
+/// Roots in `[lo, hi]` of the cubic `c` (`c[3] ≠ 0`), to relative accuracy `tol`.
+fn cubic(c: &Coeffs, lo: f64, hi: f64, tol: f64, out: &mut Cands) {
+    let mut crit = Cands::new();
+    quadratic(&derivative(c, 3), lo, hi, &mut crit);
+    isolate::<3>(c, &crit, lo, hi, tol, out);
+}
+
+/// Roots in `[lo, hi]` of the quartic `c` (`c[4] ≠ 0`), to full accuracy.
+fn quartic(c: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
+    let mut crit = Cands::new();
+    cubic(&derivative(c, 4), lo, hi, TOL_CRIT, &mut crit);
+    isolate::<4>(c, &crit, lo, hi, TOL_ROOT, out);
+}
+
+/// Roots in `[lo, hi]` (finite, `lo ≤ hi`) of the degree-`D` polynomial `c`, given the roots
+/// `crit` of its derivative in `[lo, hi]` (ascending), appended to `out` ascending and
+/// de-duplicated.
+fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64, out: &mut Cands) {
+    let n = crit.len;
+    // Split points t (lo, critical points, hi) with p, p' and p''/2 there.
     let mut t = [0.0; CAP + 2];
     let mut f = [0.0; CAP + 2];
+    let mut g = [0.0; CAP + 2];
+    let mut h = [0.0; CAP + 2];
     let mut tiny = [false; CAP + 2];
-    t[0] = lo;
-    f[0] = horner(c, d, lo);
-    for k in 0..n {
-        let x = crit.buf[k];
-        let fx = horner(c, d, x);
-        let s = magnitude(c, d, x);
-        t[k + 1] = x;
-        tiny[k + 1] = fx.abs() <= TINY * s;
-        f[k + 1] = if fx.abs() <= ZEROISH * s { 0.0 } else { fx };
+    for k in 0..n + 2 {
+        let x = if k == 0 {
+            lo
+        } else if k == n + 1 {
+            hi
+        } else {
+            crit.buf[k - 1]
+        };
+        let (fx, gx, hx) = horner3::<D>(c, x);
+        t[k] = x;
+        f[k] = fx;
+        g[k] = gx;
+        h[k] = hx;
+        if k > 0 && k <= n {
+            let s = magnitude_n::<D>(c, x);
+            tiny[k] = fx.abs() <= TINY * s;
+            if fx.abs() <= ZEROISH * s {
+                f[k] = 0.0;
+            }
+        }
     }
-    t[n + 1] = hi;
-    f[n + 1] = horner(c, d, hi);
 
-    // One root per monotone piece with a strict sign change.
+    // One root per monotone piece with a strict sign change; the pieces are solved in lockstep,
+    // up to LANES at a time, so that their independent iterations overlap in the CPU.
     let mut root = [0.0; CAP + 1];
     let mut found = [false; CAP + 1];
+    let mut lanes = Lanes::new();
+    let mut piece = [0usize; LANES];
     for j in 0..=n {
         if (f[j] < 0.0 && f[j + 1] > 0.0) || (f[j] > 0.0 && f[j + 1] < 0.0) {
-            root[j] = solve(c, d, t[j], f[j], t[j + 1], f[j + 1], rtol);
+            // First guess: the root of the second-order Taylor model at the end where |p| is
+            // smaller (at a critical point, t ± sqrt(-p / (p''/2))).
+            let guess = if f[j].abs() <= f[j + 1].abs() {
+                t[j] + model_step(f[j], g[j], h[j], 1.0)
+            } else {
+                t[j + 1] + model_step(f[j + 1], g[j + 1], h[j + 1], -1.0)
+            };
+            piece[lanes.len] = j;
+            lanes.push(t[j], f[j], t[j + 1], f[j + 1], guess);
             found[j] = true;
+        }
+        if lanes.len == LANES || (j == n && lanes.len > 0) {
+            lanes.solve::<D>(c, tol);
+            for (l, &pj) in piece.iter().enumerate().take(lanes.len) {
+                root[pj] = lanes.x[l];
+            }
+            lanes = Lanes::new();
         }
     }
 
@@ -492,62 +584,208 @@ fn general(c: &Coeffs, d: usize, lo: f64, hi: f64, rtol: f64, out: &mut Cands) {
     }
 }
 
-/// The root of `c` in `[a, b]`, where `p(a) = fa` and `p(b) = fb` are non-zero and of opposite
-/// signs: safeguarded Newton–bisection, at most `MAX_ITER` evaluations.
-fn solve(c: &Coeffs, d: usize, mut a: f64, fa: f64, mut b: f64, fb: f64, rtol: f64) -> f64 {
-    let a_neg = fa < 0.0;
-    // Start from the secant (regula falsi) point, computed from the end nearer to it.
-    let mut x = if fa.abs() < fb.abs() {
-        a - fa * ((b - a) / (fb - fa))
-    } else {
-        b - fb * ((b - a) / (fb - fa))
-    };
-    if !(x > a && x < b) {
-        x = bisect(a, b);
+/// The step `δ` of sign `dir` with the smallest magnitude solving `f + g δ + h δ² = 0` (the
+/// root of the second-order Taylor model), NaN when there is none.
+#[inline(always)]
+fn model_step(f: f64, g: f64, h: f64, dir: f64) -> f64 {
+    let disc = g * g - 4.0 * h * f;
+    if !(disc >= 0.0) {
+        return f64::NAN;
     }
-    let mut dx_old = b - a;
-    let mut dx = dx_old;
-    for _ in 0..MAX_ITER {
-        let (fx, dfx) = horner_d(c, d, x);
-        if fx == 0.0 {
-            return x;
-        }
-        if (fx < 0.0) == a_neg {
-            a = x;
-        } else {
-            b = x;
-        }
-        let step = fx / dfx;
-        let xn = x - step;
-        if xn >= a && xn <= b && step.abs() <= rtol * x.abs() {
-            return xn;
-        }
-        if xn > a && xn < b && (step + step).abs() <= dx_old.abs() {
-            dx_old = dx;
-            dx = step;
-            x = xn;
-        } else {
-            let mid = bisect(a, b);
-            if !(mid > a && mid < b) {
-                return x; // the bracket is two adjacent floats
+    let q = -0.5 * (g + disc.sqrt().copysign(g));
+    // The two roots are q / h and f / q; either may be infinite or NaN.
+    let r1 = q / h;
+    let r2 = f / q;
+    let ok1 = r1 * dir > 0.0 && r1.is_finite();
+    let ok2 = r2 * dir > 0.0 && r2.is_finite();
+    match (ok1, ok2) {
+        (true, true) => {
+            if r1.abs() < r2.abs() {
+                r1
+            } else {
+                r2
             }
-            dx_old = dx;
-            dx = mid - x;
-            x = mid;
+        }
+        (true, false) => r1,
+        (false, true) => r2,
+        (false, false) => f64::NAN,
+    }
+}
+
+/// Number of brackets solved in lockstep.
+const LANES: usize = 4;
+
+/// Up to [`LANES`] brackets `[a, b]` of the same polynomial, each with `p(a)`, `p(b)` non-zero
+/// and of opposite signs, solved together by safeguarded Halley–bisection. The lanes are
+/// updated in lockstep with branch-free selects, so that their independent evaluations overlap
+/// in the CPU (the iteration is latency-bound: one lane costs about as much as four).
+///
+/// Halley's step `f f' / (f'² - f f''/2)` converges cubically; it is taken when it stays inside
+/// the bracket and at least halves the step before last, otherwise the bracket is split. A lane
+/// stops when its step, or the error predicted from its last two steps under cubic convergence
+/// (`16 s (s / s_prev)³`), is below `tol · |x|`, when `p(x) = 0`, or when the bracket is two
+/// adjacent floats; all lanes stop after [`MAX_ITER`] evaluations. On return `x` holds the roots.
+struct Lanes {
+    len: usize,
+    a: [f64; LANES],
+    b: [f64; LANES],
+    a_neg: [bool; LANES],
+    x: [f64; LANES],
+}
+
+impl Lanes {
+    fn new() -> Self {
+        Lanes {
+            len: 0,
+            a: [0.0; LANES],
+            b: [0.0; LANES],
+            a_neg: [false; LANES],
+            x: [0.0; LANES],
         }
     }
-    x
+
+    /// Adds the bracket `[a, b]` (`a < b`) with its start `guess` (regula falsi if it is not
+    /// inside).
+    fn push(&mut self, a: f64, fa: f64, b: f64, fb: f64, guess: f64) {
+        let l = self.len;
+        let mut x = guess;
+        if !(x > a && x < b) {
+            // Regula falsi, computed from the end nearer to it.
+            x = if fa.abs() < fb.abs() {
+                a - fa * ((b - a) / (fb - fa))
+            } else {
+                b - fb * ((b - a) / (fb - fa))
+            };
+            if !(x > a && x < b) {
+                x = bisect(a, b);
+            }
+        }
+        self.a[l] = a;
+        self.b[l] = b;
+        self.a_neg[l] = fa < 0.0;
+        self.x[l] = x;
+        self.len = l + 1;
+    }
+
+    fn solve<const D: usize>(&mut self, c: &Coeffs, tol: f64) {
+        let lane = |l: usize| Lane {
+            a: self.a[l],
+            b: self.b[l],
+            x: self.x[l],
+            a_neg: self.a_neg[l],
+            dx: self.b[l] - self.a[l],
+            dx_old: self.b[l] - self.a[l],
+            prev: f64::INFINITY,
+            done: l >= self.len,
+        };
+        // Explicitly unrolled: independent dependency chains, as few as needed.
+        match self.len {
+            0 => {}
+            1 => {
+                let mut s0 = lane(0);
+                for _ in 0..MAX_ITER {
+                    s0 = s0.step::<D>(c, tol);
+                    if s0.done {
+                        break;
+                    }
+                }
+                self.x[0] = s0.x;
+            }
+            2 => {
+                let (mut s0, mut s1) = (lane(0), lane(1));
+                for _ in 0..MAX_ITER {
+                    s0 = s0.step::<D>(c, tol);
+                    s1 = s1.step::<D>(c, tol);
+                    if s0.done && s1.done {
+                        break;
+                    }
+                }
+                self.x[0] = s0.x;
+                self.x[1] = s1.x;
+            }
+            _ => {
+                let (mut s0, mut s1, mut s2, mut s3) = (lane(0), lane(1), lane(2), lane(3));
+                for _ in 0..MAX_ITER {
+                    s0 = s0.step::<D>(c, tol);
+                    s1 = s1.step::<D>(c, tol);
+                    s2 = s2.step::<D>(c, tol);
+                    s3 = s3.step::<D>(c, tol);
+                    if s0.done && s1.done && s2.done && s3.done {
+                        break;
+                    }
+                }
+                self.x = [s0.x, s1.x, s2.x, s3.x];
+            }
+        }
+    }
+}
+
+/// The state of one bracket of [`Lanes`].
+#[derive(Clone, Copy)]
+struct Lane {
+    a: f64,
+    b: f64,
+    x: f64,
+    a_neg: bool,
+    dx: f64,
+    dx_old: f64,
+    /// The previous step, when it was an accepted Halley step (else infinity).
+    prev: f64,
+    done: bool,
+}
+
+impl Lane {
+    /// One iteration (the identity once done).
+    #[inline(always)]
+    fn step<const D: usize>(self, c: &Coeffs, tol: f64) -> Lane {
+        let xl = self.x;
+        let (fx, d1, h) = horner3::<D>(c, xl);
+        let to_a = (fx < 0.0) == self.a_neg;
+        let al = if to_a { xl } else { self.a };
+        let bl = if to_a { self.b } else { xl };
+        let step = fx * d1 / (d1 * d1 - fx * h);
+        let xn = xl - step;
+        let s = step.abs();
+        let lim = tol * xn.abs();
+        let rho = s / self.prev;
+        let small = s <= lim
+            || (self.prev < f64::INFINITY && rho < 0.5 && 16.0 * s * rho * rho * rho <= lim);
+        let conv = fx == 0.0 || (xn >= al && xn <= bl && small);
+        let halley = xn > al && xn < bl && s + s <= self.dx_old.abs();
+        let mid = bisect(al, bl);
+        let stuck = !(mid > al && mid < bl);
+        let nx = if fx == 0.0 {
+            xl
+        } else if conv || halley {
+            xn
+        } else if stuck {
+            xl
+        } else {
+            mid
+        };
+        let next = Lane {
+            a: al,
+            b: bl,
+            x: nx,
+            a_neg: self.a_neg,
+            dx: if halley { step } else { mid - xl },
+            dx_old: self.dx,
+            prev: if halley { s } else { f64::INFINITY },
+            done: conv || (!halley && stuck),
+        };
+        if self.done { self } else { next }
+    }
 }
 
 /// The splitting point of the bracket `[a, b]`: the geometric mean when both ends have one sign
 /// and differ by more than a factor 16 (so a huge bracket narrows to the root's order of
 /// magnitude in a few steps), the midpoint otherwise.
-#[inline]
+#[inline(always)]
 fn bisect(a: f64, b: f64) -> f64 {
-    if a > 0.0 && b > 16.0 * a {
-        a.sqrt() * b.sqrt()
-    } else if b < 0.0 && a < 16.0 * b {
-        -((-a).sqrt() * (-b).sqrt())
+    if (a > 0.0 && b > 16.0 * a) || (b < 0.0 && a < 16.0 * b) {
+        // Same sign: the mean of the bit patterns, a cheap (piecewise log-linear) geometric
+        // mean, strictly between a and b.
+        f64::from_bits(a.abs().to_bits() / 2 + b.abs().to_bits() / 2).copysign(a)
     } else {
         a + 0.5 * (b - a)
     }

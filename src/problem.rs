@@ -271,6 +271,21 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
     }
     let fourth = edge_torque(polygon, e, center, lambda, margin)
         .map_err(|k| Error::new("fourth.margin", k))?;
+    // τ = ((p − c) × n)/λ overflows for a tiny λ (or huge coordinates); the solver would then
+    // work on infinities and report nonsense.
+    let taus = contacts.iter().map(|c| c.wrench.tau);
+    if taus
+        .chain([fourth.tau_start, fourth.tau_end])
+        .any(|t| !t.is_finite())
+    {
+        return Err(Error::new(
+            "lambda",
+            ErrorKind::Invalid(format!(
+                "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too small for \
+                 this object (or the coordinates are too large)"
+            )),
+        ));
+    }
     Ok(Prepared {
         problem: FourthFinger {
             fixed: [contacts[0].wrench, contacts[1].wrench, contacts[2].wrench],

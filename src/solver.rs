@@ -314,8 +314,7 @@ fn optimise(
             push(Source::Stationary(p), t, &mut cands);
         }
         for &q in &varying[n + 1..] {
-            let poly = faces[p].crossing_poly(&faces[q]);
-            for t in real_roots_in(&poly, f.min, f.max).iter() {
+            for t in faces[p].crossings(&faces[q], f.min, f.max).iter() {
                 push(Source::Crossing(p, q), t, &mut cands);
             }
         }

@@ -35,6 +35,7 @@
 //! side of the face (see [`FaceDistance::new`]).
 
 use crate::math::{cross3, det3, dot3, norm3, sub3};
+use crate::poly::{Roots, real_roots_in};
 
 /// A frictionless contact in wrench space: a unit force of direction `alpha` (radians) with
 /// normalised torque `tau` (torque divided by λ).
@@ -176,6 +177,49 @@ impl FaceDistance {
             a[3] - b[3],
             a[4] - b[4],
         ]
+    }
+
+    /// Every τ in `[lo, hi]` where `D_self(τ) = D_other(τ) > 0`: the real roots of
+    /// [`Self::crossing_poly`] (spurious ones, where the numerators have opposite signs, are
+    /// dropped), each refined on the un-squared difference `D_self − D_other`, which is better
+    /// conditioned than the squared quartic when Q is small.
+    pub fn crossings(&self, other: &FaceDistance, lo: f64, hi: f64) -> Roots {
+        let p = self.crossing_poly(other);
+        let mut out = Roots::default();
+        for t in real_roots_in(&p, lo, hi).iter() {
+            let t = self.polish_crossing(other, t, lo, hi);
+            let (a, b) = (self.eval(t), other.eval(t));
+            if a >= 0.0 && b >= 0.0 {
+                out.push(t);
+            }
+        }
+        out
+    }
+
+    /// A few secant steps on `D_self − D_other` from `t`, kept only while they reduce the
+    /// difference and stay in `[lo, hi]`.
+    fn polish_crossing(&self, other: &FaceDistance, t: f64, lo: f64, hi: f64) -> f64 {
+        let d = |x: f64| self.eval(x) - other.eval(x);
+        let (mut x0, mut d0) = (t, d(t));
+        let mut x1 = t + 1e-7 * (1.0 + t.abs());
+        let mut d1 = d(x1);
+        let (mut best, mut best_d) = (t, d0.abs());
+        for _ in 0..6 {
+            if d1 == d0 || best_d == 0.0 {
+                break;
+            }
+            let x2 = x1 - d1 * (x1 - x0) / (d1 - d0);
+            if !x2.is_finite() || x2 < lo || x2 > hi {
+                break;
+            }
+            let d2 = d(x2);
+            if d2.abs() < best_d {
+                best = x2;
+                best_d = d2.abs();
+            }
+            (x0, d0, x1, d1) = (x1, d1, x2, d2);
+        }
+        best
     }
 
     /// Coefficients of the quadratic whose roots contain every τ with `D(τ) = d` for a constant

@@ -1,0 +1,7 @@
+//! The integration-test binary (one binary keeps link time low).
+
+mod cli;
+mod cross_check;
+mod oracle;
+mod paper;
+mod rng;
