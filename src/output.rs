@@ -263,8 +263,8 @@ impl<'a> Report<'a> {
         let mut n = 1;
         match s.r_fc {
             Some(r) => {
-                let meet = if s.feasible.is_some() { "!= 0" } else { "= 0" };
-                let _ = writeln!(o, "  {n}. R_fc4 = {}  (R_4 n R_fc4 {meet})", iv(r.range));
+                let meet = if s.feasible.is_some() { "≠ ∅" } else { "= ∅" };
+                let _ = writeln!(o, "  {n}. R_fc4 = {}  (R_4 ∩ R_fc4 {meet})", iv(r.range));
             }
             None => {
                 let _ = writeln!(o, "  {n}. R_fc4 = empty");
@@ -315,7 +315,7 @@ impl<'a> Report<'a> {
             n += 1;
         }
         if !s.candidates.is_empty() {
-            let _ = writeln!(o, "  {n}. Candidates (all, on R_4 n R_fc4):");
+            let _ = writeln!(o, "  {n}. Candidates (all, on R_4 ∩ R_fc4):");
             for c in &s.candidates {
                 let _ = writeln!(
                     o,

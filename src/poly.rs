@@ -544,12 +544,9 @@ fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64,
         }
     }
 
-    // One root per monotone piece with a strict sign change; the pieces are solved in lockstep,
-    // up to LANES at a time, so that their independent iterations overlap in the CPU.
+    // One root per monotone piece with a strict sign change.
     let mut root = [0.0; CAP + 1];
     let mut found = [false; CAP + 1];
-    let mut lanes = Lanes::new();
-    let mut piece = [0usize; LANES];
     for j in 0..=n {
         if (f[j] < 0.0 && f[j + 1] > 0.0) || (f[j] > 0.0 && f[j + 1] < 0.0) {
             // First guess: the root of the second-order Taylor model at the end where |p| is
@@ -559,16 +556,8 @@ fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64,
             } else {
                 t[j + 1] + model_step(f[j + 1], g[j + 1], h[j + 1], -1.0)
             };
-            piece[lanes.len] = j;
-            lanes.push(t[j], f[j], t[j + 1], f[j + 1], guess);
+            root[j] = solve::<D>(c, t[j], f[j], t[j + 1], f[j + 1], guess, tol);
             found[j] = true;
-        }
-        if lanes.len == LANES || (j == n && lanes.len > 0) {
-            lanes.solve::<D>(c, tol);
-            for (l, &pj) in piece.iter().enumerate().take(lanes.len) {
-                root[pj] = lanes.x[l];
-            }
-            lanes = Lanes::new();
         }
     }
 
@@ -612,169 +601,79 @@ fn model_step(f: f64, g: f64, h: f64, dir: f64) -> f64 {
     }
 }
 
-/// Number of brackets solved in lockstep.
-const LANES: usize = 4;
-
-/// Up to [`LANES`] brackets `[a, b]` of the same polynomial, each with `p(a)`, `p(b)` non-zero
-/// and of opposite signs, solved together by safeguarded Halley–bisection. The lanes are
-/// updated in lockstep with branch-free selects, so that their independent evaluations overlap
-/// in the CPU (the iteration is latency-bound: one lane costs about as much as four).
+/// The root of the degree-`D` polynomial `c` in `[a, b]`, where `p(a) = fa` and `p(b) = fb` are
+/// non-zero and of opposite signs, to relative accuracy about `tol`, starting from `guess`
+/// (regula falsi if it is not inside): safeguarded Halley–bisection.
 ///
 /// Halley's step `f f' / (f'² - f f''/2)` converges cubically; it is taken when it stays inside
-/// the bracket and at least halves the step before last, otherwise the bracket is split. A lane
-/// stops when its step, or the error predicted from its last two steps under cubic convergence
-/// (`16 s (s / s_prev)³`), is below `tol · |x|`, when `p(x) = 0`, or when the bracket is two
-/// adjacent floats; all lanes stop after [`MAX_ITER`] evaluations. On return `x` holds the roots.
-struct Lanes {
-    len: usize,
-    a: [f64; LANES],
-    b: [f64; LANES],
-    a_neg: [bool; LANES],
-    x: [f64; LANES],
-}
-
-impl Lanes {
-    fn new() -> Self {
-        Lanes {
-            len: 0,
-            a: [0.0; LANES],
-            b: [0.0; LANES],
-            a_neg: [false; LANES],
-            x: [0.0; LANES],
-        }
-    }
-
-    /// Adds the bracket `[a, b]` (`a < b`) with its start `guess` (regula falsi if it is not
-    /// inside).
-    fn push(&mut self, a: f64, fa: f64, b: f64, fb: f64, guess: f64) {
-        let l = self.len;
-        let mut x = guess;
-        if !(x > a && x < b) {
-            // Regula falsi, computed from the end nearer to it.
-            x = if fa.abs() < fb.abs() {
-                a - fa * ((b - a) / (fb - fa))
-            } else {
-                b - fb * ((b - a) / (fb - fa))
-            };
-            if !(x > a && x < b) {
-                x = bisect(a, b);
-            }
-        }
-        self.a[l] = a;
-        self.b[l] = b;
-        self.a_neg[l] = fa < 0.0;
-        self.x[l] = x;
-        self.len = l + 1;
-    }
-
-    fn solve<const D: usize>(&mut self, c: &Coeffs, tol: f64) {
-        let lane = |l: usize| Lane {
-            a: self.a[l],
-            b: self.b[l],
-            x: self.x[l],
-            a_neg: self.a_neg[l],
-            dx: self.b[l] - self.a[l],
-            dx_old: self.b[l] - self.a[l],
-            prev: f64::INFINITY,
-            done: l >= self.len,
-        };
-        // Explicitly unrolled: independent dependency chains, as few as needed.
-        match self.len {
-            0 => {}
-            1 => {
-                let mut s0 = lane(0);
-                for _ in 0..MAX_ITER {
-                    s0 = s0.step::<D>(c, tol);
-                    if s0.done {
-                        break;
-                    }
-                }
-                self.x[0] = s0.x;
-            }
-            2 => {
-                let (mut s0, mut s1) = (lane(0), lane(1));
-                for _ in 0..MAX_ITER {
-                    s0 = s0.step::<D>(c, tol);
-                    s1 = s1.step::<D>(c, tol);
-                    if s0.done && s1.done {
-                        break;
-                    }
-                }
-                self.x[0] = s0.x;
-                self.x[1] = s1.x;
-            }
-            _ => {
-                let (mut s0, mut s1, mut s2, mut s3) = (lane(0), lane(1), lane(2), lane(3));
-                for _ in 0..MAX_ITER {
-                    s0 = s0.step::<D>(c, tol);
-                    s1 = s1.step::<D>(c, tol);
-                    s2 = s2.step::<D>(c, tol);
-                    s3 = s3.step::<D>(c, tol);
-                    if s0.done && s1.done && s2.done && s3.done {
-                        break;
-                    }
-                }
-                self.x = [s0.x, s1.x, s2.x, s3.x];
-            }
-        }
-    }
-}
-
-/// The state of one bracket of [`Lanes`].
-#[derive(Clone, Copy)]
-struct Lane {
-    a: f64,
-    b: f64,
-    x: f64,
-    a_neg: bool,
-    dx: f64,
-    dx_old: f64,
-    /// The previous step, when it was an accepted Halley step (else infinity).
-    prev: f64,
-    done: bool,
-}
-
-impl Lane {
-    /// One iteration (the identity once done).
-    #[inline(always)]
-    fn step<const D: usize>(self, c: &Coeffs, tol: f64) -> Lane {
-        let xl = self.x;
-        let (fx, d1, h) = horner3::<D>(c, xl);
-        let to_a = (fx < 0.0) == self.a_neg;
-        let al = if to_a { xl } else { self.a };
-        let bl = if to_a { self.b } else { xl };
-        let step = fx * d1 / (d1 * d1 - fx * h);
-        let xn = xl - step;
-        let s = step.abs();
-        let lim = tol * xn.abs();
-        let rho = s / self.prev;
-        let small = s <= lim
-            || (self.prev < f64::INFINITY && rho < 0.5 && 16.0 * s * rho * rho * rho <= lim);
-        let conv = fx == 0.0 || (xn >= al && xn <= bl && small);
-        let halley = xn > al && xn < bl && s + s <= self.dx_old.abs();
-        let mid = bisect(al, bl);
-        let stuck = !(mid > al && mid < bl);
-        let nx = if fx == 0.0 {
-            xl
-        } else if conv || halley {
-            xn
-        } else if stuck {
-            xl
+/// the bracket and at least halves the step before last, otherwise the bracket is split. The
+/// iteration stops when the step, or the error predicted from the last two steps under cubic
+/// convergence (`16 s (s / s_prev)³`), is below `tol · |x|`, when `p(x) = 0`, when the bracket
+/// is two adjacent floats, or after [`MAX_ITER`] evaluations.
+fn solve<const D: usize>(
+    c: &Coeffs,
+    mut a: f64,
+    fa: f64,
+    mut b: f64,
+    fb: f64,
+    guess: f64,
+    tol: f64,
+) -> f64 {
+    let a_neg = fa < 0.0;
+    let mut x = guess;
+    if !(x > a && x < b) {
+        // Regula falsi, computed from the end nearer to it.
+        x = if fa.abs() < fb.abs() {
+            a - fa * ((b - a) / (fb - fa))
         } else {
-            mid
+            b - fb * ((b - a) / (fb - fa))
         };
-        let next = Lane {
-            a: al,
-            b: bl,
-            x: nx,
-            a_neg: self.a_neg,
-            dx: if halley { step } else { mid - xl },
-            dx_old: self.dx,
-            prev: if halley { s } else { f64::INFINITY },
-            done: conv || (!halley && stuck),
-        };
-        if self.done { self } else { next }
+        if !(x > a && x < b) {
+            x = bisect(a, b);
+        }
     }
+    let mut dx_old = b - a;
+    let mut dx = dx_old;
+    // The previous step, when it was an accepted Halley step (else infinity).
+    let mut prev = f64::INFINITY;
+    for _ in 0..MAX_ITER {
+        let (fx, d1, h) = horner3::<D>(c, x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx < 0.0) == a_neg {
+            a = x;
+        } else {
+            b = x;
+        }
+        let step = fx * d1 / (d1 * d1 - fx * h);
+        let xn = x - step;
+        let s = step.abs();
+        if xn >= a && xn <= b {
+            let lim = tol * xn.abs();
+            let rho = s / prev;
+            if s <= lim || (prev < f64::INFINITY && rho < 0.5 && 16.0 * s * rho * rho * rho <= lim)
+            {
+                return xn;
+            }
+        }
+        if xn > a && xn < b && s + s <= dx_old.abs() {
+            dx_old = dx;
+            dx = step;
+            prev = s;
+            x = xn;
+        } else {
+            let mid = bisect(a, b);
+            if !(mid > a && mid < b) {
+                return x; // the bracket is two adjacent floats
+            }
+            dx_old = dx;
+            dx = mid - x;
+            prev = f64::INFINITY;
+            x = mid;
+        }
+    }
+    x
 }
 
 /// The splitting point of the bracket `[a, b]`: the geometric mean when both ends have one sign
