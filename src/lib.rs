@@ -29,4 +29,5 @@ pub mod problem;
 pub mod quality;
 pub mod range;
 pub mod solver;
+pub mod svg;
 pub mod wrench;
