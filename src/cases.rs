@@ -18,6 +18,7 @@
 //! `docs/method.md`.
 
 use crate::force::ForceSpace;
+use crate::poly::Roots;
 use crate::range::{ForceClosureRange, Interval, RangeType};
 use crate::wrench::FaceDistance;
 
@@ -63,7 +64,9 @@ pub fn classify(r_fc: &ForceClosureRange, fs: &ForceSpace) -> Option<Classificat
         return None;
     }
     let (c_ij, pair, k) = fs.internal_bound()?;
-    let big = c_ij >= fs.q_f;
+    // C_ij = Q_f in exact arithmetic (e.g. a regular hexagon) must not be decided by roundoff:
+    // ties go to cases 1 and 2 (the proof of Prop. 3 only needs L_p ≥ Q_f there).
+    let big = c_ij >= fs.q_f - crate::math::EPS_QUALITY;
     let case = match (r_fc.kind(), big) {
         (RangeType::Infinite, true) => Case::One,
         (RangeType::Limited, true) => Case::Two,
@@ -125,13 +128,25 @@ fn min3(faces: &[FaceDistance; 3], t: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Roots of `D_a = D_b` in `range` where both are positive (true crossings of the positive
-/// branches).
-fn crossings(faces: &[FaceDistance; 3], a: usize, b: usize, range: Interval) -> Vec<f64> {
-    faces[a]
-        .crossings(&faces[b], range.min, range.max)
-        .iter()
-        .collect()
+/// The crossings D_a = D_b > 0 on R_fc of the three pairs of faces, computed once per problem
+/// and shared by the solver and the paper's procedure: `pair_index(a, b)` selects one.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Crossings(pub [Roots; 3]);
+
+impl Crossings {
+    /// The crossings of every pair of `faces` on `range`.
+    pub fn new(faces: &[FaceDistance; 3], range: Interval) -> Self {
+        Crossings([
+            faces[0].crossings(&faces[1], range.min, range.max),
+            faces[0].crossings(&faces[2], range.min, range.max),
+            faces[1].crossings(&faces[2], range.min, range.max),
+        ])
+    }
+
+    /// The crossings of faces `a` and `b` (any order, a ≠ b).
+    pub fn of(&self, a: usize, b: usize) -> &Roots {
+        &self.0[a + b - 1]
+    }
 }
 
 /// The efficient procedure of §III-D, then the edge constraint of §III-C.
@@ -139,6 +154,7 @@ fn crossings(faces: &[FaceDistance; 3], a: usize, b: usize, range: Interval) -> 
 /// `faces[p]` is D_p (0-based), `feasible` is R_edge ∩ R_fc (non-empty).
 pub fn paper_procedure(
     faces: &[FaceDistance; 3],
+    cross: &Crossings,
     r_fc: &ForceClosureRange,
     class: Classification,
     feasible: Interval,
@@ -173,13 +189,13 @@ pub fn paper_procedure(
             };
             if j != kk {
                 let i = 3 - j - kk;
-                for t in crossings(faces, j, kk, range) {
+                for t in cross.of(j, kk).iter() {
                     push(Step::Prime(j, kk), t, &mut cands);
                     // Step 3: a) D_i(τ') ≥ D_j(τ') = D_k(τ') → τ' is a candidate (kept);
                     // b) otherwise solve D_i = D_j and D_i = D_k.
                     if faces[i].eval(t) < faces[j].eval(t) {
                         for (x, y) in [(i, j), (i, kk)] {
-                            for t2 in crossings(faces, x, y, range) {
+                            for t2 in cross.of(x, y).iter() {
                                 push(Step::Second(x, y), t2, &mut cands);
                             }
                         }
@@ -191,7 +207,7 @@ pub fn paper_procedure(
                 // Step 2 is undefined (the face that vanishes at the finite end is the one
                 // that tends to C_ij): fall back to D_k against both others.
                 for x in (0..3).filter(|&x| x != kk) {
-                    for t2 in crossings(faces, x, kk, range) {
+                    for t2 in cross.of(x, kk).iter() {
                         push(Step::Second(x, kk), t2, &mut cands);
                     }
                 }

@@ -263,7 +263,11 @@ impl<'a> Report<'a> {
         let mut n = 1;
         match s.r_fc {
             Some(r) => {
-                let meet = if s.feasible.is_some() { "≠ ∅" } else { "= ∅" };
+                let meet = if s.feasible.is_some() {
+                    "≠ ∅"
+                } else {
+                    "= ∅"
+                };
                 let _ = writeln!(o, "  {n}. R_fc4 = {}  (R_4 ∩ R_fc4 {meet})", iv(r.range));
             }
             None => {

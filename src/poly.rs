@@ -49,9 +49,11 @@ const DEDUPE: f64 = 1e-12;
 const MAX_ITER: usize = 100;
 /// Target relative accuracy of a root (rounding level).
 const TOL_ROOT: f64 = f64::EPSILON;
-/// Target relative accuracy of a critical point: it only splits the interval and locates
-/// tangencies, for which an error δ changes `p` by `O(δ²)`.
-const TOL_CRIT: f64 = 1e-10;
+/// Accuracy of the first root of a cubic, which is deflated to give the others.
+const TOL_DEFL: f64 = 1e-15;
+/// Interval ends within this magnitude are searched as given (degrees 3 and 4); beyond it, they
+/// are clamped to the root bound.
+const MODERATE: f64 = 1e30;
 /// Coefficients whose largest magnitude lies in `[SCALE_MIN, SCALE_MAX]` are used as given;
 /// others are first scaled by a power of two.
 const SCALE_MIN: f64 = 4.909093465297727e-91; // 2^-300
@@ -188,8 +190,9 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
 
     if d > 0 {
         // Degrees 1 and 2 are closed forms and need no bound; higher degrees search
-        // [lo, hi] ∩ [-B, B] with B Fujiwara's root bound.
-        let (lo_e, hi_e) = if d <= 2 {
+        // [lo, hi] ∩ [-B, B] with B Fujiwara's root bound, unless [lo, hi] is moderate (then
+        // every term |c_i x^i| < 2^300 · 1e120: no overflow).
+        let (lo_e, hi_e) = if d <= 2 || (lo >= -MODERATE && hi <= MODERATE) {
             (lo, hi)
         } else {
             let b = fujiwara_bound(&q, d);
@@ -366,6 +369,22 @@ fn scale_pow2(c: &[f64], m: f64) -> Coeffs {
     q
 }
 
+/// Cube root, to about 1e-14 relative: bit-level first guess (3% off) and two Halley steps
+/// (`std`'s `cbrt` is several times slower; a critical point needs far less accuracy).
+#[inline]
+fn cbrt(x: f64) -> f64 {
+    let ax = x.abs();
+    if !(1e-290..=1e290).contains(&ax) {
+        return x.cbrt();
+    }
+    let mut y = f64::from_bits(ax.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
+    for _ in 0..2 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * ax) / (2.0 * y3 + ax);
+    }
+    y.copysign(x)
+}
+
 /// Fujiwara's bound on the magnitude of the roots, `2 max_i |c_{d-i} / c_d|^{1/i}` (the last
 /// term halved), with each `i`-th root rounded up to a power of two (no `cbrt`; at most a
 /// factor 2 looser).
@@ -390,9 +409,15 @@ fn pow2_root_upper(r: f64, i: i32) -> f64 {
     if r < f64::MIN_POSITIVE {
         return 2f64.powi(-1022 / i + 1);
     }
-    // r < 2^(e+1), so r^(1/i) < 2^((e+1)/i) ≤ 2^k with k = ceil((e+1)/i).
-    let e = ((r.to_bits() >> 52) & 0x7ff) as i32 - 1023;
-    let k = (e + 1).div_euclid(i) + i32::from((e + 1).rem_euclid(i) != 0);
+    // r < 2^(e+1), so r^(1/i) < 2^((e+1)/i) ≤ 2^k with k = ceil((e+1)/i) (constant divisors).
+    let n = ((r.to_bits() >> 52) & 0x7ff) as i32 - 1023 + 1;
+    // ceil(n / i); n / 3 may round either way, which only loosens the bound by a factor 2.
+    let k = match i {
+        1 => n,
+        2 => (n + 1) >> 1,
+        3 => (f64::from(n) * (1.0 / 3.0)).ceil() as i32,
+        _ => (n + 3) >> 2,
+    };
     f64::from_bits(((k + 1023) as u64) << 52)
 }
 
@@ -462,18 +487,20 @@ fn magnitude(c: &Coeffs, d: usize, x: f64) -> f64 {
 /// Roots in `[lo, hi]` of `c0 + c1 x + c2 x²`, `c2 ≠ 0`, ascending.
 fn quadratic(c: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
     let (c0, c1, c2) = (c[0], c[1], c[2]);
+    // Everything is computed up front (independent operations overlap), then selected.
     let xs = -c1 / (c2 + c2);
-    let fs = horner_n::<2>(c, xs);
-    let ss = magnitude_n::<2>(c, xs);
+    let fs = (c2 * xs + c1) * xs + c0;
+    let ss = (c2.abs() * xs.abs() + c1.abs()) * xs.abs() + c0.abs();
+    let disc = (c1 * c1 - 4.0 * c2 * c0).max(0.0);
+    let q = -0.5 * (c1 + disc.sqrt().copysign(c1));
+    let (r1, r2) = (q / c2, c0 / q);
     if fs.abs() <= ZEROISH * ss {
         // Double root, up to rounding.
         push_in(out, xs, lo, hi);
     } else if (fs < 0.0) == (c2 > 0.0) {
         // The vertex value and the leading coefficient differ in sign: two real roots.
-        let disc = (c1 * c1 - 4.0 * c2 * c0).max(0.0);
-        let q = -0.5 * (c1 + disc.sqrt().copysign(c1));
         let (r1, r2) = if q != 0.0 {
-            (q / c2, c0 / q)
+            (r1, r2)
         } else {
             let r = (-c0 / c2).sqrt();
             (-r, r)
@@ -507,8 +534,94 @@ fn cubic(c: &Coeffs, lo: f64, hi: f64, tol: f64, out: &mut Cands) {
 /// Roots in `[lo, hi]` of the quartic `c` (`c[4] ≠ 0`), to full accuracy.
 fn quartic(c: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
     let mut crit = Cands::new();
-    cubic(&derivative(c, 4), lo, hi, TOL_CRIT, &mut crit);
+    cubic_crit(&derivative(c, 4), lo, hi, &mut crit);
     isolate::<4>(c, &crit, lo, hi, TOL_ROOT, out);
+}
+
+/// Split points for a quartic: the real roots in `[lo, hi]` of its derivative, the cubic `q`
+/// (`q[3] ≠ 0`), ascending, by the closed form (trigonometric for three real roots, Cardano
+/// for one) and one guarded Newton step each on `q`. When the complex pair of Cardano's case is
+/// close to the real axis (a near-double real root of `q`, which rounding may have turned
+/// complex), its real part is included too, so that no pair of nearby critical points can be
+/// lost. A critical point only has to split `[lo, hi]` into monotone pieces and locate
+/// tangencies, for which a relative error δ changes `p` by `O(δ²)`.
+fn cubic_crit(q: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
+    let inv = 1.0 / q[3];
+    let (a, b, c) = (q[2] * inv, q[1] * inv, q[0] * inv);
+    // x = t - a/3: t³ + P t + Q = 0.
+    let shift = a * (1.0 / 3.0);
+    let pp = b - a * shift;
+    let qq = c - shift * (b - 2.0 * shift * shift);
+    let half_q = 0.5 * qq;
+    let third_p = pp * (1.0 / 3.0);
+    let disc = half_q * half_q + third_p * third_p * third_p;
+    let mut x = [f64::NAN; 3];
+    if disc < 0.0 {
+        // Three real roots (P < 0): t = m cos(φ - 2πk/3), cos 3φ = (Q/2) / (-P/3)^(3/2).
+        let r = (-third_p).sqrt();
+        let m = 2.0 * r;
+        let cos3 = (-half_q / (r * r * r)).clamp(-1.0, 1.0);
+        let (s0, c0) = (cos3.acos() * (1.0 / 3.0)).sin_cos();
+        let sq3 = 0.866_025_403_784_438_6; // √3 / 2
+        x[0] = m * (-0.5 * c0 - sq3 * s0) - shift;
+        x[1] = m * (-0.5 * c0 + sq3 * s0) - shift;
+        x[2] = m * c0 - shift;
+    } else {
+        // One real root: t = A + B with A = -sgn(Q) (|Q|/2 + √Δ)^(1/3), B = -P / (3A).
+        let big_a = -cbrt(half_q.abs() + disc.sqrt()).copysign(qq);
+        let big_b = if big_a != 0.0 { -third_p / big_a } else { 0.0 };
+        x[1] = big_a + big_b - shift;
+        // The complex pair -(A+B)/2 ± i √3/2 (A-B): keep its real part when it is nearly real.
+        let im = 0.866_025_403_784_438_6 * (big_a - big_b).abs();
+        let re = -0.5 * (big_a + big_b) - shift;
+        if im <= 1e-5 * (re.abs() + shift.abs() + im) {
+            if re < x[1] {
+                x[0] = re;
+            } else {
+                x[2] = re;
+            }
+        }
+    }
+    // One Newton step on q each (independent), kept when it is a small correction.
+    for xi in x.iter_mut() {
+        let (f, g, _) = horner3::<3>(q, *xi);
+        let step = f / g;
+        if step.abs() <= 1e-3 * (xi.abs() + shift.abs()) {
+            *xi -= step;
+        }
+    }
+    // Ascending (the polish cannot reorder distinct roots, but be safe; NaN stays out).
+    for (i, j) in [(0, 1), (1, 2), (0, 1)] {
+        if x[i] > x[j] {
+            x.swap(i, j);
+        }
+    }
+    for &xi in &x {
+        if xi >= lo && xi <= hi {
+            out.push_dedupe(xi);
+        }
+    }
+}
+
+/// The quadratic `q / (x - r)` for a root `r` of the cubic `q`: forward deflation (stable when
+/// `r` is the smallest root in magnitude) or backward deflation (when it is the largest),
+/// whichever is the more self-consistent.
+fn deflate_cubic(q: &Coeffs, r: f64) -> Coeffs {
+    let (q0, q1, q2, q3) = (q[0], q[1], q[2], q[3]);
+    let fb = q2 + r * q3;
+    let fc = q1 + r * fb;
+    let fwd_err = (q0 + r * fc).abs() / (q0.abs() + (r * fc).abs()).max(f64::MIN_POSITIVE);
+    if r != 0.0 {
+        let inv = 1.0 / r;
+        let bc = -q0 * inv;
+        let bb = (bc - q1) * inv;
+        let ba = (bb - q2) * inv;
+        let bwd_err = (ba - q3).abs() / q3.abs();
+        if bwd_err < fwd_err {
+            return [bc, bb, q3, 0.0, 0.0];
+        }
+    }
+    [fc, fb, q3, 0.0, 0.0]
 }
 
 /// Roots in `[lo, hi]` (finite, `lo ≤ hi`) of the degree-`D` polynomial `c`, given the roots
@@ -521,6 +634,7 @@ fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64,
     let mut f = [0.0; CAP + 2];
     let mut g = [0.0; CAP + 2];
     let mut h = [0.0; CAP + 2];
+    let mut fraw = [0.0; CAP + 2];
     let mut tiny = [false; CAP + 2];
     for k in 0..n + 2 {
         let x = if k == 0 {
@@ -533,6 +647,7 @@ fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64,
         let (fx, gx, hx) = horner3::<D>(c, x);
         t[k] = x;
         f[k] = fx;
+        fraw[k] = fx;
         g[k] = gx;
         h[k] = hx;
         if k > 0 && k <= n {
@@ -547,28 +662,89 @@ fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64,
     // One root per monotone piece with a strict sign change.
     let mut root = [0.0; CAP + 1];
     let mut found = [false; CAP + 1];
+    let mut first = true;
+    let mut defl = Cands::new();
+    // Pending bracket (quartics: solved in interleaved pairs).
+    let mut pending: Option<(usize, Halley)> = None;
     for j in 0..=n {
-        if (f[j] < 0.0 && f[j + 1] > 0.0) || (f[j] > 0.0 && f[j + 1] < 0.0) {
-            // First guess: the root of the second-order Taylor model at the end where |p| is
-            // smaller (at a critical point, t ± sqrt(-p / (p''/2))).
-            let guess = if f[j].abs() <= f[j + 1].abs() {
-                t[j] + model_step(f[j], g[j], h[j], 1.0)
-            } else {
-                t[j + 1] + model_step(f[j + 1], g[j + 1], h[j + 1], -1.0)
-            };
-            root[j] = solve::<D>(c, t[j], f[j], t[j + 1], f[j + 1], guess, tol);
-            found[j] = true;
+        if !((f[j] < 0.0 && f[j + 1] > 0.0) || (f[j] > 0.0 && f[j + 1] < 0.0)) {
+            continue;
         }
+        found[j] = true;
+        // First guess: the root of the second-order Taylor model at the end where |p| is
+        // smaller (at a critical point, t ± sqrt(-p / (p''/2))) ...
+        let mut guess = if f[j].abs() <= f[j + 1].abs() {
+            t[j] + model_step(f[j], g[j], h[j], 1.0)
+        } else {
+            t[j + 1] + model_step(f[j + 1], g[j + 1], h[j + 1], -1.0)
+        };
+        if D == 3 {
+            if !first {
+                // ... or, for a cubic, a root of the quadratic left by deflating the first
+                // root: accurate enough as a critical point, and a start that converges at
+                // once otherwise.
+                let z = defl.buf[..defl.len]
+                    .iter()
+                    .copied()
+                    .find(|&z| z > t[j] && z < t[j + 1]);
+                if let Some(z) = z {
+                    if tol > TOL_ROOT {
+                        root[j] = z;
+                        continue;
+                    }
+                    guess = z;
+                }
+            }
+            root[j] = solve::<D>(c, t[j], f[j], t[j + 1], f[j + 1], guess, tol.min(TOL_DEFL));
+            if first {
+                let q = deflate_cubic(c, root[j]);
+                quadratic(&q, f64::NEG_INFINITY, f64::INFINITY, &mut defl);
+            }
+            first = false;
+        } else {
+            let hb = Halley::new(t[j], f[j], t[j + 1], f[j + 1], guess);
+            match pending.take() {
+                None => pending = Some((j, hb)),
+                Some((i, ha)) => {
+                    let (ra, rb) = solve2::<D>(c, ha, hb, tol);
+                    root[i] = ra;
+                    root[j] = rb;
+                }
+            }
+        }
+    }
+    if let Some((i, ha)) = pending {
+        let mut ha = ha;
+        for _ in 0..MAX_ITER {
+            ha.step::<D>(c, tol);
+            if ha.done {
+                break;
+            }
+        }
+        root[i] = ha.x;
     }
 
     // Assemble ascending: a tiny critical point is a root unless p crosses zero on both sides
-    // of it (then the two crossings are the roots and the critical point is not one).
+    // of it (then the two crossings are the roots and the critical point is not one). Two
+    // neighbouring critical points where p is zero up to rounding, with no crossing between
+    // them, are one (multiple) root: the better one is kept.
+    let mut last_zero_crit = usize::MAX;
     for j in 0..=n {
         if j >= 1 && tiny[j] && !(found[j - 1] && found[j]) {
-            out.push_dedupe(t[j]);
+            if f[j] == 0.0 && last_zero_crit == j - 1 && out.len > 0 {
+                if fraw[j].abs() < fraw[j - 1].abs() {
+                    out.buf[out.len - 1] = t[j];
+                }
+            } else {
+                out.push_dedupe(t[j]);
+            }
+            if f[j] == 0.0 {
+                last_zero_crit = j;
+            }
         }
         if found[j] {
             out.push_dedupe(root[j]);
+            last_zero_crit = usize::MAX;
         }
     }
 }
@@ -602,78 +778,139 @@ fn model_step(f: f64, g: f64, h: f64, dir: f64) -> f64 {
 }
 
 /// The root of the degree-`D` polynomial `c` in `[a, b]`, where `p(a) = fa` and `p(b) = fb` are
-/// non-zero and of opposite signs, to relative accuracy about `tol`, starting from `guess`
-/// (regula falsi if it is not inside): safeguarded Halley–bisection.
-///
-/// Halley's step `f f' / (f'² - f f''/2)` converges cubically; it is taken when it stays inside
-/// the bracket and at least halves the step before last, otherwise the bracket is split. The
-/// iteration stops when the step, or the error predicted from the last two steps under cubic
-/// convergence (`16 s (s / s_prev)³`), is below `tol · |x|`, when `p(x) = 0`, when the bracket
-/// is two adjacent floats, or after [`MAX_ITER`] evaluations.
+/// non-zero and of opposite signs, to relative accuracy about `tol`, starting from `guess`; see
+/// [`Halley`].
 fn solve<const D: usize>(
     c: &Coeffs,
-    mut a: f64,
+    a: f64,
     fa: f64,
-    mut b: f64,
+    b: f64,
     fb: f64,
     guess: f64,
     tol: f64,
 ) -> f64 {
-    let a_neg = fa < 0.0;
-    let mut x = guess;
-    if !(x > a && x < b) {
-        // Regula falsi, computed from the end nearer to it.
-        x = if fa.abs() < fb.abs() {
-            a - fa * ((b - a) / (fb - fa))
-        } else {
-            b - fb * ((b - a) / (fb - fa))
-        };
-        if !(x > a && x < b) {
-            x = bisect(a, b);
+    let mut h = Halley::new(a, fa, b, fb, guess);
+    for _ in 0..MAX_ITER {
+        h.step::<D>(c, tol);
+        if h.done {
+            break;
         }
     }
-    let mut dx_old = b - a;
-    let mut dx = dx_old;
-    // The previous step, when it was an accepted Halley step (else infinity).
-    let mut prev = f64::INFINITY;
+    h.x
+}
+
+/// Two independent [`solve`]s interleaved: the iteration is latency-bound, so two brackets
+/// cost little more than one.
+fn solve2<const D: usize>(c: &Coeffs, mut h0: Halley, mut h1: Halley, tol: f64) -> (f64, f64) {
     for _ in 0..MAX_ITER {
+        if !h0.done {
+            h0.step::<D>(c, tol);
+        }
+        if !h1.done {
+            h1.step::<D>(c, tol);
+        }
+        if h0.done && h1.done {
+            break;
+        }
+    }
+    (h0.x, h1.x)
+}
+
+/// Safeguarded Halley–bisection on a bracket `[a, b]` with `p(a)`, `p(b)` non-zero and of
+/// opposite signs.
+///
+/// Halley's step `f f' / (f'² - f f''/2)` converges cubically; it is taken when it stays inside
+/// the bracket and at least halves the step before last, otherwise the bracket is split. The
+/// iteration is done when the step, or the error predicted from the last two steps under cubic
+/// convergence (`16 s (s / s_prev)³`), is below `tol · |x|`, when `p(x) = 0`, or when the
+/// bracket is two adjacent floats; callers cap the number of steps at [`MAX_ITER`].
+#[derive(Clone, Copy)]
+struct Halley {
+    a: f64,
+    b: f64,
+    a_neg: bool,
+    x: f64,
+    dx: f64,
+    dx_old: f64,
+    /// The previous step, when it was an accepted Halley step (else infinity).
+    prev: f64,
+    done: bool,
+}
+
+impl Halley {
+    /// The bracket `[a, b]` (`a < b`) with the start `guess` (regula falsi if it is not inside).
+    #[inline(always)]
+    fn new(a: f64, fa: f64, b: f64, fb: f64, guess: f64) -> Self {
+        let mut x = guess;
+        if !(x > a && x < b) {
+            // Regula falsi, computed from the end nearer to it.
+            x = if fa.abs() < fb.abs() {
+                a - fa * ((b - a) / (fb - fa))
+            } else {
+                b - fb * ((b - a) / (fb - fa))
+            };
+            if !(x > a && x < b) {
+                x = bisect(a, b);
+            }
+        }
+        Halley {
+            a,
+            b,
+            a_neg: fa < 0.0,
+            x,
+            dx: b - a,
+            dx_old: b - a,
+            prev: f64::INFINITY,
+            done: false,
+        }
+    }
+
+    /// One evaluation and step.
+    #[inline(always)]
+    fn step<const D: usize>(&mut self, c: &Coeffs, tol: f64) {
+        let x = self.x;
         let (fx, d1, h) = horner3::<D>(c, x);
         if fx == 0.0 {
-            return x;
+            self.done = true;
+            return;
         }
-        if (fx < 0.0) == a_neg {
-            a = x;
+        if (fx < 0.0) == self.a_neg {
+            self.a = x;
         } else {
-            b = x;
+            self.b = x;
         }
+        let (a, b) = (self.a, self.b);
         let step = fx * d1 / (d1 * d1 - fx * h);
         let xn = x - step;
         let s = step.abs();
         if xn >= a && xn <= b {
             let lim = tol * xn.abs();
-            let rho = s / prev;
-            if s <= lim || (prev < f64::INFINITY && rho < 0.5 && 16.0 * s * rho * rho * rho <= lim)
+            let rho = s / self.prev;
+            if s <= lim
+                || (self.prev < f64::INFINITY && rho < 0.5 && 16.0 * s * rho * rho * rho <= lim)
             {
-                return xn;
+                self.x = xn;
+                self.done = true;
+                return;
             }
         }
-        if xn > a && xn < b && s + s <= dx_old.abs() {
-            dx_old = dx;
-            dx = step;
-            prev = s;
-            x = xn;
+        if xn > a && xn < b && s + s <= self.dx_old.abs() {
+            self.dx_old = self.dx;
+            self.dx = step;
+            self.prev = s;
+            self.x = xn;
         } else {
             let mid = bisect(a, b);
             if !(mid > a && mid < b) {
-                return x; // the bracket is two adjacent floats
+                self.done = true; // the bracket is two adjacent floats
+                return;
             }
-            dx_old = dx;
-            dx = mid - x;
-            prev = f64::INFINITY;
-            x = mid;
+            self.dx_old = self.dx;
+            self.dx = mid - x;
+            self.prev = f64::INFINITY;
+            self.x = mid;
         }
     }
-    x
 }
 
 /// The splitting point of the bracket `[a, b]`: the geometric mean when both ends have one sign

@@ -22,7 +22,7 @@
 //! returns the τ4 in it that maximises the remaining, varying distances — the most robust
 //! position among the optimal ones.
 
-use crate::cases::{Classification, PaperOutcome, classify, paper_procedure};
+use crate::cases::{Classification, Crossings, PaperOutcome, classify, paper_procedure};
 use crate::force::{ForceSpace, chord_distance, same_direction};
 use crate::math::{EPS_FORCE_CLOSURE, EPS_QUALITY};
 use crate::poly::real_roots_in;
@@ -232,7 +232,8 @@ pub fn solve(problem: &FourthFinger) -> Solution {
     };
     sol.feasible = Some(feasible);
     let faces = faces(fixed, problem.alpha, r_fc.sign);
-    let opt = optimise(fixed, problem.alpha, &faces, d0, feasible);
+    let cross = Crossings::new(&faces, r_fc.range);
+    let opt = optimise(fixed, problem.alpha, &faces, &cross, d0, feasible);
     sol.candidates = opt.candidates;
     let q = opt.quality;
     let eval_all = |t: f64| [faces[0].eval(t), faces[1].eval(t), faces[2].eval(t), d0];
@@ -246,7 +247,7 @@ pub fn solve(problem: &FourthFinger) -> Solution {
         sol.reason = Some(NoForceClosure::TouchesBoundary);
     }
     if let Some(class) = sol.class {
-        let paper = paper_procedure(&faces, &r_fc, class, feasible);
+        let paper = paper_procedure(&faces, &cross, &r_fc, class, feasible);
         sol.paper_quality = Some(true_quality(&faces, d0, paper.tau));
         sol.paper = Some(paper);
     }
@@ -271,6 +272,7 @@ fn optimise(
     fixed: &[Wrench; 3],
     alpha4: f64,
     faces: &[FaceDistance; 3],
+    cross: &Crossings,
     d0: f64,
     f: Interval,
 ) -> Optimum {
@@ -314,7 +316,7 @@ fn optimise(
             push(Source::Stationary(p), t, &mut cands);
         }
         for &q in &varying[n + 1..] {
-            for t in faces[p].crossings(&faces[q], f.min, f.max).iter() {
+            for t in cross.of(p, q).iter() {
                 push(Source::Crossing(p, q), t, &mut cands);
             }
         }

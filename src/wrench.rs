@@ -66,6 +66,9 @@ impl Wrench {
     }
 }
 
+/// Beyond this |τ|, [`FaceDistance::eval`] divides through by τ to avoid overflow.
+pub const BIG_TAU: f64 = 1e100;
+
 /// Signed distance from the origin to the plane through two fixed wrenches and a third whose
 /// torque τ varies (eq. (3)), oriented so that positive means "origin on the inner side".
 ///
@@ -119,9 +122,21 @@ impl FaceDistance {
 
     /// D(τ) of eq. (3). Where the face degenerates (normal of zero length) it returns 0: the
     /// origin is then on the boundary of the (flat) polytope.
+    /// For |τ| beyond [`BIG_TAU`] the quotient is evaluated divided through by |τ|, so that the
+    /// squares cannot overflow (D tends to ±L there).
     #[inline]
     pub fn eval(&self, tau: f64) -> f64 {
         let k = &self.k;
+        if tau.abs() > BIG_TAU {
+            let r = 1.0 / tau;
+            let s = tau.signum();
+            let num = s * (k[0] * r + k[1]);
+            let u = k[2] * r + k[3];
+            let v = k[4] * r + k[5];
+            let w = k[6] * r;
+            let den = (u * u + v * v + w * w).sqrt();
+            return if den > 0.0 { num / den } else { 0.0 };
+        }
         let num = k[0] + k[1] * tau;
         let u = k[2] + k[3] * tau;
         let v = k[4] + k[5] * tau;
@@ -350,6 +365,15 @@ mod tests {
             };
             assert!((lhs - direct).abs() < 1e-9 * (1.0 + direct.abs()));
         }
+    }
+
+    /// Huge torques (a 1e300-long edge range) do not overflow to NaN.
+    #[test]
+    fn eval_at_huge_tau_tends_to_limit() {
+        let d = FaceDistance::new(Wrench::new(0.3, 0.7), Wrench::new(2.1, -0.4), 4.0, 1.0);
+        let l = d.limit().unwrap();
+        assert!((d.eval(1e300) - l).abs() < 1e-12);
+        assert!((d.eval(-1e300) + l).abs() < 1e-12);
     }
 
     #[test]

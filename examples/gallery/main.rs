@@ -1,0 +1,38 @@
+//! Regenerates the gallery of docs/gallery.md: one SVG (`grasp4::svg::render`, after the
+//! paper's Figs. 4 and 5) per shipped problem in polygons/, written to docs/gallery/<stem>.svg.
+//!
+//! ```sh
+//! cargo run --example gallery
+//! ```
+
+mod load;
+
+use std::path::Path;
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = root.join("docs/gallery");
+    std::fs::create_dir_all(&out).expect("create docs/gallery");
+    for path in load::problem_files(&root.join("polygons")) {
+        let loaded = match load::load(&path) {
+            Ok(Some(l)) => l,
+            Ok(None) => {
+                eprintln!("skipped {} (not supported by the gallery)", path.display());
+                continue;
+            }
+            Err(e) => panic!("{}: {e}", path.display()),
+        };
+        let solution = grasp4::solver::solve(&loaded.problem);
+        let svg = grasp4::svg::render(&loaded.plot_input(&solution));
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .expect("file stem");
+        let file = out.join(format!("{stem}.svg"));
+        std::fs::write(&file, svg).expect("write the svg");
+        println!(
+            "wrote {}",
+            file.strip_prefix(root).unwrap_or(&file).display()
+        );
+    }
+}

@@ -1,0 +1,141 @@
+//! A seeded generator of JSON Lines problems for `grasp4 solve --lines` (throughput tests).
+//!
+//! ```sh
+//! cargo run --release --example gen_lines -- 1000000 > /tmp/big.jsonl       # seed 1
+//! cargo run --release --example gen_lines -- 1000 42 > /tmp/small.jsonl     # seed 42
+//! ```
+//!
+//! The mix, per line: ~60 % polygon mode (star-shaped polygons with 3–8 vertices, contacts by
+//! `edge`/`at` or by `point`, sometimes `lambda = "gyration"` or a margin), ~40 % wrench mode
+//! (random directions and torques), about 1 in 5,000 a bad line (malformed JSON, an unknown
+//! key, an edge out of range) and about 1 in 5,000 a blank line. The same arguments always give
+//! the same bytes.
+
+use std::io::{BufWriter, Write};
+
+/// SplitMix64.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+}
+
+fn polygon_line(rng: &mut Rng, i: u64, out: &mut String) {
+    use std::fmt::Write as _;
+    let n = 3 + rng.below(6);
+    let r = rng.range(0.5, 2.0);
+    let (cx, cy) = (rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+    // Star-shaped about (cx, cy) with strictly increasing angles: always simple.
+    let verts: Vec<[f64; 2]> = (0..n)
+        .map(|k| {
+            let a = (k as f64 + 0.1 + 0.8 * rng.unit()) * std::f64::consts::TAU / n as f64;
+            let rr = r * rng.range(0.75, 1.25);
+            [cx + rr * a.cos(), cy + rr * a.sin()]
+        })
+        .collect();
+    let _ = write!(out, "{{\"name\":\"p{i}\",\"vertices\":[");
+    for (k, v) in verts.iter().enumerate() {
+        let sep = if k > 0 { "," } else { "" };
+        let _ = write!(out, "{sep}[{:.6},{:.6}]", v[0], v[1]);
+    }
+    out.push(']');
+    if rng.below(10) == 0 {
+        out.push_str(",\"lambda\":\"gyration\"");
+    }
+    out.push_str(",\"fingers\":[");
+    for k in 0..3 {
+        let sep = if k > 0 { "," } else { "" };
+        let e = rng.below(n);
+        let at = rng.range(0.05, 0.95);
+        if rng.below(8) == 0 {
+            let (a, b) = (verts[e], verts[(e + 1) % n]);
+            let p = [a[0] + at * (b[0] - a[0]), a[1] + at * (b[1] - a[1])];
+            let _ = write!(
+                out,
+                "{sep}{{\"edge\":{e},\"point\":[{:.9},{:.9}]}}",
+                p[0], p[1]
+            );
+        } else {
+            let _ = write!(out, "{sep}{{\"edge\":{e},\"at\":{at:.6}}}");
+        }
+    }
+    let e4 = rng.below(n);
+    let _ = write!(out, "],\"fourth\":{{\"edge\":{e4}");
+    if rng.below(10) == 0 {
+        let _ = write!(out, ",\"margin\":{:.3}", rng.range(0.0, 0.1));
+    }
+    out.push_str("}}");
+}
+
+fn wrench_line(rng: &mut Rng, i: u64, out: &mut String) {
+    use std::fmt::Write as _;
+    let _ = write!(out, "{{\"name\":\"w{i}\",\"fingers\":[");
+    for k in 0..3 {
+        let sep = if k > 0 { "," } else { "" };
+        let _ = write!(
+            out,
+            "{sep}{{\"alpha\":{:.6},\"tau\":{:.6}}}",
+            rng.range(0.0, std::f64::consts::TAU),
+            rng.range(-1.0, 1.0)
+        );
+    }
+    let (a, b) = (rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+    let _ = write!(
+        out,
+        "],\"fourth\":{{\"alpha\":{:.6},\"tau_range\":[{:.6},{:.6}]}}}}",
+        rng.range(0.0, std::f64::consts::TAU),
+        a.min(b),
+        a.max(b)
+    );
+}
+
+fn main() -> std::io::Result<()> {
+    let mut args = std::env::args().skip(1);
+    let n: u64 = args
+        .next()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000);
+    let seed: u64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(1);
+    let mut rng = Rng(seed);
+    let stdout = std::io::stdout();
+    let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
+    let mut line = String::with_capacity(512);
+    for i in 0..n {
+        line.clear();
+        match rng.below(5000) {
+            0 => line.push_str("{\"vertices\": [[0,0],[1,0],[1,1]], \"fingers\": ["),
+            1 => line.push_str(
+                "{\"fingers\":[{\"alpha\":0,\"tau\":0},{\"alpha\":2,\"tau\":0},\
+                 {\"alpha\":4,\"tau\":0}],\"fourth\":{\"alpha\":1,\"tau_range\":[0,1]},\"colour\":1}",
+            ),
+            2 => line.push_str(
+                "{\"vertices\":[[0,0],[1,0],[1,1],[0,1]],\"fingers\":[{\"edge\":0,\"at\":0.3},\
+                 {\"edge\":1,\"at\":0.6},{\"edge\":2,\"at\":0.5}],\"fourth\":{\"edge\":7}}",
+            ),
+            3 => {}
+            k if k < 3000 => polygon_line(&mut rng, i, &mut line),
+            _ => wrench_line(&mut rng, i, &mut line),
+        }
+        line.push('\n');
+        out.write_all(line.as_bytes())?;
+    }
+    out.flush()
+}
