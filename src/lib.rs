@@ -19,6 +19,7 @@
 //! | [`poly`] | — | real roots of polynomials up to degree 4 |
 //! | [`math`] | — | named tolerances |
 
+pub mod any_edge;
 pub mod cases;
 pub mod error;
 pub mod force;
@@ -30,4 +31,5 @@ pub mod quality;
 pub mod range;
 pub mod solver;
 pub mod svg;
+pub mod synth;
 pub mod wrench;

@@ -1,0 +1,740 @@
+//! Grasp synthesis: the best place for all four fingers, with a certificate of optimality.
+//!
+//! The paper answers "given three fingers and an edge, where does the fourth go?" and leaves the
+//! whole problem — all four contacts free on the boundary — as work under development (§V).
+//! This module solves it globally, by branch and bound, and proves the answer to a tolerance.
+//! The method and its proofs are in `docs/synthesis.md`; in short:
+//!
+//! 1. **Edge multisets, ordered by Q_f.** Q_f (eq. (12)) depends only on the four edges'
+//!    normals, and Q ≤ Q_f (Lemma 1). The multisets of four usable edges (an edge may be used
+//!    twice) are sorted by Q_f; once the best Q found is ≥ the next Q_f, no further multiset can
+//!    win.
+//! 2. **Boxes of positions.** As a contact slides along its edge its wrench moves on a vertical
+//!    segment of (cos α, sin α, τ) space; a box is one τ-interval per finger. Over a box, every
+//!    grasp's polytope lies in the convex hull of the 8 segment ends, so
+//!    `max over the box of Q ≤ Q(conv of the 8 ends)` — an upper bound that tightens as boxes
+//!    shrink ([`box_upper_bound`]).
+//! 3. **Best-first search.** One priority queue holds the boxes of every multiset opened so far,
+//!    by upper bound; the best one is split in two along its widest interval; a box whose bound
+//!    is within `tol` of the best grasp found is dropped. The search stops when neither the queue
+//!    nor the next unopened multiset can beat the best grasp by more than `tol`: then
+//!    `upper_bound − quality ≤ tol` is proven (in floating-point arithmetic).
+//! 4. **Incumbents.** Each box's centre is evaluated, and each multiset's first box is improved
+//!    by coordinate ascent with the paper's one-finger analytic solver ([`crate::solver::solve`]);
+//!    coordinate ascent alone stalls at kinks, which is why it is only a source of incumbents.
+//! 5. **Regions.** Over a box, the *smallest* Q is attained at one of two corners: all fingers at
+//!    their lower torque, or all at their upper torque ([`box_min_quality`]; proof in
+//!    `docs/synthesis.md`). This makes independent contact regions exactly checkable.
+
+use crate::force::ForceSpace;
+use crate::polygon::Polygon;
+use crate::problem::{EdgeTorque, edge_torque};
+use crate::quality::quality_value;
+use crate::range::Interval;
+use crate::solver::{FourthFinger, solve};
+use crate::wrench::Wrench;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Slack allowed before the linear relaxation declares a box empty (the relaxation's values are
+/// face-normal lengths times distances, of order 1).
+const RELAX_EPS: f64 = 1e-12;
+
+/// A synthesis problem: the object, λ, the centre of mass and the security margin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SynthProblem {
+    /// The object.
+    pub polygon: Polygon,
+    /// λ (> 0).
+    pub lambda: f64,
+    /// Centre of mass.
+    pub center: [f64; 2],
+    /// Kept free at both ends of every edge (object units); shorter edges are not used.
+    pub margin: f64,
+}
+
+/// Search settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SynthOptions {
+    /// Absolute tolerance on Q of the certificate.
+    pub tol: f64,
+    /// How many edge multisets to list in [`SynthResult::top`].
+    pub top: usize,
+    /// Independent contact regions: every placement inside them keeps Q ≥ F · quality.
+    pub regions: Option<f64>,
+    /// A safety cap on the number of boxes bounded; reaching it ends the search uncertified.
+    pub max_boxes: usize,
+}
+
+impl Default for SynthOptions {
+    fn default() -> Self {
+        SynthOptions {
+            tol: 1e-9,
+            top: 5,
+            regions: None,
+            max_boxes: 20_000_000,
+        }
+    }
+}
+
+/// One contact of the synthesised grasp.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SynthContact {
+    /// Edge index.
+    pub edge: usize,
+    /// Fraction along the edge.
+    pub at: f64,
+    /// The contact point.
+    pub point: [f64; 2],
+    /// Inward normal direction.
+    pub alpha: f64,
+    /// Torque / λ.
+    pub tau: f64,
+}
+
+/// A finger's independent contact region.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Region {
+    /// Edge index.
+    pub edge: usize,
+    /// Fractions along the edge.
+    pub at_min: f64,
+    /// Fractions along the edge.
+    pub at_max: f64,
+}
+
+/// The regions and the guaranteed quality.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Regions {
+    /// F.
+    pub fraction: f64,
+    /// One segment per contact, in the order of [`SynthResult::contacts`].
+    pub segments: Vec<Region>,
+    /// The exact minimum of Q over the regions (≥ F · quality).
+    pub min_quality: f64,
+}
+
+/// Counts of edge multisets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct EdgeSets {
+    /// All multisets of four usable edges.
+    pub total: usize,
+    /// Multisets whose boxes were bounded.
+    pub examined: usize,
+    /// Multisets never opened (Q_f ≤ best + tol, or Q_f = 0).
+    pub pruned: usize,
+}
+
+/// The result of a synthesis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SynthResult {
+    /// Whether some placement has force closure.
+    pub force_closure: bool,
+    /// The true Ferrari–Canny Q of the returned contacts.
+    pub quality: f64,
+    /// The four contacts, sorted by edge then `at` (empty without force closure).
+    pub contacts: Vec<SynthContact>,
+    /// A proven bound on Q over every placement.
+    pub upper_bound: f64,
+    /// `upper_bound − quality ≤ tol`.
+    pub certified: bool,
+    /// The tolerance used.
+    pub tol: f64,
+    /// Multiset counts.
+    pub edge_sets: EdgeSets,
+    /// Boxes bounded.
+    pub boxes: usize,
+    /// The best multisets examined, with the best Q found on each (best first).
+    pub top: Vec<([usize; 4], f64)>,
+    /// Independent contact regions, when asked for.
+    pub regions: Option<Regions>,
+}
+
+/// A usable edge: its torque map and τ range.
+#[derive(Debug, Clone, Copy)]
+struct UEdge {
+    map: EdgeTorque,
+    range: Interval,
+}
+
+/// `max over the box of Q ≤ Q(conv of the 8 segment ends)`: every grasp in the box has its four
+/// wrenches on the four segments, so its polytope lies inside the hull of their ends, and Q is
+/// monotone under inclusion.
+pub fn box_upper_bound(alphas: &[f64; 4], boxes: &[Interval; 4]) -> f64 {
+    let mut w = [Wrench::new(0.0, 0.0); 8];
+    for i in 0..4 {
+        w[2 * i] = Wrench::new(alphas[i], boxes[i].min);
+        w[2 * i + 1] = Wrench::new(alphas[i], boxes[i].max);
+    }
+    quality_value(&w)
+}
+
+/// `min over the box of Q = min(Q(all at lower τ), Q(all at upper τ))`.
+///
+/// Q = max(0, min over unit u of max_i u·w_i) and u·w_i is affine in τ_i alone, so for a fixed u
+/// the minimum over the product box of the maximum of separate terms is reached with every τ_i
+/// at its lower end when u_z ≥ 0 and at its upper end when u_z ≤ 0.
+pub fn box_min_quality(alphas: &[f64; 4], boxes: &[Interval; 4]) -> f64 {
+    let lo: Vec<Wrench> = (0..4)
+        .map(|i| Wrench::new(alphas[i], boxes[i].min))
+        .collect();
+    let hi: Vec<Wrench> = (0..4)
+        .map(|i| Wrench::new(alphas[i], boxes[i].max))
+        .collect();
+    quality_value(&lo).min(quality_value(&hi))
+}
+
+#[derive(Debug, Clone, Copy)]
+struct BoxNode {
+    ub: f64,
+    seq: u64,
+    set: u32,
+    iv: [Interval; 4],
+}
+
+impl PartialEq for BoxNode {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for BoxNode {}
+impl PartialOrd for BoxNode {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for BoxNode {
+    fn cmp(&self, o: &Self) -> Ordering {
+        // Max-heap on the bound; earlier boxes first on ties (determinism).
+        self.ub.total_cmp(&o.ub).then(o.seq.cmp(&self.seq))
+    }
+}
+
+struct Search<'a> {
+    edges: &'a [UEdge],
+    sets: Vec<[usize; 4]>,
+    best_q: f64,
+    best: Option<([usize; 4], [f64; 4])>,
+    per_set: Vec<f64>,
+    boxes: usize,
+    /// The largest bound of any box or multiset dropped so far: every grasp in it has Q ≤ this.
+    dropped_bound: f64,
+}
+
+impl Search<'_> {
+    fn alphas(&self, set: &[usize; 4]) -> [f64; 4] {
+        set.map(|e| self.edges[e].map.alpha)
+    }
+
+    fn q_at(&self, set: &[usize; 4], tau: &[f64; 4]) -> f64 {
+        let w: [Wrench; 4] =
+            std::array::from_fn(|i| Wrench::new(self.edges[set[i]].map.alpha, tau[i]));
+        quality_value(&w)
+    }
+
+    fn offer(&mut self, s: usize, tau: [f64; 4], q: f64) {
+        if q > self.per_set[s] {
+            self.per_set[s] = q;
+        }
+        if q > self.best_q {
+            self.best_q = q;
+            self.best = Some((self.sets[s], tau));
+        }
+    }
+
+    /// Whether the box may still hold a grasp with Q > best + tol, by the second-order tight
+    /// linear relaxation of [`Faces::relaxation`] (for both orientations). A relaxation that is
+    /// feasible also proposes a point, which is evaluated as an incumbent.
+    fn relaxation_alive(&mut self, s: usize, iv: &[Interval; 4], tol: f64) -> bool {
+        let t = self.best_q + tol;
+        let alive = self.relaxation_feasible(s, iv, t);
+        if !alive {
+            // Proven: no grasp in this box reaches t.
+            self.dropped_bound = self.dropped_bound.max(t);
+        }
+        alive
+    }
+
+    fn relaxation_feasible(&mut self, s: usize, iv: &[Interval; 4], t: f64) -> bool {
+        let set = self.sets[s];
+        let faces = Faces::new(&self.alphas(&set));
+        let c = iv.map(|i| 0.5 * (i.min + i.max));
+        let mut alive = false;
+        for sigma in [1.0, -1.0] {
+            let (g, h) = faces.relaxation(t, sigma, &c);
+            let (v, tau) = maxmin_affine(&g, &h, iv);
+            if v >= -RELAX_EPS {
+                alive = true;
+                let q = self.q_at(&set, &tau);
+                if q > self.best_q {
+                    self.ascend(s, tau);
+                }
+            }
+        }
+        alive
+    }
+
+    /// Coordinate ascent with the one-finger analytic solver from `tau`.
+    fn ascend(&mut self, s: usize, mut tau: [f64; 4]) {
+        let set = self.sets[s];
+        let mut q = self.q_at(&set, &tau);
+        for _ in 0..12 {
+            let mut improved = false;
+            for i in 0..4 {
+                let others: Vec<usize> = (0..4).filter(|&j| j != i).collect();
+                let fixed = [0, 1, 2].map(|k| {
+                    let j = others[k];
+                    Wrench::new(self.edges[set[j]].map.alpha, tau[j])
+                });
+                let e = &self.edges[set[i]];
+                let sol = solve(&FourthFinger {
+                    fixed,
+                    alpha: e.map.alpha,
+                    edge_range: e.range,
+                });
+                if let (true, Some(t)) = (sol.force_closure, sol.tau) {
+                    let mut cand = tau;
+                    cand[i] = t;
+                    let qc = self.q_at(&set, &cand);
+                    if qc > q * (1.0 + 1e-15) + 1e-300 {
+                        q = qc;
+                        tau = cand;
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        self.offer(s, tau, q);
+    }
+}
+
+/// Finds the placement of four fingers with the largest Q, with a proven upper bound.
+pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
+    let poly = &problem.polygon;
+    let mut edges: Vec<UEdge> = Vec::new();
+    let mut edge_ids: Vec<usize> = Vec::new();
+    for e in 0..poly.len() {
+        if let Ok(map) = edge_torque(poly, e, problem.center, problem.lambda, problem.margin) {
+            edges.push(UEdge {
+                map,
+                range: map.range(),
+            });
+            edge_ids.push(e);
+        }
+    }
+    let m = edges.len();
+    // Every multiset of four usable edges (indices into `edges`, non-decreasing).
+    let mut all: Vec<([usize; 4], f64)> = Vec::new();
+    let mut total = 0usize;
+    for a in 0..m {
+        for b in a..m {
+            for c in b..m {
+                for d in c..m {
+                    total += 1;
+                    let set = [a, b, c, d];
+                    let qf = ForceSpace::new(&set.map(|e| edges[e].map.alpha)).q_f;
+                    if qf > 0.0 {
+                        all.push((set, qf));
+                    }
+                }
+            }
+        }
+    }
+    all.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
+    let sets: Vec<[usize; 4]> = all.iter().map(|x| x.0).collect();
+    let qfs: Vec<f64> = all.iter().map(|x| x.1).collect();
+    let n_sets = sets.len();
+    let mut search = Search {
+        edges: &edges,
+        sets,
+        best_q: 0.0,
+        best: None,
+        per_set: vec![0.0; n_sets],
+        boxes: 0,
+        dropped_bound: 0.0,
+    };
+    // Prune at half the tolerance, so that the proven gap stays within `tol` after rounding.
+    let tol = 0.5 * opts.tol;
+    let mut heap: BinaryHeap<BoxNode> = BinaryHeap::new();
+    let mut seq = 0u64;
+    let mut next = 0usize;
+    let mut examined = 0usize;
+    let mut capped = false;
+    loop {
+        let next_qf = if next < n_sets { qfs[next] } else { 0.0 };
+        let top_ub = heap.peek().map(|b| b.ub).unwrap_or(0.0);
+        if next_qf.max(top_ub) <= search.best_q + tol {
+            break;
+        }
+        if search.boxes >= opts.max_boxes {
+            capped = true;
+            break;
+        }
+        if next_qf >= top_ub {
+            // Open the next multiset.
+            let s = next;
+            next += 1;
+            examined += 1;
+            let set = search.sets[s];
+            let iv = set.map(|e| edges[e].range);
+            let ub = box_upper_bound(&search.alphas(&set), &iv).min(qfs[s]);
+            search.boxes += 1;
+            let centre = iv.map(|i| 0.5 * (i.min + i.max));
+            search.ascend(s, centre);
+            if ub <= search.best_q + tol {
+                search.dropped_bound = search.dropped_bound.max(ub);
+            } else if search.relaxation_alive(s, &iv, tol) {
+                heap.push(BoxNode {
+                    ub,
+                    seq,
+                    set: s as u32,
+                    iv,
+                });
+                seq += 1;
+            }
+        } else {
+            let Some(node) = heap.pop() else { break };
+            let s = node.set as usize;
+            let set = search.sets[s];
+            let alphas = search.alphas(&set);
+            // Split the widest interval.
+            let k = (0..4)
+                .max_by(|&a, &b| {
+                    node.iv[a]
+                        .len()
+                        .total_cmp(&node.iv[b].len())
+                        .then(b.cmp(&a))
+                })
+                .unwrap_or(0);
+            let mid = 0.5 * (node.iv[k].min + node.iv[k].max);
+            for half in [
+                Interval::new(node.iv[k].min, mid),
+                Interval::new(mid, node.iv[k].max),
+            ] {
+                let mut iv = node.iv;
+                iv[k] = half;
+                // Two fingers on one edge: keep them ordered (τ_i ≤ τ_j) to skip mirror boxes.
+                if (0..3).any(|i| set[i] == set[i + 1] && iv[i].min > iv[i + 1].max) {
+                    continue;
+                }
+                let ub = box_upper_bound(&alphas, &iv).min(node.ub);
+                search.boxes += 1;
+                let centre = iv.map(|i| 0.5 * (i.min + i.max));
+                let q = search.q_at(&set, &centre);
+                if q > search.best_q {
+                    // A new incumbent: polish it with the analytic one-finger solver, so that
+                    // the bound only has to come down to the true optimum, not to a sample.
+                    search.ascend(s, centre);
+                } else {
+                    search.offer(s, centre, q);
+                }
+                if ub <= search.best_q + tol {
+                    search.dropped_bound = search.dropped_bound.max(ub);
+                } else if search.relaxation_alive(s, &iv, tol) {
+                    heap.push(BoxNode {
+                        ub,
+                        seq,
+                        set: s as u32,
+                        iv,
+                    });
+                    seq += 1;
+                }
+            }
+        }
+    }
+    let next_qf = if next < n_sets { qfs[next] } else { 0.0 };
+    let top_ub = heap.peek().map(|b| b.ub).unwrap_or(0.0);
+    // Every placement lies in an unopened multiset (Q ≤ its Q_f), a box still queued (Q ≤ its
+    // bound) or a box dropped on the way (Q ≤ dropped_bound).
+    let upper_bound = next_qf
+        .max(top_ub)
+        .max(search.dropped_bound)
+        .max(search.best_q);
+    let quality = search.best_q;
+    let mut contacts: Vec<SynthContact> = Vec::new();
+    let mut best_set = None;
+    if let Some((set, tau)) = search.best {
+        for i in 0..4 {
+            let e = &edges[set[i]];
+            let at = e.map.at(tau[i]);
+            contacts.push(SynthContact {
+                edge: edge_ids[set[i]],
+                at,
+                point: poly.point_at(edge_ids[set[i]], at),
+                alpha: e.map.alpha,
+                tau: tau[i],
+            });
+        }
+        best_set = Some((set, tau));
+    }
+    let mut order: Vec<usize> = (0..4.min(contacts.len())).collect();
+    order.sort_by(|&a, &b| {
+        contacts[a]
+            .edge
+            .cmp(&contacts[b].edge)
+            .then(contacts[a].at.total_cmp(&contacts[b].at))
+    });
+    let contacts_sorted: Vec<SynthContact> = order.iter().map(|&i| contacts[i]).collect();
+    let mut top: Vec<([usize; 4], f64)> = (0..n_sets)
+        .filter(|&s| search.per_set[s] > 0.0)
+        .map(|s| (search.sets[s].map(|e| edge_ids[e]), search.per_set[s]))
+        .collect();
+    top.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    top.truncate(opts.top);
+    let regions = match (opts.regions, best_set) {
+        (Some(f), Some((set, tau))) if quality > 0.0 => {
+            let r = grow_regions(&edges, &set, &tau, f * quality);
+            let segs: Vec<Region> = order
+                .iter()
+                .map(|&i| {
+                    let e = &edges[set[i]];
+                    let (a, b) = (e.map.at(r[i].min), e.map.at(r[i].max));
+                    Region {
+                        edge: edge_ids[set[i]],
+                        at_min: a.min(b),
+                        at_max: a.max(b),
+                    }
+                })
+                .collect();
+            let min_quality = box_min_quality(&set.map(|e| edges[e].map.alpha), &r);
+            Some(Regions {
+                fraction: f,
+                segments: segs,
+                min_quality,
+            })
+        }
+        _ => None,
+    };
+    SynthResult {
+        force_closure: quality > crate::math::EPS_FORCE_CLOSURE,
+        quality,
+        contacts: contacts_sorted,
+        upper_bound,
+        certified: !capped && upper_bound - quality <= opts.tol,
+        tol: opts.tol,
+        edge_sets: EdgeSets {
+            total,
+            examined,
+            pruned: total - examined,
+        },
+        boxes: search.boxes,
+        top,
+        regions,
+    }
+}
+
+/// Grows independent regions around `tau` whose exact minimum Q (two corners) stays ≥ `floor`:
+/// first all fingers together by a common fraction of their free room (bisection), then each
+/// end of each finger in turn as far as it will go (bisection), for a few rounds. Every accepted
+/// step is checked exactly, so the result is valid whatever the shape of Q.
+fn grow_regions(edges: &[UEdge], set: &[usize; 4], tau: &[f64; 4], floor: f64) -> [Interval; 4] {
+    let alphas = set.map(|e| edges[e].map.alpha);
+    let full = set.map(|e| edges[e].range);
+    let corner_ok = |v: &[f64; 4]| {
+        let w: [Wrench; 4] = std::array::from_fn(|i| Wrench::new(alphas[i], v[i]));
+        quality_value(&w) >= floor
+    };
+    let mut lo = *tau;
+    let mut hi = *tau;
+    // Each corner condition involves only its own ends: grow lo and hi separately.
+    for (ends, target) in [(&mut lo, 0usize), (&mut hi, 1usize)] {
+        let limit = |i: usize| {
+            if target == 0 {
+                full[i].min
+            } else {
+                full[i].max
+            }
+        };
+        let at = |s: f64| -> [f64; 4] { std::array::from_fn(|i| tau[i] + s * (limit(i) - tau[i])) };
+        let (mut a, mut b) = (0.0, 1.0);
+        if corner_ok(&at(1.0)) {
+            a = 1.0;
+        } else {
+            for _ in 0..50 {
+                let m = 0.5 * (a + b);
+                if corner_ok(&at(m)) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+        }
+        *ends = at(a);
+        for _ in 0..3 {
+            for i in 0..4 {
+                let mut v = *ends;
+                v[i] = limit(i);
+                if corner_ok(&v) {
+                    *ends = v;
+                    continue;
+                }
+                let (mut x, mut y) = (ends[i], limit(i));
+                for _ in 0..50 {
+                    let m = 0.5 * (x + y);
+                    let mut w = *ends;
+                    w[i] = m;
+                    if corner_ok(&w) {
+                        x = m;
+                    } else {
+                        y = m;
+                    }
+                }
+                ends[i] = x;
+            }
+        }
+    }
+    std::array::from_fn(|i| Interval::new(lo[i], hi[i]))
+}
+
+/// The four faces of a four-finger grasp as functions of the torques: for the face opposite
+/// finger d (through the other three, a < b < c), `det_F(τ) = Σ coef·τ` (linear) and the face
+/// normal `n_F = (w_b − w_a) × (w_c − w_a) = (nx·τ, ny·τ, nz)`, with the sign `(−1)^d` that
+/// turns `det_F` into the d-th component of the null vector β (see `crate::range`).
+#[derive(Debug, Clone, Copy)]
+struct Faces {
+    det: [[f64; 4]; 4],
+    nx: [[f64; 4]; 4],
+    ny: [[f64; 4]; 4],
+    nz: [f64; 4],
+}
+
+impl Faces {
+    fn new(alphas: &[f64; 4]) -> Self {
+        let f: [[f64; 2]; 4] = alphas.map(|a| [a.cos(), a.sin()]);
+        let cr = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
+        let mut det = [[0.0; 4]; 4];
+        let mut nx = [[0.0; 4]; 4];
+        let mut ny = [[0.0; 4]; 4];
+        let mut nz = [0.0; 4];
+        for d in 0..4 {
+            let o: Vec<usize> = (0..4).filter(|&k| k != d).collect();
+            let (a, b, c) = (o[0], o[1], o[2]);
+            let sign = if d % 2 == 0 { 1.0 } else { -1.0 };
+            det[d][a] = sign * cr(f[b], f[c]);
+            det[d][b] = sign * cr(f[c], f[a]);
+            det[d][c] = sign * cr(f[a], f[b]);
+            let (dbx, dby) = (f[b][0] - f[a][0], f[b][1] - f[a][1]);
+            let (dcx, dcy) = (f[c][0] - f[a][0], f[c][1] - f[a][1]);
+            // n_x = dby (τc − τa) − dcy (τb − τa); n_y = dcx (τb − τa) − dbx (τc − τa).
+            nx[d][c] += dby;
+            nx[d][a] -= dby;
+            nx[d][b] -= dcy;
+            nx[d][a] += dcy;
+            ny[d][b] += dcx;
+            ny[d][a] -= dcx;
+            ny[d][c] -= dbx;
+            ny[d][a] += dbx;
+            nz[d] = dbx * dcy - dby * dcx;
+        }
+        Faces { det, nx, ny, nz }
+    }
+
+    /// The linear relaxation at level `t` and orientation `sigma` around the box centre `c`:
+    /// `Q(τ) ≥ t` with orientation σ means `σ β_F(τ) ≥ t |n_F(τ)|` for every face, and
+    /// `|n| ≥ e·n` for the unit `e = n_F(c)/|n_F(c)|`, so every such τ satisfies the linear
+    /// `σ β_F(τ) − t e·n_F(τ) ≥ 0`. The error of `|n| ≥ e·n` is second order in the box size.
+    fn relaxation(&self, t: f64, sigma: f64, c: &[f64; 4]) -> ([[f64; 4]; 4], [f64; 4]) {
+        let dot =
+            |a: &[f64; 4], b: &[f64; 4]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+        let mut g = [[0.0; 4]; 4];
+        let mut h = [0.0; 4];
+        for f in 0..4 {
+            let (x, y, z) = (dot(&self.nx[f], c), dot(&self.ny[f], c), self.nz[f]);
+            let len = (x * x + y * y + z * z).sqrt();
+            let (ex, ey, ez) = if len > 0.0 {
+                (x / len, y / len, z / len)
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            for k in 0..4 {
+                g[f][k] = sigma * self.det[f][k] - t * (ex * self.nx[f][k] + ey * self.ny[f][k]);
+            }
+            h[f] = -t * ez * z;
+        }
+        (g, h)
+    }
+}
+
+/// `max over τ in the box of min_F (g_F·τ + h_F)` and a maximiser, by a dense simplex (Bland's
+/// rule) on the 8 × 13 tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
+fn maxmin_affine(g: &[[f64; 4]; 4], h: &[f64; 4], bx: &[Interval; 4]) -> (f64, [f64; 4]) {
+    const R: usize = 8;
+    const C: usize = 5 + 8; // x0..x3, s̃, 8 slacks
+    let lo = bx.map(|i| i.min);
+    let mut hh = [0.0; 4];
+    for f in 0..4 {
+        hh[f] = h[f] + (0..4).map(|k| g[f][k] * lo[k]).sum::<f64>();
+    }
+    // s = s̃ − shift with s̃ ≥ 0 and every right-hand side ≥ 0 at x = 0, s̃ = 0.
+    let shift = hh.iter().fold(0.0f64, |m, &v| m.max(-v)) + 1.0;
+    let mut a = [[0.0f64; C + 1]; R];
+    for f in 0..4 {
+        for k in 0..4 {
+            a[f][k] = -g[f][k];
+        }
+        a[f][4] = 1.0;
+        a[f][5 + f] = 1.0;
+        a[f][C] = hh[f] + shift;
+    }
+    for i in 0..4 {
+        a[4 + i][i] = 1.0;
+        a[4 + i][5 + 4 + i] = 1.0;
+        a[4 + i][C] = bx[i].len().max(0.0);
+    }
+    let mut obj = [0.0f64; C + 1];
+    obj[4] = -1.0;
+    let mut basis: [usize; R] = std::array::from_fn(|r| 5 + r);
+    let eps = 1e-14;
+    for _ in 0..64 {
+        let Some(col) = (0..C).find(|&j| obj[j] < -eps) else {
+            break;
+        };
+        let mut row = None;
+        let mut best = f64::INFINITY;
+        for r in 0..R {
+            if a[r][col] > eps {
+                let ratio = a[r][C] / a[r][col];
+                if ratio < best - 1e-15
+                    || (ratio <= best + 1e-15 && row.is_some_and(|q: usize| basis[r] < basis[q]))
+                {
+                    best = ratio;
+                    row = Some(r);
+                }
+            }
+        }
+        let Some(r) = row else { break };
+        let p = a[r][col];
+        for v in a[r].iter_mut() {
+            *v /= p;
+        }
+        let pivot_row = a[r];
+        for (q, rowq) in a.iter_mut().enumerate() {
+            if q != r && rowq[col] != 0.0 {
+                let m = rowq[col];
+                for (v, pv) in rowq.iter_mut().zip(pivot_row.iter()) {
+                    *v -= m * pv;
+                }
+            }
+        }
+        let m = obj[col];
+        for (v, pv) in obj.iter_mut().zip(pivot_row.iter()) {
+            *v -= m * pv;
+        }
+        basis[r] = col;
+    }
+    let mut x = [0.0; 5];
+    for r in 0..R {
+        if basis[r] < 5 {
+            x[basis[r]] = a[r][C];
+        }
+    }
+    let tau: [f64; 4] = std::array::from_fn(|k| (lo[k] + x[k]).clamp(bx[k].min, bx[k].max));
+    // Evaluate the objective at the point found (robust to the tableau's rounding).
+    let v = (0..4)
+        .map(|f| h[f] + (0..4).map(|k| g[f][k] * tau[k]).sum::<f64>())
+        .fold(f64::INFINITY, f64::min);
+    (v, tau)
+}
