@@ -738,3 +738,109 @@ fn maxmin_affine(g: &[[f64; 4]; 4], h: &[f64; 4], bx: &[Interval; 4]) -> (f64, [
         .fold(f64::INFINITY, f64::min);
     (v, tau)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(s: &mut u64) -> f64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*s >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+
+    /// The face functions reproduce Q: with σ the orientation, Q = min_F σ β_F / |n_F| when all
+    /// are positive, for one of σ = ±1.
+    #[test]
+    fn faces_reproduce_quality() {
+        let mut s = 5u64;
+        let mut checked = 0;
+        for _ in 0..5000 {
+            let alphas: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) * std::f64::consts::TAU);
+            let tau: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) * 2.0 - 1.0);
+            let f = Faces::new(&alphas);
+            let dot = |a: &[f64; 4]| (0..4).map(|k| a[k] * tau[k]).sum::<f64>();
+            let q = quality_value(&std::array::from_fn::<_, 4, _>(|i| {
+                Wrench::new(alphas[i], tau[i])
+            }));
+            let mut best = 0.0f64;
+            for sigma in [1.0, -1.0] {
+                let m = (0..4)
+                    .map(|d| {
+                        let n = [dot(&f.nx[d]), dot(&f.ny[d]), f.nz[d]];
+                        sigma * dot(&f.det[d]) / (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt()
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                best = best.max(m);
+            }
+            assert!((best.max(0.0) - q).abs() < 1e-12, "{best} vs {q}");
+            if q > 0.0 {
+                checked += 1;
+            }
+        }
+        assert!(checked > 50);
+    }
+
+    /// The simplex's max–min over a box is not beaten by random points and is attained.
+    #[test]
+    fn maxmin_affine_is_optimal() {
+        let mut s = 9u64;
+        for _ in 0..2000 {
+            let g: [[f64; 4]; 4] =
+                std::array::from_fn(|_| std::array::from_fn(|_| lcg(&mut s) * 2.0 - 1.0));
+            let h: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) - 0.5);
+            let bx: [Interval; 4] = std::array::from_fn(|_| {
+                let a = lcg(&mut s) * 2.0 - 1.0;
+                Interval::new(a, a + lcg(&mut s))
+            });
+            let (v, x) = maxmin_affine(&g, &h, &bx);
+            let val = |t: &[f64; 4]| {
+                (0..4)
+                    .map(|f| h[f] + (0..4).map(|k| g[f][k] * t[k]).sum::<f64>())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            assert!((val(&x) - v).abs() < 1e-12);
+            for k in 0..4 {
+                assert!(bx[k].contains(x[k]));
+            }
+            for _ in 0..200 {
+                let t: [f64; 4] = std::array::from_fn(|k| bx[k].min + lcg(&mut s) * bx[k].len());
+                assert!(
+                    val(&t) <= v + 1e-9,
+                    "random point {} beats simplex {v}",
+                    val(&t)
+                );
+            }
+        }
+    }
+
+    /// The linear relaxation contains every grasp with Q ≥ t (it is a relaxation).
+    #[test]
+    fn relaxation_is_valid() {
+        let mut s = 13u64;
+        for _ in 0..3000 {
+            let alphas: [f64; 4] = std::array::from_fn(|k| {
+                (k as f64 * 1.5708 + lcg(&mut s) - 0.5).rem_euclid(std::f64::consts::TAU)
+            });
+            let c: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) - 0.5);
+            let tau: [f64; 4] = std::array::from_fn(|k| c[k] + 0.3 * (lcg(&mut s) - 0.5));
+            let q = quality_value(&std::array::from_fn::<_, 4, _>(|i| {
+                Wrench::new(alphas[i], tau[i])
+            }));
+            if q <= 0.0 {
+                continue;
+            }
+            let f = Faces::new(&alphas);
+            let t = q * 0.999;
+            let ok = [1.0, -1.0].iter().any(|&sigma| {
+                let (g, h) = f.relaxation(t, sigma, &c);
+                (0..4).all(|i| h[i] + (0..4).map(|k| g[i][k] * tau[k]).sum::<f64>() >= -1e-12)
+            });
+            assert!(
+                ok,
+                "a grasp with Q = {q} violates the relaxation at t = {t}"
+            );
+        }
+    }
+}
