@@ -10,7 +10,6 @@ use grasp4::solver::{FourthFinger, solve};
 use grasp4::wrench::Wrench;
 use std::hint::black_box;
 
-#[allow(dead_code)]
 #[path = "../tests/all/oracle.rs"]
 mod oracle;
 

@@ -1,38 +1,52 @@
 //! Real roots of polynomials of degree ≤ 4 on an interval, without heap allocation.
 //!
-//! # Algorithm: isolation by recursive derivatives
+//! # Algorithm: isolation by derivatives, closed forms at the bottom
 //!
-//! For `p` of degree `d ∈ {3, 4}` on a bounded `[lo, hi]`, the real roots of `p'` (found the same
-//! way, recursively, down to the closed-form quadratic) split `[lo, hi]` into pieces on which `p`
-//! is monotone. A monotone piece holds at most one root, and holds one exactly when `p` changes
-//! sign between its ends; it is then found by safeguarded Newton–bisection (Newton while it stays
-//! in the bracket and shrinks fast, bisection otherwise; at most [`MAX_ITER`] steps, stopping early
-//! when the Newton step is below `1e-12` relative or the bracket can no longer be halved).
-//! A critical point `x*` of `p` (a root of `p'`) where `|p(x*)|` is tiny relative to the size
-//! of the terms, `|p(x*)| ≤ 1e-10 · Σ|c_i||x*|^i`, is a double root or a tangency and is
-//! reported as a root; if `|p(x*)|` is even at the rounding-noise level (`≤ 1e-13 · Σ…`), `p(x*)`
-//! is taken to be exactly 0, so that the noise around an exact multiple root is not mistaken
-//! for extra sign changes (the multiple root is then reported once). Degrees 1 and 2 use the
-//! closed forms (the quadratic in its cancellation-free form `q = −(b + sgn(b)√Δ)/2`,
-//! roots `q/a` and `c/q`), with the same tangency rule at the vertex `−b/2a`.
+//! The real roots of `p'` split `[lo, hi]` into pieces on which `p` is monotone. A monotone
+//! piece holds at most one root, and holds one exactly when `p` changes sign between its ends;
+//! it is then found by safeguarded Halley–bisection in that bracket (see `Halley`: at most
+//! [`MAX_ITER`] steps, stopping when the predicted error is at rounding level or the bracket is
+//! two adjacent floats; the bisection works on bit patterns when the bracket spans orders of
+//! magnitude, so at most 64 of its steps exhaust any bracket). Sign changes of the rounded
+//! polynomial are never missed, and every simple root is polished to a few ulps.
 //!
-//! Why this rather than Ferrari / the resolvent cubic: the closed quartic formulas lose all
-//! accuracy near multiple roots and when the leading coefficient is small, and classify roots
-//! as real or complex by the sign of rounded discriminants — exactly the places where a missed
-//! real root would be a bug here. Derivative isolation never misses a sign change of the rounded
-//! polynomial, reports tangencies by an explicit, scale-free test, polishes every simple root to
-//! (nearly) full precision, and costs at most seven bracketed 1-D solves for a quartic.
+//! * Degree 1: `-c0/c1`. Degree 2: the cancellation-free closed form (`q = -(b + sgn(b)√Δ)/2`,
+//!   roots `q/a`, `c/q`), with the tangency rule below at the vertex `-b/2a`.
+//! * Degree 3: critical points from the quadratic `p'`; the first root found is deflated and
+//!   the resulting quadratic gives starting points that converge at once for the others.
+//! * Degree 4: the critical points are the roots of the cubic `p'`. The real root of largest
+//!   magnitude comes from the closed form (trigonometric / Cardano) and Newton, the other two
+//!   from deflating it (the closed form's own other roots can merge a pair of close critical
+//!   points when cancellation spoils the discriminant). If the polished root fails its residual
+//!   check, the critical points are found iteratively instead (as for a cubic). Brackets of the
+//!   quartic are then solved two at a time, interleaved (the iteration is latency-bound).
+//!
+//! **Tangencies and multiple roots.** A critical point `x*` where `|p(x*)|` is tiny relative to
+//! the size of the terms, `|p(x*)| ≤ 1e-10 · Σ|c_i||x*|^i`, is a double root or a tangency and is
+//! reported as a root (unless `p` crosses zero on both sides of it: then the crossings are the
+//! roots). If `|p(x*)|` is at the rounding-noise level (`≤ 1e-13 · Σ…`), `p(x*)` is taken to be
+//! exactly 0, so that noise around a multiple root is not mistaken for sign changes: the
+//! multiple root is reported once, and a cluster of roots that the rounded polynomial cannot
+//! resolve (|p| at noise level all across it) is represented by one point of the cluster.
+//!
+//! **Why not Ferrari alone.** The closed quartic formulas lose accuracy near multiple roots and
+//! with a small leading coefficient, and decide real against complex by the sign of rounded
+//! discriminants — exactly where a missed root would be a bug here. They are used only where an
+//! error is caught (the critical points, with a residual check and a fallback).
 //!
 //! # Pre-processing
 //!
 //! * Non-finite coefficients or bounds, or `lo > hi`: no roots.
 //! * Leading coefficients with `|c_d| ≤ 1e-14 · max|c_i|` are dropped (the degree is lowered);
-//!   a polynomial that is then constant (including the zero polynomial) has no roots.
+//!   a polynomial that is then constant (including the zero polynomial) has no roots. Note that
+//!   this rule is not invariant under rescaling `x`: roots beyond about `1e14 × max|c_i/c_d|`
+//!   disappear with the dropped term, and the dropped term can move moderate roots slightly
+//!   when the coefficients span many orders of magnitude.
 //! * Coefficients of extreme size (`max|c_i|` outside `[2^-300, 2^300]`) are multiplied by a
 //!   power of two (exactly) so that `max|c_i| ∈ [1, 2)`.
 //! * Exactly-zero low coefficients are factored out as the root `x = 0` (exact deflation).
-//! * For degrees 3 and 4 the interval is clamped to Fujiwara's root bound (so infinite ends
-//!   are fine and evaluations cannot overflow).
+//! * For degrees 3 and 4, interval ends beyond `±1e30` are clamped to Fujiwara's root bound
+//!   (so infinite ends are fine and evaluations cannot overflow).
 //! * Interval ends where `|p|` is at the rounding-noise level are reported as roots, so a root
 //!   lying exactly on `lo` or `hi` is never lost to rounding.
 //! * Candidates closer than `1e-12` relative are merged; fixed-capacity buffers throughout.
@@ -49,6 +63,9 @@ const DEDUPE: f64 = 1e-12;
 const MAX_ITER: usize = 100;
 /// Target relative accuracy of a root (rounding level).
 const TOL_ROOT: f64 = f64::EPSILON;
+/// Target relative accuracy of a critical point found iteratively: it only splits the interval
+/// and locates tangencies, for which an error δ changes `p` by `O(δ²)`.
+const TOL_CRIT: f64 = 1e-10;
 /// Accuracy of the first root of a cubic, which is deflated to give the others.
 const TOL_DEFL: f64 = 1e-15;
 /// Interval ends within this magnitude are searched as given (degrees 3 and 4); beyond it, they
@@ -58,8 +75,11 @@ const MODERATE: f64 = 1e30;
 /// others are first scaled by a power of two.
 const SCALE_MIN: f64 = 4.909093465297727e-91; // 2^-300
 const SCALE_MAX: f64 = 2.037035976334486e90; // 2^300
-/// Capacity of the internal candidate buffers (over-reported near-roots can exceed 4).
-const CAP: usize = 16;
+/// Capacity of the internal candidate buffers (over-reported near-roots can exceed 4: a quartic
+/// yields at most 4 crossings and 3 tangent critical points, plus x = 0 and the two ends).
+const CAP: usize = 12;
+/// At most this many critical points split an interval (a cubic derivative has 3 roots).
+const MAX_CRIT: usize = 3;
 
 /// Coefficients, lowest degree first, of a polynomial of degree ≤ 4.
 type Coeffs = [f64; 5];
@@ -131,11 +151,15 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// ```
 /// use grasp4::poly::real_roots_in;
 ///
+/// let close = |a: &[f64], b: &[f64]| {
+///     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14 * y.abs())
+/// };
 /// // (x - 1)(x - 2)(x - 3) = x³ - 6x² + 11x - 6
 /// let c = [-6.0, 11.0, -6.0, 1.0];
-/// assert_eq!(real_roots_in(&c, 1.5, 10.0).as_slice(), &[2.0, 3.0]);
-/// // Ends of the interval are included.
-/// assert_eq!(real_roots_in(&c, 1.0, 2.0).as_slice(), &[1.0, 2.0]);
+/// assert!(close(real_roots_in(&c, 1.5, 10.0).as_slice(), &[2.0, 3.0]));
+/// // Roots on the ends of the interval are included.
+/// assert!(close(real_roots_in(&c, 1.0, 2.0).as_slice(), &[1.0, 2.0]));
+/// assert!(close(real_roots_in(&c, 3.0, f64::INFINITY).as_slice(), &[3.0]));
 /// // A double root is reported once: (x - 1)² (x + 1) = x³ - x² - x + 1.
 /// let r = real_roots_in(&[1.0, -1.0, -1.0, 1.0], f64::NEG_INFINITY, f64::INFINITY);
 /// assert_eq!(r.len(), 2);
@@ -166,7 +190,11 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
     if d == 0 || d > 4 {
         return res;
     }
-    let mut q = scale_pow2(&c[..=d], m);
+    let mut q: Coeffs = [0.0; 5];
+    q[..=d].copy_from_slice(&c[..=d]);
+    if !(SCALE_MIN..=SCALE_MAX).contains(&m) {
+        scale_pow2(&mut q, m);
+    }
 
     // Exact deflation of x = 0.
     let mut k = 0;
@@ -279,7 +307,10 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
 ///
 /// ```
 /// let r = grasp4::poly::real_roots(&[4.0, 0.0, -5.0, 0.0, 1.0]); // x⁴ - 5x² + 4
-/// assert_eq!(r.as_slice(), &[-2.0, -1.0, 1.0, 2.0]);
+/// assert_eq!(r.len(), 4);
+/// for (x, want) in r.iter().zip([-2.0, -1.0, 1.0, 2.0]) {
+///     assert!((x - want).abs() < 1e-14);
+/// }
 /// ```
 pub fn real_roots(c: &[f64]) -> Roots {
     real_roots_in(c, f64::NEG_INFINITY, f64::INFINITY)
@@ -342,16 +373,13 @@ fn push_in(out: &mut Cands, x: f64, lo: f64, hi: f64) {
     }
 }
 
-/// `c` as an array; multiplied by a power of two (exactly) so that the largest magnitude `m`
-/// lands in `[1, 2)` when `m` is outside `[2^-300, 2^300]`, to keep evaluations far from
-/// overflow and underflow. Moderate coefficients are left untouched, so that tiny low-order
-/// coefficients do not underflow.
-fn scale_pow2(c: &[f64], m: f64) -> Coeffs {
-    let mut q = [0.0; 5];
-    q[..c.len()].copy_from_slice(c);
-    if (SCALE_MIN..=SCALE_MAX).contains(&m) {
-        return q;
-    }
+/// Multiplies `q` by a power of two (exactly) so that its largest magnitude `m` lands in
+/// `[1, 2)`; used when `m` is outside `[2^-300, 2^300]`, to keep evaluations far from overflow
+/// and underflow (moderate coefficients are left untouched, so that tiny low-order coefficients
+/// do not underflow).
+#[cold]
+#[inline(never)]
+fn scale_pow2(q: &mut Coeffs, m: f64) {
     let mut pre = 1.0;
     let mut mm = m;
     if mm < 1e-300 {
@@ -366,11 +394,10 @@ fn scale_pow2(c: &[f64], m: f64) -> Coeffs {
     for qi in q.iter_mut() {
         *qi = *qi * pre * s1 * s2;
     }
-    q
 }
 
 /// Cube root, to about 1e-14 relative: bit-level first guess (3% off) and two Halley steps
-/// (`std`'s `cbrt` is several times slower; a critical point needs far less accuracy).
+/// (about twice as fast as `std`'s; the root it serves is polished by Newton anyway).
 #[inline]
 fn cbrt(x: f64) -> f64 {
     let ax = x.abs();
@@ -386,8 +413,8 @@ fn cbrt(x: f64) -> f64 {
 }
 
 /// Fujiwara's bound on the magnitude of the roots, `2 max_i |c_{d-i} / c_d|^{1/i}` (the last
-/// term halved), with each `i`-th root rounded up to a power of two (no `cbrt`; at most a
-/// factor 2 looser).
+/// term halved), with each `i`-th root rounded up to a power of two (no `cbrt`, no division
+/// by a variable; at most a factor 4 looser).
 fn fujiwara_bound(c: &Coeffs, d: usize) -> f64 {
     let inv = 1.0 / c[d].abs();
     let mut b = 0.0f64;
@@ -401,7 +428,7 @@ fn fujiwara_bound(c: &Coeffs, d: usize) -> f64 {
     2.0 * b
 }
 
-/// A power of two `≥ r^(1/i)` and `< 2 r^(1/i)` (`r ≥ 0` finite, `1 ≤ i ≤ 4`).
+/// A power of two `≥ r^(1/i)`, within a factor 4 of it (`r ≥ 0` finite, `1 ≤ i ≤ 4`).
 fn pow2_root_upper(r: f64, i: i32) -> f64 {
     if r == 0.0 {
         return 0.0;
@@ -411,7 +438,7 @@ fn pow2_root_upper(r: f64, i: i32) -> f64 {
     }
     // r < 2^(e+1), so r^(1/i) < 2^((e+1)/i) ≤ 2^k with k = ceil((e+1)/i) (constant divisors).
     let n = ((r.to_bits() >> 52) & 0x7ff) as i32 - 1023 + 1;
-    // ceil(n / i); n / 3 may round either way, which only loosens the bound by a factor 2.
+    // ceil(n / i); n / 3 may round up past an integer, which only loosens the bound.
     let k = match i {
         1 => n,
         2 => (n + 1) >> 1,
@@ -433,9 +460,25 @@ fn horner_n<const D: usize>(c: &Coeffs, x: f64) -> f64 {
     p
 }
 
-/// `(p(x), p'(x), p''(x) / 2)` for the degree-`D` polynomial `c`.
+/// `(p(x), p'(x), p''(x) / 2)` for the degree-`D` polynomial `c`. For degrees 3 and 4 this is
+/// Estrin's scheme (shorter dependency chains than Horner: the root iterations are
+/// latency-bound); its rounding error is of the same order, `O(ε Σ|c_i||x|^i)`.
 #[inline(always)]
 fn horner3<const D: usize>(c: &Coeffs, x: f64) -> (f64, f64, f64) {
+    if D == 4 {
+        let x2 = x * x;
+        let p = (c[0] + c[1] * x) + x2 * ((c[2] + c[3] * x) + c[4] * x2);
+        let d1 = (c[1] + 2.0 * c[2] * x) + x2 * (3.0 * c[3] + 4.0 * c[4] * x);
+        let h = (c[2] + 3.0 * c[3] * x) + 6.0 * c[4] * x2;
+        return (p, d1, h);
+    }
+    if D == 3 {
+        let x2 = x * x;
+        let p = (c[0] + c[1] * x) + x2 * (c[2] + c[3] * x);
+        let d1 = (c[1] + 2.0 * c[2] * x) + 3.0 * c[3] * x2;
+        let h = c[2] + 3.0 * c[3] * x;
+        return (p, d1, h);
+    }
     let mut p = c[D];
     let mut d1 = 0.0;
     let mut h = 0.0;
@@ -539,12 +582,13 @@ fn quartic(c: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
 }
 
 /// Split points for a quartic: the real roots in `[lo, hi]` of its derivative, the cubic `q`
-/// (`q[3] ≠ 0`), ascending, by the closed form (trigonometric for three real roots, Cardano
-/// for one) and one guarded Newton step each on `q`. When the complex pair of Cardano's case is
-/// close to the real axis (a near-double real root of `q`, which rounding may have turned
-/// complex), its real part is included too, so that no pair of nearby critical points can be
-/// lost. A critical point only has to split `[lo, hi]` into monotone pieces and locate
-/// tangencies, for which a relative error δ changes `p` by `O(δ²)`.
+/// (`q[3] ≠ 0`), ascending. The closed form (trigonometric for three real roots, Cardano for
+/// one) gives the real root `r` of largest magnitude, which Newton polishes to full precision;
+/// the other two are the roots of the deflated quadratic `q / (x - r)` (closed form, with its
+/// tangency rule). Deflating, rather than using the closed form's other roots, keeps a pair of
+/// close critical points apart even when the classification of the discriminant is spoilt by
+/// cancellation (a huge shift `a/3` against moderate roots). If the polished `r` is not a root
+/// (the closed form failed), the iterative [`cubic`] is used instead.
 fn cubic_crit(q: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
     let inv = 1.0 / q[3];
     let (a, b, c) = (q[2] * inv, q[1] * inv, q[0] * inv);
@@ -555,51 +599,56 @@ fn cubic_crit(q: &Coeffs, lo: f64, hi: f64, out: &mut Cands) {
     let half_q = 0.5 * qq;
     let third_p = pp * (1.0 / 3.0);
     let disc = half_q * half_q + third_p * third_p * third_p;
-    let mut x = [f64::NAN; 3];
-    if disc < 0.0 {
-        // Three real roots (P < 0): t = m cos(φ - 2πk/3), cos 3φ = (Q/2) / (-P/3)^(3/2).
-        let r = (-third_p).sqrt();
-        let m = 2.0 * r;
-        let cos3 = (-half_q / (r * r * r)).clamp(-1.0, 1.0);
+    let mut r = if disc < 0.0 {
+        // Three real roots (P < 0): t = m cos(φ - 2πk/3), cos 3φ = (Q/2) / (-P/3)^(3/2); the
+        // largest in magnitude is the largest (k = 0) or the smallest (k = 1) after the shift.
+        let rt = (-third_p).sqrt();
+        let m = 2.0 * rt;
+        let cos3 = (-half_q / (rt * rt * rt)).clamp(-1.0, 1.0);
         let (s0, c0) = (cos3.acos() * (1.0 / 3.0)).sin_cos();
-        let sq3 = 0.866_025_403_784_438_6; // √3 / 2
-        x[0] = m * (-0.5 * c0 - sq3 * s0) - shift;
-        x[1] = m * (-0.5 * c0 + sq3 * s0) - shift;
-        x[2] = m * c0 - shift;
+        let hi_root = m * c0 - shift;
+        let lo_root = m * (-0.5 * c0 - 0.866_025_403_784_438_6 * s0) - shift;
+        if hi_root.abs() >= lo_root.abs() {
+            hi_root
+        } else {
+            lo_root
+        }
     } else {
         // One real root: t = A + B with A = -sgn(Q) (|Q|/2 + √Δ)^(1/3), B = -P / (3A).
         let big_a = -cbrt(half_q.abs() + disc.sqrt()).copysign(qq);
         let big_b = if big_a != 0.0 { -third_p / big_a } else { 0.0 };
-        x[1] = big_a + big_b - shift;
-        // The complex pair -(A+B)/2 ± i √3/2 (A-B): keep its real part when it is nearly real.
-        let im = 0.866_025_403_784_438_6 * (big_a - big_b).abs();
-        let re = -0.5 * (big_a + big_b) - shift;
-        if im <= 1e-5 * (re.abs() + shift.abs() + im) {
-            if re < x[1] {
-                x[0] = re;
-            } else {
-                x[2] = re;
-            }
-        }
-    }
-    // One Newton step on q each (independent), kept when it is a small correction.
-    for xi in x.iter_mut() {
-        let (f, g, _) = horner3::<3>(q, *xi);
+        big_a + big_b - shift
+    };
+    // Newton to full precision (quadratic convergence from the closed form's accuracy).
+    for _ in 0..8 {
+        let (f, g, _) = horner3::<3>(q, r);
         let step = f / g;
-        if step.abs() <= 1e-3 * (xi.abs() + shift.abs()) {
-            *xi -= step;
+        if !step.is_finite() {
+            break;
+        }
+        r -= step;
+        if step.abs() <= 4.0 * f64::EPSILON * r.abs() {
+            break;
         }
     }
-    // Ascending (the polish cannot reorder distinct roots, but be safe; NaN stays out).
-    for (i, j) in [(0, 1), (1, 2), (0, 1)] {
-        if x[i] > x[j] {
-            x.swap(i, j);
-        }
+    let is_root = horner_n::<3>(q, r).abs() <= TINY * magnitude_n::<3>(q, r); // false for NaN
+    if !is_root {
+        cubic(q, lo, hi, TOL_CRIT, out);
+        return;
     }
-    for &xi in &x {
-        if xi >= lo && xi <= hi {
-            out.push_dedupe(xi);
+    let mut rest = Cands::new();
+    quadratic(&deflate_cubic(q, r), lo, hi, &mut rest);
+    // Merge r (if in range) with the (ascending) quadratic roots.
+    let mut pushed = !(r >= lo && r <= hi);
+    for &x in &rest.buf[..rest.len] {
+        if !pushed && r <= x {
+            out.push_dedupe(r);
+            pushed = true;
         }
+        out.push_dedupe(x);
+    }
+    if !pushed {
+        out.push_dedupe(r);
     }
 }
 
@@ -628,14 +677,14 @@ fn deflate_cubic(q: &Coeffs, r: f64) -> Coeffs {
 /// `crit` of its derivative in `[lo, hi]` (ascending), appended to `out` ascending and
 /// de-duplicated.
 fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64, out: &mut Cands) {
-    let n = crit.len;
+    let n = crit.len.min(MAX_CRIT); // always: a quadratic or cubic derivative
     // Split points t (lo, critical points, hi) with p, p' and p''/2 there.
-    let mut t = [0.0; CAP + 2];
-    let mut f = [0.0; CAP + 2];
-    let mut g = [0.0; CAP + 2];
-    let mut h = [0.0; CAP + 2];
-    let mut fraw = [0.0; CAP + 2];
-    let mut tiny = [false; CAP + 2];
+    let mut t = [0.0; MAX_CRIT + 2];
+    let mut f = [0.0; MAX_CRIT + 2];
+    let mut g = [0.0; MAX_CRIT + 2];
+    let mut h = [0.0; MAX_CRIT + 2];
+    let mut fraw = [0.0; MAX_CRIT + 2];
+    let mut tiny = [false; MAX_CRIT + 2];
     for k in 0..n + 2 {
         let x = if k == 0 {
             lo
@@ -660,8 +709,8 @@ fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64,
     }
 
     // One root per monotone piece with a strict sign change.
-    let mut root = [0.0; CAP + 1];
-    let mut found = [false; CAP + 1];
+    let mut root = [0.0; MAX_CRIT + 1];
+    let mut found = [false; MAX_CRIT + 1];
     let mut first = true;
     let mut defl = Cands::new();
     // Pending bracket (quartics: solved in interleaved pairs).
@@ -754,7 +803,7 @@ fn isolate<const D: usize>(c: &Coeffs, crit: &Cands, lo: f64, hi: f64, tol: f64,
 #[inline(always)]
 fn model_step(f: f64, g: f64, h: f64, dir: f64) -> f64 {
     let disc = g * g - 4.0 * h * f;
-    if !(disc >= 0.0) {
+    if disc.is_nan() || disc < 0.0 {
         return f64::NAN;
     }
     let q = -0.5 * (g + disc.sqrt().copysign(g));
@@ -913,17 +962,25 @@ impl Halley {
     }
 }
 
-/// The splitting point of the bracket `[a, b]`: the geometric mean when both ends have one sign
-/// and differ by more than a factor 16 (so a huge bracket narrows to the root's order of
-/// magnitude in a few steps), the midpoint otherwise.
+/// The splitting point of the bracket `[a, b]`: the midpoint when both ends have one sign and
+/// are within a factor 16 of each other, otherwise the midpoint of their bit patterns (as
+/// ordered integers), which halves the number of doubles in the bracket: from any bracket at
+/// most 64 such steps reach two adjacent floats, whatever the magnitudes involved.
 #[inline(always)]
 fn bisect(a: f64, b: f64) -> f64 {
-    if (a > 0.0 && b > 16.0 * a) || (b < 0.0 && a < 16.0 * b) {
-        // Same sign: the mean of the bit patterns, a cheap (piecewise log-linear) geometric
-        // mean, strictly between a and b.
-        f64::from_bits(a.abs().to_bits() / 2 + b.abs().to_bits() / 2).copysign(a)
-    } else {
+    if (a > 0.0 && b <= 16.0 * a) || (b < 0.0 && a >= 16.0 * b) {
         a + 0.5 * (b - a)
+    } else {
+        let key = |x: f64| -> i128 {
+            let bits = x.to_bits() as i64;
+            i128::from(if bits < 0 { -(bits & i64::MAX) } else { bits })
+        };
+        let m = (key(a) + key(b)).div_euclid(2);
+        if m < 0 {
+            f64::from_bits((-m) as u64 | (1u64 << 63))
+        } else {
+            f64::from_bits(m as u64)
+        }
     }
 }
 
@@ -969,6 +1026,51 @@ mod tests {
         c
     }
 
+    /// `p(x)` by compensated Horner (Graillat, Langlois, Louvet): about twice the working
+    /// precision, as a reference.
+    fn eval_comp(c: &[f64], x: f64) -> f64 {
+        let n = c.len();
+        let (mut s, mut e) = (c[n - 1], 0.0);
+        for i in (0..n - 1).rev() {
+            let p = s * x;
+            let pe = s.mul_add(x, -p); // exact error of the product
+            let t = p + c[i];
+            let bb = t - p;
+            let se = (p - (t - bb)) + (c[i] - bb); // exact error of the sum
+            e = e * x + (pe + se);
+            s = t;
+        }
+        s + e
+    }
+
+    /// The root of `c` next to `x`, by Newton with compensated evaluation.
+    fn reference_root(c: &[f64], x: f64) -> f64 {
+        let dc: Vec<f64> = (1..c.len()).map(|i| c[i] * i as f64).collect();
+        let mut r = x;
+        for _ in 0..4 {
+            let d = eval(&dc, r);
+            if d == 0.0 {
+                break;
+            }
+            r -= eval_comp(c, r) / d;
+        }
+        r
+    }
+
+    /// Error of `x` against the reference root, in ulps of the reference, and the root's
+    /// condition number `Σ|c_i||r|^i / (|r| |p'(r)|)`.
+    fn ulps_and_cond(c: &[f64], x: f64) -> (f64, f64) {
+        let r = reference_root(c, x);
+        let ulp = r.abs() * f64::EPSILON;
+        let dc: Vec<f64> = (1..c.len()).map(|i| c[i] * i as f64).collect();
+        let s: f64 = c
+            .iter()
+            .enumerate()
+            .map(|(i, ci)| ci.abs() * r.abs().powi(i as i32))
+            .sum();
+        ((x - r).abs() / ulp, s / (r.abs() * eval(&dc, r).abs()))
+    }
+
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
     }
@@ -1010,6 +1112,8 @@ mod tests {
     fn known_roots_random() {
         let mut rng = Rng(0x1234_5678);
         let mut max_err = 0.0f64;
+        let mut max_ulps_wc = 0.0f64; // well-conditioned roots (cond <= 10)
+        let mut max_ulps_rel = 0.0f64; // ulps / (1 + cond)
         let mut cases = 0;
         for deg in 1..=4usize {
             // Keep the spread of coefficients within the 1e-14 negligible-leading rule.
@@ -1033,6 +1137,16 @@ mod tests {
                     let e = rel(g, *w);
                     assert!(e <= 1e-9, "roots {r:?}, got {got:?}");
                     max_err = max_err.max(e);
+                    // Against the exact root of the rounded coefficients.
+                    let (ulps, cond) = ulps_and_cond(&c, g);
+                    assert!(
+                        ulps <= 4.0 + 4.0 * cond,
+                        "{c:?}: {g} is {ulps} ulps off, cond {cond}"
+                    );
+                    max_ulps_rel = max_ulps_rel.max(ulps / (1.0 + cond));
+                    if cond <= 10.0 {
+                        max_ulps_wc = max_ulps_wc.max(ulps);
+                    }
                 }
                 // Interval exactly [r_first, r_last]: both ends included.
                 let got = real_roots_in(&c, r[0], r[deg - 1]);
@@ -1047,7 +1161,11 @@ mod tests {
                 cases += 1;
             }
         }
-        println!("known_roots_random: {cases} cases, max relative error {max_err:e}");
+        println!(
+            "known_roots_random: {cases} cases, max relative error vs the constructed roots \
+             {max_err:e}; vs the exact roots of the rounded coefficients: {max_ulps_wc} ulps \
+             (cond <= 10), max ulps / (1 + cond) = {max_ulps_rel:.2}"
+        );
     }
 
     #[test]
@@ -1228,15 +1346,19 @@ mod tests {
         assert_roots(r, &[-1.0, 1.0], 1e-15);
     }
 
-    /// Real eigenvalues of the companion matrix (nalgebra Schur), compared with ours.
-    #[test]
-    fn cross_check_against_schur() {
+    /// Real eigenvalues of the companion matrix (nalgebra Schur, capped at 1000 iterations),
+    /// compared with ours on `n` random quartics of three families (uniform coefficients,
+    /// coefficients of spread magnitudes, products of random real factors): every Schur
+    /// eigenvalue with |Im| < 1e-7 that is separated from the others must be found, every
+    /// reported root must have a tiny residual. Returns (checked, separated real roots, max
+    /// distance to the Schur root, max residual).
+    fn schur_cross_check(n: usize, seed: u64) -> (usize, usize, f64, f64) {
         use nalgebra::{Matrix4, Schur};
-        let mut rng = Rng(2024);
-        let (mut checked, mut skipped, mut schur_roots) = (0usize, 0usize, 0usize);
+        let mut rng = Rng(seed);
+        let (mut checked, mut schur_roots) = (0usize, 0usize);
         let mut max_err = 0.0f64;
         let mut max_resid = 0.0f64;
-        for inst in 0..12_000 {
+        for inst in 0..n {
             let mut c = [0.0; 5];
             for ci in c.iter_mut() {
                 *ci = rng.range(-1.0, 1.0);
@@ -1245,7 +1367,6 @@ mod tests {
                 }
             }
             if inst % 3 == 2 {
-                // Quartic with known real roots plus noise: many real roots.
                 let r: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
                 let p = from_roots(&r, rng.range(0.5, 2.0) * rng.sign());
                 c.copy_from_slice(&p);
@@ -1259,26 +1380,15 @@ mod tests {
                 assert!(e <= 1e-9, "coeffs {c:?}: root {x} residual {e}");
                 max_resid = max_resid.max(e);
             }
+            let k = |i: usize| -c[i] / c[4];
+            #[rustfmt::skip]
             let m = Matrix4::new(
-                0.0,
-                0.0,
-                0.0,
-                -c[0] / c[4],
-                1.0,
-                0.0,
-                0.0,
-                -c[1] / c[4],
-                0.0,
-                1.0,
-                0.0,
-                -c[2] / c[4],
-                0.0,
-                0.0,
-                1.0,
-                -c[3] / c[4],
+                0.0, 0.0, 0.0, k(0),
+                1.0, 0.0, 0.0, k(1),
+                0.0, 1.0, 0.0, k(2),
+                0.0, 0.0, 1.0, k(3),
             );
             let Some(s) = Schur::try_new(m, f64::EPSILON, 1000) else {
-                skipped += 1;
                 continue;
             };
             let ev = s.complex_eigenvalues();
@@ -1304,10 +1414,131 @@ mod tests {
                 max_err = max_err.max(best);
             }
         }
-        assert!(checked > 10_000);
+        (checked, schur_roots, max_err, max_resid)
+    }
+
+    /// Schur cross-check, sized for the debug profile (nalgebra's Schur costs ~0.35 ms per
+    /// 4×4 matrix unoptimised); `cross_check_against_schur_full` runs 20,000 instances, and
+    /// `cross_check_sign_changes` checks 12,000 more quartics against an independent oracle.
+    #[test]
+    fn cross_check_against_schur() {
+        let (checked, roots, err, res) = schur_cross_check(1_500, 2024);
+        assert!(checked > 1_300);
         println!(
-            "schur: {checked} quartics ({skipped} skipped), {schur_roots} separated real \
-             roots, max |ours - schur| / max(1,|x|) = {max_err:e}, max residual {max_resid:e}"
+            "schur: {checked} quartics, {roots} separated real roots, \
+             max |ours - schur| / max(1,|x|) = {err:e}, max residual {res:e}"
         );
+    }
+
+    /// The full Schur cross-check (20,000 random quartics); about 7 s in debug, 0.1 s with
+    /// `--release`: `cargo test --release --lib poly -- --ignored`.
+    #[test]
+    #[ignore]
+    fn cross_check_against_schur_full() {
+        let (checked, roots, err, res) = schur_cross_check(20_000, 7);
+        assert!(checked > 19_000);
+        println!(
+            "schur (full): {checked} quartics, {roots} separated real roots, \
+             max |ours - schur| / max(1,|x|) = {err:e}, max residual {res:e}"
+        );
+    }
+
+    /// 12,000 random quartics (the three families of the Schur check) against an oracle that
+    /// shares nothing with the solver: compensated evaluation on a grid of 129 points over
+    /// Cauchy's root bound. Every grid cell whose ends have certified opposite signs (|p| well
+    /// above rounding) holds a real root, and a reported root must lie in it.
+    #[test]
+    fn cross_check_sign_changes() {
+        let mut rng = Rng(4242);
+        let (mut cells, mut instances) = (0usize, 0usize);
+        for inst in 0..12_000 {
+            let mut c = [0.0; 5];
+            for ci in c.iter_mut() {
+                *ci = rng.range(-1.0, 1.0);
+                if inst % 3 == 1 {
+                    *ci *= 10f64.powf(rng.range(-3.0, 3.0));
+                }
+            }
+            if inst % 3 == 2 {
+                let r: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
+                let p = from_roots(&r, rng.range(0.5, 2.0) * rng.sign());
+                c.copy_from_slice(&p);
+            }
+            if c[4].abs() < 1e-3 {
+                continue;
+            }
+            instances += 1;
+            let got = real_roots(&c);
+            let bound = 1.0 + c[..4].iter().map(|x| (x / c[4]).abs()).fold(0.0, f64::max);
+            let n = 128;
+            let grid = |k: usize| bound * (2.0 * k as f64 / n as f64 - 1.0);
+            let certified = |x: f64| {
+                let v = eval_comp(&c, x);
+                let s: f64 = (0..5).map(|i| c[i].abs() * x.abs().powi(i as i32)).sum();
+                if v.abs() > 1e-12 * s { v.signum() } else { 0.0 }
+            };
+            let mut prev = certified(grid(0));
+            for k in 1..=n {
+                let (a, b) = (grid(k - 1), grid(k));
+                let cur = certified(b);
+                if prev * cur < 0.0 {
+                    cells += 1;
+                    assert!(
+                        got.iter().any(|x| x >= a && x <= b),
+                        "coeffs {c:?}: sign change in [{a}, {b}], roots {got:?}"
+                    );
+                }
+                if cur != 0.0 {
+                    prev = cur;
+                }
+            }
+        }
+        assert!(instances > 10_000);
+        println!("sign-change oracle: {instances} quartics, {cells} certified cells, none missed");
+    }
+
+    /// Roots of very different magnitudes (a small leading coefficient) together with a close
+    /// pair: the closed-form cubic for the critical points loses the pair to cancellation, the
+    /// deflation must not.
+    #[test]
+    fn disparate_magnitudes_and_close_pairs() {
+        // c4 x^4 + (x - 1)(x - 1.01)(x + 2): roots ≈ -1/c4, -2, 1, 1.01.
+        for c4 in [1e-13, 1e-11, 1e-9] {
+            let mut c = from_roots(&[1.0, 1.01, -2.0], 1.0);
+            c.push(c4);
+            let got = real_roots(&c);
+            assert_eq!(got.len(), 4, "c4 = {c4}: {got:?}");
+            assert!(rel(got.as_slice()[0], -1.0 / c4) < 1e-6, "{got:?}");
+            for (g, w) in got.as_slice()[1..].iter().zip([-2.0, 1.0, 1.01]) {
+                assert!((g - w).abs() < 1e-6, "c4 = {c4}: {got:?}");
+            }
+        }
+        let mut rng = Rng(77);
+        let mut max_pair = 0.0f64;
+        for _ in 0..4000 {
+            let big = rng.sign() * 10f64.powf(rng.range(3.0, 12.0));
+            let a = rng.sign() * rng.range(0.5, 2.0);
+            let b = rng.sign() * rng.range(0.5, 2.0);
+            if (a - b).abs() < 0.1 {
+                continue;
+            }
+            let sep = 10f64.powf(rng.range(-5.0, -2.0));
+            let lead = rng.sign() * 10f64.powf(rng.range(-3.0, 3.0));
+            let c = from_roots(&[big, a, a + sep, b], lead);
+            let got = real_roots(&c);
+            let mut want = [big, a, a + sep, b];
+            want.sort_by(f64::total_cmp);
+            assert_eq!(got.len(), 4, "roots {want:?}: got {got:?}");
+            for (g, w) in got.iter().zip(&want) {
+                let e = (g - w).abs();
+                if *w == a || *w == a + sep {
+                    assert!(e <= 0.05 * sep, "roots {want:?}: got {got:?}");
+                    max_pair = max_pair.max(e / sep);
+                } else {
+                    assert!(e <= 1e-9 * w.abs(), "roots {want:?}: got {got:?}");
+                }
+            }
+        }
+        println!("close pairs next to a huge root: max error / separation {max_pair:e}");
     }
 }

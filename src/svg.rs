@@ -305,7 +305,7 @@ fn object_fit(pp: &PolygonPlot) -> ObjectTransform {
 /// Left: the object panel (polygon mode, the paper's Figs. 4b and 5b) or the force-space panel
 /// (wrench mode). Right: the distances to the faces of P_w as functions of τ4 with Q, R_fc,
 /// R_edge and the optimum (Figs. 4a and 5a). Without force closure the curves and ranges are
-/// still drawn, without an optimum, under a note "no force closure: <reason>".
+/// still drawn, without an optimum, under a note `no force closure: <reason>`.
 pub fn render(input: &PlotInput) -> String {
     let mut s = Svg::default();
     let sol = input.solution;
@@ -656,11 +656,13 @@ fn curve_panel(s: &mut Svg, input: &PlotInput) {
         a.dist[0] - (a.dist[1] - a.dist[0]),
         a.dist[1] + (a.dist[1] - a.dist[0]),
     ];
+    let mut drawn: Vec<[f64; 2]> = Vec::with_capacity(5 * c.taus.len());
     for (i, name) in CURVE_NAMES.iter().enumerate() {
         let mut d = String::with_capacity(c.taus.len() * 16);
         for (k, &t) in c.taus.iter().enumerate() {
             let v = c.value(i, t).clamp(lim[0], lim[1]);
             let p = a.map(t, v);
+            drawn.push(p);
             let _ = write!(
                 d,
                 "{}{} {}",
@@ -781,15 +783,57 @@ fn curve_panel(s: &mut Svg, input: &PlotInput) {
         let plateau = sol
             .plateau
             .map(|pl| format!("plateau {} to {}", num(pl.min, 4), num(pl.max, 4)));
-        let lines = 1.0 + f64::from(u8::from(plateau.is_some()));
-        // Above the marker unless too close to the top, centred on it, inside the plot.
-        let width = text_width(&label, 14.0, true);
-        let lx = (p[0] - 0.5 * width).clamp(PLOT_LEFT + 6.0, PLOT_RIGHT - 6.0 - width);
-        let ly = if p[1] - 14.0 - 17.0 * (lines - 1.0) < top + 30.0 {
-            p[1] + 26.0
-        } else {
-            p[1] - 14.0 - 17.0 * (lines - 1.0)
-        };
+        // The label box: the candidate position (around the marker, inside the plot) that
+        // covers the fewest curve points; ties go to the first (above, centred).
+        let width = text_width(&label, 14.0, true)
+            .max(plateau.as_ref().map_or(0.0, |l| text_width(l, 13.0, false)));
+        let height = if plateau.is_some() { 38.0 } else { 21.0 };
+        let mut cands = Vec::with_capacity(12);
+        for gap in [10.0, 36.0] {
+            cands.extend([
+                (p[0] - 0.5 * width, p[1] - gap - 2.0 - height),
+                (p[0] + gap, p[1] - gap - height),
+                (p[0] - gap - width, p[1] - gap - height),
+                (p[0] - 0.5 * width, p[1] + gap + 2.0),
+                (p[0] + gap, p[1] + gap),
+                (p[0] - gap - width, p[1] + gap),
+            ]);
+        }
+        let mut best = (usize::MAX, 0.0, 0.0);
+        for (x, y) in cands {
+            let x = x.clamp(PLOT_LEFT + 4.0, PLOT_RIGHT - 4.0 - width);
+            let y = y.clamp(top + 4.0, PLOT_BOTTOM - 4.0 - height);
+            let hit = |q: &[f64; 2]| {
+                q[0] >= x - 4.0
+                    && q[0] <= x + width + 4.0
+                    && q[1] >= y - 4.0
+                    && q[1] <= y + height + 4.0
+            };
+            // Covering Q (the last curve drawn) costs most.
+            let q_from = drawn.len() - c.taus.len();
+            let mut score = drawn[..q_from].iter().filter(|q| hit(q)).count()
+                + 5 * drawn[q_from..].iter().filter(|q| hit(q)).count();
+            // Never over the marker itself.
+            if (p[0] - (x + 0.5 * width)).abs() < 0.5 * width + 8.0
+                && (p[1] - (y + 0.5 * height)).abs() < 0.5 * height + 8.0
+            {
+                score += 10_000;
+            }
+            if score < best.0 {
+                best = (score, x, y);
+            }
+        }
+        let (_, bx, by) = best;
+        let _ = writeln!(
+            s.out,
+            "<rect id=\"optimum-label-bg\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" \
+             rx=\"3\" fill=\"#ffffff\" fill-opacity=\"0.85\"/>",
+            px(bx),
+            px(by),
+            px(width),
+            px(height)
+        );
+        let (lx, ly) = (bx + 0.0, by + 16.0);
         let halo = "stroke=\"#ffffff\" stroke-width=\"4\" stroke-linejoin=\"round\" \
                     paint-order=\"stroke\"";
         s.text(
@@ -1091,13 +1135,10 @@ fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
         .iter()
         .map(|ct| FingerGeometry::new(tr.map(ct.point), pdir(poly.inward_normal(ct.edge))))
         .collect();
-    let optimal = (sol.force_closure)
-        .then_some(sol.tau)
-        .flatten()
-        .map(|t| {
-            let p = tr.map(poly.point_at(e4, pp.fourth.at(t)));
-            FingerGeometry::new(p, pdir(poly.inward_normal(e4)))
-        });
+    let optimal = sol.force_closure.then_some(sol.tau).flatten().map(|t| {
+        let p = tr.map(poly.point_at(e4, pp.fourth.at(t)));
+        FingerGeometry::new(p, pdir(poly.inward_normal(e4)))
+    });
     let c = tr.map(pp.center);
     let mut obs = Obstacles::default();
     obs.points.push((c, 8.0));
@@ -1241,7 +1282,7 @@ fn force_panel(s: &mut Svg, input: &PlotInput) {
         "id=\"force-title\" text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\"",
         "Force space: P_f and its bounds",
     );
-    let sub = match sol.force.q_f_pair {
+    let mut sub = match sol.force.q_f_pair {
         Some(pq) => format!(
             "Q_f = {} (f{} f{})",
             num(sol.force.q_f, 4),
@@ -1250,6 +1291,15 @@ fn force_panel(s: &mut Svg, input: &PlotInput) {
         ),
         None => "the forces do not positively span the plane".to_string(),
     };
+    if let Some(cl) = sol.class {
+        let _ = write!(
+            sub,
+            ", C{}{} = {}",
+            cl.pair[0] + 1,
+            cl.pair[1] + 1,
+            num(cl.c_ij, 4)
+        );
+    }
     s.text(
         cx,
         74.0,
@@ -1321,18 +1371,6 @@ fn force_panel(s: &mut Svg, input: &PlotInput) {
             pj,
             "id=\"internal-bound\" stroke=\"#c0392b\" stroke-width=\"2.5\" \
              stroke-dasharray=\"10 4 2 4\"",
-        );
-        // Label at the chord's midpoint, on the side away from the origin... unless that is
-        // outside the circle: the midpoint itself is inside, so offset towards the origin.
-        let mid = [0.5 * (pi[0] + pj[0]), 0.5 * (pi[1] + pj[1])];
-        let to_c = unit([cx - mid[0], cy - mid[1]]).unwrap_or([0.0, 1.0]);
-        let lp = add(mid, to_c, 16.0);
-        s.text(
-            lp[0],
-            lp[1] + 4.5,
-            "text-anchor=\"middle\" font-size=\"13\" fill=\"#922b21\" font-weight=\"bold\" \
-             stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\"",
-            &format!("C{}{} = {}", i + 1, j + 1, num(cl.c_ij, 4)),
         );
     }
     // Forces.

@@ -649,8 +649,8 @@ impl Faces {
             } else {
                 (0.0, 0.0, 0.0)
             };
-            for k in 0..4 {
-                g[f][k] = sigma * self.det[f][k] - t * (ex * self.nx[f][k] + ey * self.ny[f][k]);
+            for (k, gk) in g[f].iter_mut().enumerate() {
+                *gk = sigma * self.det[f][k] - t * (ex * self.nx[f][k] + ey * self.ny[f][k]);
             }
             h[f] = -t * ez * z;
         }
@@ -821,7 +821,7 @@ mod tests {
         let mut s = 13u64;
         for _ in 0..3000 {
             let alphas: [f64; 4] = std::array::from_fn(|k| {
-                (k as f64 * 1.5708 + lcg(&mut s) - 0.5).rem_euclid(std::f64::consts::TAU)
+                (k as f64 * std::f64::consts::FRAC_PI_2 + lcg(&mut s) - 0.5).rem_euclid(std::f64::consts::TAU)
             });
             let c: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) - 0.5);
             let tau: [f64; 4] = std::array::from_fn(|k| c[k] + 0.3 * (lcg(&mut s) - 0.5));

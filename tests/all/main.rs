@@ -4,4 +4,6 @@ mod cli;
 mod cross_check;
 mod oracle;
 mod paper;
+mod plot;
 mod rng;
+mod synth;

@@ -1,6 +1,8 @@
 //! The paper's two worked examples (§IV) as golden tests of the library, to the paper's printed
 //! precision (its inputs are themselves rounded to four decimals, so 2e-4).
 
+#![allow(clippy::approx_constant)] // the paper's inputs are rounded (1.5708 for π/2)
+
 use grasp4::cases::Case;
 use grasp4::range::Interval;
 use grasp4::solver::{FourthFinger, solve};
