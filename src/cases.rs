@@ -154,12 +154,16 @@ impl Crossings {
 /// `faces[p]` is D_p (0-based), `feasible` is R_edge ∩ R_fc (non-empty).
 pub fn paper_procedure(
     faces: &[FaceDistance; 3],
-    cross: &Crossings,
     r_fc: &ForceClosureRange,
     class: Classification,
     feasible: Interval,
 ) -> PaperOutcome {
     let range = r_fc.range;
+    // The crossings it needs, on the whole of R_fc, computed on first use.
+    let mut cache: [Option<Roots>; 3] = [None; 3];
+    let mut cross = |a: usize, b: usize| -> Roots {
+        *cache[a + b - 1].get_or_insert_with(|| faces[a].crossings(&faces[b], range.min, range.max))
+    };
     let toward_infinity = if range.max.is_infinite() {
         f64::INFINITY
     } else {
@@ -189,13 +193,13 @@ pub fn paper_procedure(
             };
             if j != kk {
                 let i = 3 - j - kk;
-                for t in cross.of(j, kk).iter() {
+                for t in cross(j, kk).iter() {
                     push(Step::Prime(j, kk), t, &mut cands);
                     // Step 3: a) D_i(τ') ≥ D_j(τ') = D_k(τ') → τ' is a candidate (kept);
                     // b) otherwise solve D_i = D_j and D_i = D_k.
                     if faces[i].eval(t) < faces[j].eval(t) {
                         for (x, y) in [(i, j), (i, kk)] {
-                            for t2 in cross.of(x, y).iter() {
+                            for t2 in cross(x, y).iter() {
                                 push(Step::Second(x, y), t2, &mut cands);
                             }
                         }
@@ -207,7 +211,7 @@ pub fn paper_procedure(
                 // Step 2 is undefined (the face that vanishes at the finite end is the one
                 // that tends to C_ij): fall back to D_k against both others.
                 for x in (0..3).filter(|&x| x != kk) {
-                    for t2 in cross.of(x, kk).iter() {
+                    for t2 in cross(x, kk).iter() {
                         push(Step::Second(x, kk), t2, &mut cands);
                     }
                 }

@@ -14,7 +14,9 @@
 //! The closure of the set where all signs agree is an interval, possibly unbounded on one side.
 
 use crate::math::{EPS_COEFF, cross2};
-use crate::wrench::{Wrench, det_wrenches};
+use crate::wrench::Wrench;
+#[cfg(test)]
+use crate::wrench::det_wrenches;
 
 /// A closed interval of τ4; `f64::NEG_INFINITY` / `f64::INFINITY` for unbounded ends.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,14 +122,30 @@ pub enum EmptyRange {
 /// # Errors
 /// [`EmptyRange`] when no τ4 gives force closure.
 pub fn force_closure_range(w: &[Wrench; 3], alpha4: f64) -> Result<ForceClosureRange, EmptyRange> {
-    let beta4 = -det_wrenches(w[0], w[1], w[2]);
+    let f = [
+        w[0].force(),
+        w[1].force(),
+        w[2].force(),
+        [alpha4.cos(), alpha4.sin()],
+    ];
+    force_closure_range_of_forces(w, &f)
+}
+
+/// [`force_closure_range`] with the four unit forces already computed (`f[i]` is the force of
+/// `w[i]`, `f[3]` the fourth).
+pub fn force_closure_range_of_forces(
+    w: &[Wrench; 3],
+    f: &[[f64; 2]; 4],
+) -> Result<ForceClosureRange, EmptyRange> {
+    let v3 = |i: usize| [f[i][0], f[i][1], w[i].tau];
+    let beta4 = -crate::math::det3(v3(0), v3(1), v3(2));
     // Scale of the terms of β4, for a relative zero test.
     let scale4 = w.iter().map(|x| 1.0 + x.tau.abs()).product::<f64>();
     if beta4.abs() <= EPS_COEFF * scale4 {
         return Err(EmptyRange::FixedCoplanar);
     }
     let sign = beta4.signum();
-    let f4 = [alpha4.cos(), alpha4.sin()];
+    let f4 = f[3];
     let mut lo = f64::NEG_INFINITY;
     let mut hi = f64::INFINITY;
     let mut lo_face = None;
@@ -135,16 +153,17 @@ pub fn force_closure_range(w: &[Wrench; 3], alpha4: f64) -> Result<ForceClosureR
     let mut candidates = [None; 3];
     for (p, candidate) in candidates.iter_mut().enumerate() {
         // The two fixed wrenches other than p, in increasing index order, and the sign of β_p.
-        let (a, b) = match p {
-            0 => (w[1], w[2]),
-            1 => (w[0], w[2]),
-            _ => (w[0], w[1]),
+        let (ia, ib) = match p {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
         };
+        let (a, b) = (w[ia], w[ib]);
         let s = if p == 1 { -1.0 } else { 1.0 };
         // β_p(τ) = s · det(a, b, w4(τ)) = s · (w4 · (a × b)) = u + v τ.
-        let ab = crate::math::cross3(a.vector(), b.vector());
+        let ab = crate::math::cross3(v3(ia), v3(ib));
         let u = s * (f4[0] * ab[0] + f4[1] * ab[1]);
-        let v = s * cross2(a.force(), b.force());
+        let v = s * cross2(f[ia], f[ib]);
         let su = sign * u;
         let sv = sign * v;
         let scale = (1.0 + a.tau.abs()) * (1.0 + b.tau.abs());

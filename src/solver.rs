@@ -26,7 +26,7 @@ use crate::cases::{Classification, Crossings, PaperOutcome, classify, paper_proc
 use crate::force::{ForceSpace, chord_distance, same_direction};
 use crate::math::{EPS_FORCE_CLOSURE, EPS_QUALITY};
 use crate::poly::real_roots_in;
-use crate::range::{EmptyRange, ForceClosureRange, Interval, force_closure_range};
+use crate::range::{EmptyRange, ForceClosureRange, Interval, force_closure_range_of_forces};
 use crate::wrench::{FaceDistance, Wrench, plane_distance};
 
 /// The problem of §III in wrench space: three fixed wrenches, the direction of the fourth force
@@ -138,11 +138,23 @@ pub struct Solution {
 /// The face distances D_p of the faces through w4 (0-based p: the face opposite fixed finger
 /// p), oriented positive inside.
 pub fn faces(fixed: &[Wrench; 3], alpha4: f64, sign: f64) -> [FaceDistance; 3] {
+    let f = [
+        fixed[0].force(),
+        fixed[1].force(),
+        fixed[2].force(),
+        [alpha4.cos(), alpha4.sin()],
+    ];
+    faces_from_forces(&f, fixed, sign)
+}
+
+/// [`faces`] from the four unit forces.
+fn faces_from_forces(f: &[[f64; 2]; 4], fixed: &[Wrench; 3], sign: f64) -> [FaceDistance; 3] {
+    let t = [fixed[0].tau, fixed[1].tau, fixed[2].tau];
     // β_p = s_p det(a, b, w4) with s = (+, −, +) (see `range`).
     [
-        FaceDistance::new(fixed[1], fixed[2], alpha4, sign),
-        FaceDistance::new(fixed[0], fixed[2], alpha4, -sign),
-        FaceDistance::new(fixed[0], fixed[1], alpha4, sign),
+        FaceDistance::from_forces(f[1], t[1], f[2], t[2], f[3], sign),
+        FaceDistance::from_forces(f[0], t[0], f[2], t[2], f[3], -sign),
+        FaceDistance::from_forces(f[0], t[0], f[1], t[1], f[3], sign),
     ]
 }
 
@@ -205,7 +217,13 @@ pub fn solve(problem: &FourthFinger) -> Solution {
         sol.reason = Some(NoForceClosure::ForcesDoNotSpan);
         return sol;
     }
-    let r_fc = match force_closure_range(fixed, problem.alpha) {
+    let forces = [
+        fixed[0].force(),
+        fixed[1].force(),
+        fixed[2].force(),
+        [problem.alpha.cos(), problem.alpha.sin()],
+    ];
+    let r_fc = match force_closure_range_of_forces(fixed, &forces) {
         Ok(r) => r,
         Err(EmptyRange::FixedCoplanar) => {
             sol.reason = Some(NoForceClosure::FixedCoplanar);
@@ -218,21 +236,18 @@ pub fn solve(problem: &FourthFinger) -> Solution {
     };
     sol.r_fc = Some(r_fc);
     sol.class = classify(&r_fc, &sol.force);
-    let d0 = plane_distance(
-        fixed[0].vector(),
-        fixed[1].vector(),
-        fixed[2].vector(),
-        [0.0; 3],
-    )
-    .abs();
+    let v3 = |i: usize| [forces[i][0], forces[i][1], fixed[i].tau];
+    let d0 = plane_distance(v3(0), v3(1), v3(2), [0.0; 3]).abs();
     sol.fixed_face = Some(d0);
     let Some(feasible) = r_fc.range.intersect(&problem.edge_range) else {
         sol.reason = Some(NoForceClosure::EdgeOutsideRange);
         return sol;
     };
     sol.feasible = Some(feasible);
-    let faces = faces(fixed, problem.alpha, r_fc.sign);
-    let cross = Crossings::new(&faces, r_fc.range);
+    let faces = faces_from_forces(&forces, fixed, r_fc.sign);
+    // The solver needs the crossings on F only (narrow, fast); the paper's procedure computes
+    // the ones it needs on R_fc itself.
+    let cross = Crossings::new(&faces, feasible);
     let opt = optimise(fixed, problem.alpha, &faces, &cross, d0, feasible);
     sol.candidates = opt.candidates;
     let q = opt.quality;
@@ -247,7 +262,7 @@ pub fn solve(problem: &FourthFinger) -> Solution {
         sol.reason = Some(NoForceClosure::TouchesBoundary);
     }
     if let Some(class) = sol.class {
-        let paper = paper_procedure(&faces, &cross, &r_fc, class, feasible);
+        let paper = paper_procedure(&faces, &r_fc, class, feasible);
         sol.paper_quality = Some(true_quality(&faces, d0, paper.tau));
         sol.paper = Some(paper);
     }

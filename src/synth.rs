@@ -383,10 +383,14 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
             let ub = box_upper_bound(&search.alphas(&set), &iv).min(qfs[s]);
             search.boxes += 1;
             let centre = iv.map(|i| 0.5 * (i.min + i.max));
-            search.ascend(s, centre);
             if ub <= search.best_q + tol {
+                // Its bound cannot beat the incumbent: no need for an incumbent from it.
                 search.dropped_bound = search.dropped_bound.max(ub);
-            } else if search.relaxation_alive(s, &iv, tol) {
+            } else if {
+                search.ascend(s, centre);
+                ub > search.best_q + tol
+            } && search.relaxation_alive(s, &iv, tol)
+            {
                 heap.push(BoxNode {
                     ub,
                     seq,
@@ -821,7 +825,8 @@ mod tests {
         let mut s = 13u64;
         for _ in 0..3000 {
             let alphas: [f64; 4] = std::array::from_fn(|k| {
-                (k as f64 * std::f64::consts::FRAC_PI_2 + lcg(&mut s) - 0.5).rem_euclid(std::f64::consts::TAU)
+                (k as f64 * std::f64::consts::FRAC_PI_2 + lcg(&mut s) - 0.5)
+                    .rem_euclid(std::f64::consts::TAU)
             });
             let c: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) - 0.5);
             let tau: [f64; 4] = std::array::from_fn(|k| c[k] + 0.3 * (lcg(&mut s) - 0.5));

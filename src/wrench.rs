@@ -86,17 +86,40 @@ impl FaceDistance {
     /// with the sign `sign` (±1) applied to the numerator (eq. (3) gives the distance up to sign:
     /// "the sign of k1 and k2 must be taken together").
     pub fn new(w1: Wrench, w2: Wrench, alpha3: f64, sign: f64) -> Self {
-        let (a1, a2, a3) = (w1.alpha, w2.alpha, alpha3);
-        let (t1, t2) = (w1.tau, w2.tau);
-        let (s1, s2, s3) = (a1.sin(), a2.sin(), a3.sin());
-        let (c1, c2, c3) = (a1.cos(), a2.cos(), a3.cos());
-        let k1 = (a3 - a2).sin() * t1 + (a1 - a3).sin() * t2;
-        let k2 = (a2 - a1).sin();
+        Self::from_forces(
+            w1.force(),
+            w1.tau,
+            w2.force(),
+            w2.tau,
+            [alpha3.cos(), alpha3.sin()],
+            sign,
+        )
+    }
+
+    /// As [`FaceDistance::new`], from the unit forces `f_i = (cos α_i, sin α_i)` (no
+    /// trigonometry: `sin(α_b − α_a) = f_a × f_b`).
+    #[inline]
+    pub fn from_forces(
+        f1: [f64; 2],
+        t1: f64,
+        f2: [f64; 2],
+        t2: f64,
+        f3: [f64; 2],
+        sign: f64,
+    ) -> Self {
+        let [c1, s1] = f1;
+        let [c2, s2] = f2;
+        let [c3, s3] = f3;
+        let s32 = c2 * s3 - s2 * c3; // sin(α3 − α2)
+        let s13 = c3 * s1 - s3 * c1; // sin(α1 − α3)
+        let s21 = c1 * s2 - s1 * c2; // sin(α2 − α1)
+        let k1 = s32 * t1 + s13 * t2;
+        let k2 = s21;
         let k3 = (s3 - s2) * t1 + (s1 - s3) * t2;
         let k4 = s2 - s1;
         let k5 = (c3 - c2) * t1 + (c1 - c3) * t2;
         let k6 = c2 - c1;
-        let k7 = (a2 - a1).sin() + (a3 - a2).sin() + (a1 - a3).sin();
+        let k7 = s21 + s32 + s13;
         FaceDistance {
             k: [sign * k1, sign * k2, k3, k4, k5, k6, k7],
         }
