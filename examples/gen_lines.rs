@@ -48,7 +48,9 @@ fn polygon_line(rng: &mut Rng, i: u64, out: &mut String) {
         .map(|k| {
             let a = (k as f64 + 0.1 + 0.8 * rng.unit()) * std::f64::consts::TAU / n as f64;
             let rr = r * rng.range(0.75, 1.25);
-            [cx + rr * a.cos(), cy + rr * a.sin()]
+            // Rounded as printed, so that `point` contacts lie on the printed edges.
+            let round = |x: f64| (x * 1e6).round() / 1e6;
+            [round(cx + rr * a.cos()), round(cy + rr * a.sin())]
         })
         .collect();
     let _ = write!(out, "{{\"name\":\"p{i}\",\"vertices\":[");
@@ -61,23 +63,33 @@ fn polygon_line(rng: &mut Rng, i: u64, out: &mut String) {
         out.push_str(",\"lambda\":\"gyration\"");
     }
     out.push_str(",\"fingers\":[");
+    // Mostly edges spread around the polygon (force closure is then likely), sometimes any.
+    let start = rng.below(n);
+    let spread = rng.below(4) != 0;
+    let edge = |k: usize, rng: &mut Rng| {
+        if spread {
+            (start + (k * n).div_ceil(4)) % n
+        } else {
+            rng.below(n)
+        }
+    };
     for k in 0..3 {
         let sep = if k > 0 { "," } else { "" };
-        let e = rng.below(n);
+        let e = edge(k, rng);
         let at = rng.range(0.05, 0.95);
         if rng.below(8) == 0 {
             let (a, b) = (verts[e], verts[(e + 1) % n]);
             let p = [a[0] + at * (b[0] - a[0]), a[1] + at * (b[1] - a[1])];
             let _ = write!(
                 out,
-                "{sep}{{\"edge\":{e},\"point\":[{:.9},{:.9}]}}",
+                "{sep}{{\"edge\":{e},\"point\":[{:.12},{:.12}]}}",
                 p[0], p[1]
             );
         } else {
             let _ = write!(out, "{sep}{{\"edge\":{e},\"at\":{at:.6}}}");
         }
     }
-    let e4 = rng.below(n);
+    let e4 = edge(3, rng);
     let _ = write!(out, "],\"fourth\":{{\"edge\":{e4}");
     if rng.below(10) == 0 {
         let _ = write!(out, ",\"margin\":{:.3}", rng.range(0.0, 0.1));
@@ -86,22 +98,34 @@ fn polygon_line(rng: &mut Rng, i: u64, out: &mut String) {
 }
 
 fn wrench_line(rng: &mut Rng, i: u64, out: &mut String) {
+    use std::f64::consts::{FRAC_PI_2, TAU};
     use std::fmt::Write as _;
     let _ = write!(out, "{{\"name\":\"w{i}\",\"fingers\":[");
+    // Directions roughly a quarter turn apart (the forces then span the plane), or random.
+    let base = rng.range(0.0, TAU);
+    let spread = rng.below(4) != 0;
+    let alpha = |k: usize, rng: &mut Rng| {
+        let a = if spread {
+            base + k as f64 * FRAC_PI_2 + rng.range(-0.6, 0.6)
+        } else {
+            rng.range(0.0, TAU)
+        };
+        a.rem_euclid(TAU)
+    };
     for k in 0..3 {
         let sep = if k > 0 { "," } else { "" };
+        let a = alpha(k, rng);
         let _ = write!(
             out,
-            "{sep}{{\"alpha\":{:.6},\"tau\":{:.6}}}",
-            rng.range(0.0, std::f64::consts::TAU),
+            "{sep}{{\"alpha\":{a:.6},\"tau\":{:.6}}}",
             rng.range(-1.0, 1.0)
         );
     }
+    let a4 = alpha(3, rng);
     let (a, b) = (rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
     let _ = write!(
         out,
-        "],\"fourth\":{{\"alpha\":{:.6},\"tau_range\":[{:.6},{:.6}]}}}}",
-        rng.range(0.0, std::f64::consts::TAU),
+        "],\"fourth\":{{\"alpha\":{a4:.6},\"tau_range\":[{:.6},{:.6}]}}}}",
         a.min(b),
         a.max(b)
     );

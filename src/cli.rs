@@ -1,13 +1,15 @@
-//! Flags (clap) and the driver: inputs in, one record per input out, a meaningful exit code.
+//! Flags (clap) and the commands: inputs in, one record per input out, a meaningful exit code.
 //!
-//! Exit codes: 0 = every input has an optimum; 1 = some valid input has no force-closure
-//! position; 2 = bad input or usage (the worst code of a batch wins).
+//! Exit codes: 0 = every input has an optimum (`solve`) or is force closure (`quality`);
+//! 1 = some valid input has no force closure; 2 = bad input or usage (the worst code of a batch
+//! wins).
 
-use crate::input::{self, InputFormat, Loaded};
-use crate::output::{self, Format};
-use anyhow::{Context, Result};
+use crate::batch::{self, Good, Outcome, Settings, Task};
+use crate::input::{self, EdgeSel, InputFormat, LoadOptions};
+use crate::output::{self, Format, Precision};
+use anyhow::Result;
 use clap::{Parser, Subcommand};
-use std::io::{BufWriter, Read, Write};
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -23,13 +25,24 @@ pub struct Cli {
 enum Command {
     /// Optimal position of the fourth finger, given three fingers and its edge.
     Solve(SolveArgs),
+    /// Ferrari–Canny quality Q of a given grasp (any number of fingers).
+    Quality(QualityArgs),
 }
 
+/// Inputs, output and batch flags shared by the commands.
 #[derive(clap::Args, Debug)]
-struct SolveArgs {
-    /// Problem files (.toml or .json); `-` reads standard input.
-    #[arg(required = true, value_name = "FILE")]
+struct Common {
+    /// Problem files (.toml or .json) or directories (every .toml/.json file under it,
+    /// recursively, sorted by path); `-` reads standard input.
+    #[arg(
+        required_unless_present = "lines",
+        conflicts_with = "lines",
+        value_name = "FILE"
+    )]
     files: Vec<PathBuf>,
+    /// Read one JSON problem per line (JSON Lines) from FILE, or `-` for standard input.
+    #[arg(long, value_name = "FILE")]
+    lines: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Json)]
     format: Format,
@@ -39,14 +52,29 @@ struct SolveArgs {
     /// Format of standard input (`-`); files use their extension.
     #[arg(long, value_enum, default_value_t = InputFormat::Toml)]
     input_format: InputFormat,
+    /// Worker threads (default: all cores). The output does not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=4096))]
+    jobs: Option<u64>,
+    /// Print counts (solved / no force closure / bad; for `solve` also solved per case) on
+    /// stderr at the end.
+    #[arg(long)]
+    summary: bool,
 }
 
-/// Severity of one input's outcome, ordered so that the worst wins.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-enum Outcome {
-    Solved = 0,
-    NoForceClosure = 1,
-    Bad = 2,
+#[derive(clap::Args, Debug)]
+struct SolveArgs {
+    #[command(flatten)]
+    common: Common,
+    /// The edge for the fourth finger: an index, or `any` (try every edge, report the best);
+    /// replaces the files' `fourth.edge`.
+    #[arg(long, value_name = "EDGE|any")]
+    fourth_edge: Option<EdgeSel>,
+}
+
+#[derive(clap::Args, Debug)]
+struct QualityArgs {
+    #[command(flatten)]
+    common: Common,
 }
 
 /// Parses the flags and runs the command.
@@ -61,7 +89,25 @@ pub fn run() -> Result<ExitCode> {
         }
     };
     let result = match cli.command {
-        Command::Solve(args) => solve(args),
+        Command::Solve(args) => {
+            let task = SolveTask {
+                format: args.common.format,
+                decimals: args.common.precision,
+                precision: Precision::new(args.common.precision),
+                opts: LoadOptions {
+                    fourth_edge: args.fourth_edge,
+                },
+            };
+            run_task(&task, &args.common)
+        }
+        Command::Quality(args) => {
+            let task = QualityTask {
+                format: args.common.format,
+                decimals: args.common.precision,
+                precision: Precision::new(args.common.precision),
+            };
+            run_task(&task, &args.common)
+        }
     };
     // Report failures here rather than in `main`, whose `eprintln!` panics when stderr is a
     // closed pipe. A broken stdout pipe (e.g. `grasp4 solve … | head`) ends quietly.
@@ -76,57 +122,107 @@ pub fn run() -> Result<ExitCode> {
     })
 }
 
-fn read_source(path: &PathBuf, stdin_format: InputFormat) -> Result<(String, InputFormat)> {
-    if path.as_os_str() == "-" {
-        let mut s = String::new();
-        std::io::stdin()
-            .read_to_string(&mut s)
-            .context("cannot read standard input")?;
-        return Ok((s, stdin_format));
-    }
-    let format = InputFormat::from_path(path)?;
-    let text = std::fs::read_to_string(path).context("cannot read file")?;
-    Ok((text, format))
+fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {
+    let settings = Settings {
+        format: c.format,
+        jobs: c.jobs.map(|j| j as usize).unwrap_or(0),
+        summary: c.summary,
+        stdin_format: c.input_format,
+    };
+    let stdout = std::io::stdout();
+    let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
+    let worst = match &c.lines {
+        Some(path) => batch::run_lines(task, &settings, path, &mut out)?,
+        None => batch::run_files(task, &settings, &c.files, &mut out)?,
+    };
+    Ok(ExitCode::from(worst as u8))
 }
 
-fn solve(args: SolveArgs) -> Result<ExitCode> {
-    let stdout = std::io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    let mut worst = Outcome::Solved;
-    for path in &args.files {
-        let name = path.display().to_string();
-        let loaded: Result<Loaded> = read_source(path, args.input_format)
-            .and_then(|(text, format)| input::load(&text, format));
-        let loaded = match loaded {
-            Ok(l) => l,
-            Err(e) => {
-                // Not `eprintln!`: it panics when stderr is a closed pipe.
-                let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
-                worst = worst.max(Outcome::Bad);
-                continue;
-            }
-        };
-        let report = output::Report::new(&name, &loaded);
-        worst = worst.max(if report.force_closure() {
-            Outcome::Solved
-        } else {
-            Outcome::NoForceClosure
-        });
-        match args.format {
-            Format::Json => {
-                let mut v = report.to_json();
-                if let Some(p) = args.precision {
-                    output::round_json(&mut v, p);
-                }
-                // Unwrap the I/O error, so that `main` recognises a broken pipe.
-                serde_json::to_writer(&mut out, &v).map_err(std::io::Error::from)?;
-                writeln!(out)?;
-            }
+/// `grasp4 solve`.
+struct SolveTask {
+    format: Format,
+    decimals: Option<u32>,
+    precision: Precision,
+    opts: LoadOptions,
+}
+
+impl Task for SolveTask {
+    fn name(&self) -> &'static str {
+        "solve"
+    }
+
+    fn solved_word(&self) -> &'static str {
+        "solved"
+    }
+
+    fn run(
+        &self,
+        file: &str,
+        line: Option<u64>,
+        text: &str,
+        format: InputFormat,
+        out: &mut Vec<u8>,
+    ) -> Result<Good> {
+        let first_line = line.unwrap_or(1) as usize;
+        let loaded = input::load_at(text, format, first_line, self.opts)?;
+        let report = output::Report::new(file, &loaded);
+        match self.format {
+            Format::Json => report.write_json(line, self.precision, out),
             Format::Table => {
-                write!(out, "{}", report.to_table(args.precision.unwrap_or(4)))?;
+                out.extend_from_slice(report.to_table(self.decimals.unwrap_or(4)).as_bytes())
             }
         }
+        Ok(Good {
+            outcome: if report.force_closure() {
+                Outcome::Solved
+            } else {
+                Outcome::NoForceClosure
+            },
+            case: report.case(),
+        })
     }
-    out.flush()?;
-    Ok(ExitCode::from(worst as u8))
+}
+
+/// `grasp4 quality`.
+struct QualityTask {
+    format: Format,
+    decimals: Option<u32>,
+    precision: Precision,
+}
+
+impl Task for QualityTask {
+    fn name(&self) -> &'static str {
+        "quality"
+    }
+
+    fn solved_word(&self) -> &'static str {
+        "force closure"
+    }
+
+    fn run(
+        &self,
+        file: &str,
+        line: Option<u64>,
+        text: &str,
+        format: InputFormat,
+        out: &mut Vec<u8>,
+    ) -> Result<Good> {
+        let first_line = line.unwrap_or(1) as usize;
+        let loaded = input::load_grasp_at(text, format, first_line)?;
+        let report = output::GraspReport::new(file, &loaded);
+        match self.format {
+            Format::Json => report.write_json(line, self.precision, out),
+            Format::Table => {
+                out.extend_from_slice(report.to_table(self.decimals.unwrap_or(4)).as_bytes())
+            }
+        }
+        Ok(Good {
+            outcome: if report.force_closure() {
+                Outcome::Solved
+            } else {
+                Outcome::NoForceClosure
+            },
+            case: None,
+        })
+    }
 }

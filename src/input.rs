@@ -5,9 +5,12 @@
 //! the line and column; semantic errors name the field (`fingers[1].at`).
 
 use anyhow::{Result, anyhow, bail};
+use grasp4::any_edge;
+use grasp4::error::{Error, ErrorKind};
 use grasp4::polygon::Polygon;
-use grasp4::problem::{self, ContactSpec, Lambda, PolygonProblem, Prepared};
+use grasp4::problem::{self, Contact, ContactSpec, Lambda, PolygonProblem, Prepared};
 use grasp4::solver::FourthFinger;
+use grasp4::wrench::Wrench;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, IgnoredAny, Visitor};
 use std::fmt;
@@ -113,6 +116,20 @@ pub enum EdgeSel {
     Any,
 }
 
+impl std::str::FromStr for EdgeSel {
+    type Err = String;
+
+    /// `--fourth-edge`: `any` or an edge index.
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s == "any" {
+            return Ok(EdgeSel::Any);
+        }
+        s.parse::<usize>()
+            .map(EdgeSel::Index)
+            .map_err(|_| format!("expected an edge index (integer >= 0) or \"any\", got {s:?}"))
+    }
+}
+
 impl<'de> Deserialize<'de> for EdgeSel {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V;
@@ -153,7 +170,7 @@ struct RawFinger {
     tau: Option<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawFourth {
     edge: Option<EdgeSel>,
@@ -176,6 +193,23 @@ struct RawProblem {
     synth: Option<IgnoredAny>,
 }
 
+/// `grasp4 quality`: the same keys, any number of fingers, `[fourth]` ignored.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGrasp {
+    name: Option<String>,
+    vertices: Option<Vec<Pair>>,
+    lambda: Option<RawLambda>,
+    center: Option<Pair>,
+    fingers: Option<Vec<RawFinger>>,
+    /// The fourth finger of `solve`; ignored.
+    #[allow(dead_code)]
+    fourth: Option<IgnoredAny>,
+    /// Settings of `grasp4 synth`; ignored.
+    #[allow(dead_code)]
+    synth: Option<IgnoredAny>,
+}
+
 /// A problem ready to solve.
 #[derive(Debug, Clone)]
 pub enum Kind {
@@ -185,6 +219,13 @@ pub enum Kind {
         problem: Box<PolygonProblem>,
         /// Resolved into wrench space.
         prepared: Box<Prepared>,
+    },
+    /// Polygon mode, `fourth.edge = "any"`: every edge is tried.
+    AnyEdge {
+        /// The problem as given (its `fourth_edge` is meaningless).
+        problem: Box<PolygonProblem>,
+        /// Each edge resolved into wrench space (`None`: too short for the margin).
+        edges: Vec<Option<Prepared>>,
     },
     /// Wrench mode.
     Wrench(FourthFinger),
@@ -199,26 +240,56 @@ pub struct Loaded {
     pub kind: Kind,
 }
 
-fn parse(text: &str, format: InputFormat) -> Result<RawProblem> {
+/// Settings of the command line that change how a problem is read.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LoadOptions {
+    /// `--fourth-edge`: replaces the file's `fourth.edge`.
+    pub fourth_edge: Option<EdgeSel>,
+}
+
+/// One finger of a grasp to evaluate (`grasp4 quality`).
+#[derive(Debug, Clone, Copy)]
+pub struct GraspFinger {
+    /// The contact on the polygon (polygon mode).
+    pub contact: Option<Contact>,
+    /// Its wrench.
+    pub wrench: Wrench,
+}
+
+/// A loaded grasp (`grasp4 quality`).
+#[derive(Debug, Clone)]
+pub struct LoadedGrasp {
+    /// Its `name`, if any.
+    pub name: Option<String>,
+    /// Polygon mode (`vertices` given)?
+    pub polygon: bool,
+    /// The fingers, in input order.
+    pub fingers: Vec<GraspFinger>,
+}
+
+fn parse<T: de::DeserializeOwned>(text: &str, format: InputFormat, first_line: usize) -> Result<T> {
     match format {
         InputFormat::Toml => {
             toml::from_str(text).map_err(|e| anyhow!("{}", e.to_string().trim_end()))
         }
-        InputFormat::Json => serde_json::from_str(text).map_err(|e| json_error(text, &e)),
+        InputFormat::Json => {
+            serde_json::from_str(text).map_err(|e| json_error(text, &e, first_line))
+        }
     }
 }
 
 /// A JSON error shown like the TOML parser's: position, the offending line with a caret (so
 /// that the key is in view: serde_json's message alone does not name the field), then the
-/// message.
-fn json_error(text: &str, e: &serde_json::Error) -> anyhow::Error {
+/// message. `first_line` is the number of the text's first line (1 for a file; N for line N of
+/// a JSON Lines file).
+fn json_error(text: &str, e: &serde_json::Error, first_line: usize) -> anyhow::Error {
     // A top-level array or number would be read as a struct "by position", with a baffling
     // message; say what is expected instead.
     if let Ok(v) = serde_json::from_str::<serde_json::Value>(text)
         && !v.is_object()
     {
         return anyhow!(
-            "JSON parse error at line 1, column 1: expected an object {{...}} at the top level"
+            "JSON parse error at line {first_line}, column 1: expected an object {{...}} at the top level"
         );
     }
     let (line, col) = (e.line(), e.column());
@@ -230,6 +301,7 @@ fn json_error(text: &str, e: &serde_json::Error) -> anyhow::Error {
     let Some(src) = line.checked_sub(1).and_then(|i| text.lines().nth(i)) else {
         return anyhow!("JSON parse error: {msg}");
     };
+    let line = line + first_line - 1;
     // Columns are bytes; show at most ~60 characters before the error and 20 after.
     let at = col.saturating_sub(1).min(src.len());
     let at = (0..=at)
@@ -260,15 +332,22 @@ fn json_error(text: &str, e: &serde_json::Error) -> anyhow::Error {
     )
 }
 
-/// Parses and validates one problem.
-pub fn load(text: &str, format: InputFormat) -> Result<Loaded> {
-    let raw = parse(text, format)?;
+/// Parses and validates one problem whose text starts at line `first_line` of its source (1
+/// for a file, N for line N of a JSON Lines file).
+pub fn load_at(
+    text: &str,
+    format: InputFormat,
+    first_line: usize,
+    opts: LoadOptions,
+) -> Result<Loaded> {
+    let raw: RawProblem = parse(text, format, first_line)?;
     let kind = build(
         raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
         raw.lambda,
         pair(raw.center),
         raw.fingers,
         raw.fourth,
+        opts,
     )
     .map_err(|e| anyhow!("invalid problem: {e}"))?;
     Ok(Loaded {
@@ -277,123 +356,260 @@ pub fn load(text: &str, format: InputFormat) -> Result<Loaded> {
     })
 }
 
+/// Parses and validates one grasp (`grasp4 quality`), starting at line `first_line`.
+pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedGrasp> {
+    let raw: RawGrasp = parse(text, format, first_line)?;
+    let polygon = raw.vertices.is_some();
+    let fingers = build_grasp(
+        raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
+        raw.lambda,
+        pair(raw.center),
+        raw.fingers,
+    )
+    .map_err(|e| anyhow!("invalid grasp: {e}"))?;
+    Ok(LoadedGrasp {
+        name: raw.name,
+        polygon,
+        fingers,
+    })
+}
+
+fn invalid(field: &str, msg: &str) -> Error {
+    Error::new(field, ErrorKind::Invalid(msg.to_string()))
+}
+
+/// A polygon-mode finger: its contact spec (`fingers[i]`).
+fn polygon_finger(i: usize, f: &RawFinger) -> Result<ContactSpec, Error> {
+    // The field name is only formatted for an error (this runs for every line of a batch).
+    let err = |msg: &str| invalid(&format!("fingers[{i}]"), msg);
+    if f.alpha.is_some() || f.tau.is_some() {
+        return Err(err(
+            "`alpha`/`tau` are for wrench mode (no `vertices`); give `edge` and `at`, or `point`",
+        ));
+    }
+    match (f.edge, f.at, f.point) {
+        (Some(edge), Some(at), None) => Ok(ContactSpec::At { edge, at }),
+        (edge, None, Some(point)) => Ok(ContactSpec::Point {
+            edge,
+            point: point.0,
+        }),
+        (_, Some(_), Some(_)) => Err(err("give either `at` or `point`, not both")),
+        (None, Some(_), None) => Err(err("`at` needs `edge`")),
+        (_, None, None) => Err(err("missing contact: give `edge` and `at`, or `point`")),
+    }
+}
+
+/// A wrench-mode finger: `(alpha, tau)` (`fingers[i]`).
+fn wrench_finger(i: usize, f: &RawFinger) -> Result<(f64, f64), Error> {
+    if f.edge.is_some() || f.at.is_some() || f.point.is_some() {
+        return Err(invalid(
+            &format!("fingers[{i}]"),
+            "`edge`/`at`/`point` need `vertices` (polygon mode); in wrench mode give `alpha` and `tau`",
+        ));
+    }
+    match (f.alpha, f.tau) {
+        (Some(a), Some(t)) => Ok((a, t)),
+        (None, _) => Err(invalid(&format!("fingers[{i}].alpha"), "missing")),
+        (_, None) => Err(invalid(&format!("fingers[{i}].tau"), "missing")),
+    }
+}
+
+/// `lambda` and `center` are for polygon mode only.
+fn no_polygon_keys(lambda: Option<RawLambda>, center: Option<[f64; 2]>) -> Result<(), Error> {
+    if lambda.is_some() {
+        return Err(invalid(
+            "lambda",
+            "only in polygon mode (with `vertices`); wrench-mode torques are already divided by lambda",
+        ));
+    }
+    if center.is_some() {
+        return Err(invalid("center", "only in polygon mode (with `vertices`)"));
+    }
+    Ok(())
+}
+
 fn build(
     vertices: Option<Vec<[f64; 2]>>,
     lambda: Option<RawLambda>,
     center: Option<[f64; 2]>,
     fingers: Option<Vec<RawFinger>>,
     fourth: Option<RawFourth>,
-) -> Result<Kind, grasp4::error::Error> {
-    use grasp4::error::{Error, ErrorKind::Invalid};
-    let err = |field: &str, msg: &str| Error::new(field, Invalid(msg.to_string()));
-    let fingers = fingers.ok_or_else(|| err("fingers", "missing: give exactly 3 [[fingers]]"))?;
-    let fourth = fourth.ok_or_else(|| err("fourth", "missing: give the [fourth] table"))?;
+    opts: LoadOptions,
+) -> Result<Kind, Error> {
+    let fingers =
+        fingers.ok_or_else(|| invalid("fingers", "missing: give exactly 3 [[fingers]]"))?;
+    // `--fourth-edge` may stand in for a missing `[fourth]` in polygon mode.
+    let fourth = match fourth {
+        Some(f) => f,
+        None if opts.fourth_edge.is_some() && vertices.is_some() => RawFourth::default(),
+        None => return Err(invalid("fourth", "missing: give the [fourth] table")),
+    };
     if fingers.len() != 3 {
-        return Err(Error::new(
-            "fingers",
-            grasp4::error::ErrorKind::FingerCount(fingers.len()),
-        ));
+        return Err(Error::new("fingers", ErrorKind::FingerCount(fingers.len())));
     }
     match vertices {
         Some(vertices) => {
             let polygon = Polygon::new(vertices).map_err(|e| Error::new("vertices", e.into()))?;
-            let mut specs = Vec::with_capacity(3);
-            for (i, f) in fingers.iter().enumerate() {
-                let field = format!("fingers[{i}]");
-                if f.alpha.is_some() || f.tau.is_some() {
-                    return Err(err(
-                        &field,
-                        "`alpha`/`tau` are for wrench mode (no `vertices`); give `edge` and `at`, or `point`",
-                    ));
-                }
-                let spec = match (f.edge, f.at, f.point) {
-                    (Some(edge), Some(at), None) => ContactSpec::At { edge, at },
-                    (edge, None, Some(point)) => ContactSpec::Point {
-                        edge,
-                        point: point.0,
-                    },
-                    (_, Some(_), Some(_)) => {
-                        return Err(err(&field, "give either `at` or `point`, not both"));
-                    }
-                    (None, Some(_), None) => return Err(err(&field, "`at` needs `edge`")),
-                    (_, None, None) => {
-                        return Err(err(
-                            &field,
-                            "missing contact: give `edge` and `at`, or `point`",
-                        ));
-                    }
-                };
-                specs.push(spec);
-            }
+            let specs = fingers
+                .iter()
+                .enumerate()
+                .map(|(i, f)| polygon_finger(i, f))
+                .collect::<Result<Vec<_>, _>>()?;
             if fourth.alpha.is_some() || fourth.tau_range.is_some() {
-                return Err(err(
+                return Err(invalid(
                     "fourth",
                     "`alpha`/`tau_range` are for wrench mode (no `vertices`); give `edge`",
                 ));
             }
-            let edge = match fourth.edge {
-                Some(EdgeSel::Index(e)) => e,
-                Some(EdgeSel::Any) => {
-                    return Err(err(
-                        "fourth.edge",
-                        "\"any\" is not supported yet; give an edge index",
-                    ));
-                }
-                None => {
-                    return Err(err(
-                        "fourth.edge",
-                        "missing: give the edge for the fourth finger",
-                    ));
-                }
+            let Some(edge) = opts.fourth_edge.or(fourth.edge) else {
+                return Err(invalid(
+                    "fourth.edge",
+                    "missing: give the edge for the fourth finger",
+                ));
             };
-            let problem = PolygonProblem {
+            let mut problem = PolygonProblem {
                 polygon,
                 lambda: lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)),
                 center,
                 fingers: specs,
-                fourth_edge: edge,
+                fourth_edge: 0,
                 margin: fourth.margin.unwrap_or(0.0),
             };
-            let prepared = problem::prepare(&problem)?;
-            Ok(Kind::Polygon {
-                problem: Box::new(problem),
-                prepared: Box::new(prepared),
-            })
+            match edge {
+                EdgeSel::Index(e) => {
+                    problem.fourth_edge = e;
+                    let prepared = problem::prepare(&problem)?;
+                    Ok(Kind::Polygon {
+                        problem: Box::new(problem),
+                        prepared: Box::new(prepared),
+                    })
+                }
+                EdgeSel::Any => {
+                    let edges = any_edge::prepare_edges(&problem)?;
+                    Ok(Kind::AnyEdge {
+                        problem: Box::new(problem),
+                        edges,
+                    })
+                }
+            }
         }
         None => {
-            if lambda.is_some() {
-                return Err(err(
-                    "lambda",
-                    "only in polygon mode (with `vertices`); wrench-mode torques are already divided by lambda",
+            no_polygon_keys(lambda, center)?;
+            let fixed = fingers
+                .iter()
+                .enumerate()
+                .map(|(i, f)| wrench_finger(i, f))
+                .collect::<Result<Vec<_>, _>>()?;
+            if opts.fourth_edge.is_some() {
+                return Err(invalid(
+                    "fourth.edge",
+                    "--fourth-edge needs `vertices` (polygon mode); in wrench mode give `alpha` and `tau_range`",
                 ));
             }
-            if center.is_some() {
-                return Err(err("center", "only in polygon mode (with `vertices`)"));
-            }
-            let mut fixed = Vec::with_capacity(3);
-            for (i, f) in fingers.iter().enumerate() {
-                let field = format!("fingers[{i}]");
-                if f.edge.is_some() || f.at.is_some() || f.point.is_some() {
-                    return Err(err(
-                        &field,
-                        "`edge`/`at`/`point` need `vertices` (polygon mode); in wrench mode give `alpha` and `tau`",
-                    ));
-                }
-                match (f.alpha, f.tau) {
-                    (Some(a), Some(t)) => fixed.push((a, t)),
-                    (None, _) => return Err(err(&format!("{field}.alpha"), "missing")),
-                    (_, None) => return Err(err(&format!("{field}.tau"), "missing")),
-                }
+            if fourth.edge == Some(EdgeSel::Any) {
+                return Err(invalid(
+                    "fourth.edge",
+                    "\"any\" needs `vertices` (polygon mode); in wrench mode give `alpha` and `tau_range`",
+                ));
             }
             if fourth.edge.is_some() || fourth.margin.is_some() {
-                return Err(err(
+                return Err(invalid(
                     "fourth",
                     "`edge`/`margin` need `vertices` (polygon mode); in wrench mode give `alpha` and `tau_range`",
                 ));
             }
-            let alpha = fourth.alpha.ok_or_else(|| err("fourth.alpha", "missing"))?;
-            let range = pair(fourth.tau_range).ok_or_else(|| err("fourth.tau_range", "missing"))?;
+            let alpha = fourth
+                .alpha
+                .ok_or_else(|| invalid("fourth.alpha", "missing"))?;
+            let range =
+                pair(fourth.tau_range).ok_or_else(|| invalid("fourth.tau_range", "missing"))?;
             Ok(Kind::Wrench(problem::wrench_problem(&fixed, alpha, range)?))
+        }
+    }
+}
+
+fn finite(field: &str, x: f64) -> Result<f64, Error> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::new(field, ErrorKind::NonFinite(x)))
+    }
+}
+
+fn build_grasp(
+    vertices: Option<Vec<[f64; 2]>>,
+    lambda: Option<RawLambda>,
+    center: Option<[f64; 2]>,
+    fingers: Option<Vec<RawFinger>>,
+) -> Result<Vec<GraspFinger>, Error> {
+    let fingers = match fingers {
+        Some(f) if !f.is_empty() => f,
+        _ => {
+            return Err(invalid("fingers", "missing: give at least one [[fingers]]"));
+        }
+    };
+    match vertices {
+        Some(vertices) => {
+            let polygon = Polygon::new(vertices).map_err(|e| Error::new("vertices", e.into()))?;
+            let specs = fingers
+                .iter()
+                .enumerate()
+                .map(|(i, f)| polygon_finger(i, f))
+                .collect::<Result<Vec<_>, _>>()?;
+            // λ and the centre exactly as `problem::prepare` resolves them.
+            let lambda = match lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)) {
+                Lambda::Value(l) => {
+                    finite("lambda", l)?;
+                    if l <= 0.0 {
+                        return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
+                    }
+                    l
+                }
+                Lambda::Gyration => polygon.radius_of_gyration(),
+            };
+            let center = match center {
+                Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
+                None => polygon.centroid(),
+            };
+            let mut out = Vec::with_capacity(specs.len());
+            for (i, spec) in specs.into_iter().enumerate() {
+                let c = problem::resolve_contact(
+                    &polygon,
+                    spec,
+                    center,
+                    lambda,
+                    &format!("fingers[{i}]"),
+                )?;
+                if !c.wrench.tau.is_finite() {
+                    return Err(invalid(
+                        "lambda",
+                        &format!(
+                            "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too \
+                             small for this object (or the coordinates are too large)"
+                        ),
+                    ));
+                }
+                out.push(GraspFinger {
+                    contact: Some(c),
+                    wrench: c.wrench,
+                });
+            }
+            Ok(out)
+        }
+        None => {
+            no_polygon_keys(lambda, center)?;
+            let mut out = Vec::with_capacity(fingers.len());
+            for (i, f) in fingers.iter().enumerate() {
+                let (a, t) = wrench_finger(i, f)?;
+                out.push(GraspFinger {
+                    contact: None,
+                    wrench: Wrench::new(
+                        finite(&format!("fingers[{i}].alpha"), a)?,
+                        finite(&format!("fingers[{i}].tau"), t)?,
+                    ),
+                });
+            }
+            Ok(out)
         }
     }
 }

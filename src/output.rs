@@ -1,12 +1,21 @@
 //! Output writers: JSON (one object per input, stable key order) and a text table that follows
 //! the paper's "Procedure" (§IV).
+//!
+//! The JSON records are `#[derive(Serialize)]` structs whose fields are in the documented order,
+//! written straight to the output buffer; `--precision` rounding happens as each number is
+//! written ([`Num`]), so no intermediate `serde_json::Value` tree is built.
 
-use crate::input::{Kind, Loaded};
+use crate::input::{Kind, Loaded, LoadedGrasp};
+use grasp4::any_edge::{self, Ranked};
 use grasp4::cases::Step;
+use grasp4::problem::{Contact, PolygonProblem, Prepared};
+use grasp4::quality::{self, QualityReport};
 use grasp4::range::Interval;
-use grasp4::solver::{self, Solution, Source};
-use serde_json::{Map, Value, json};
-use std::fmt::Write as _;
+use grasp4::solver::{self, Candidate, FourthFinger, Solution, Source};
+use grasp4::wrench::Wrench;
+use serde::Serialize;
+use serde::ser::{SerializeSeq, SerializeStruct, Serializer};
+use std::fmt::{self, Write as _};
 
 /// Output formats.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -17,56 +26,422 @@ pub enum Format {
     Table,
 }
 
-/// One solved input, ready to print.
-pub struct Report<'a> {
-    file: &'a str,
-    loaded: &'a Loaded,
-    sol: Solution,
-}
+/// `--precision`: the scale `10^N` by which numbers are rounded, or none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Precision(Option<f64>);
 
-fn num(x: f64) -> Value {
-    if x.is_finite() {
-        json!(if x == 0.0 { 0.0 } else { x })
-    } else {
-        Value::Null
+impl Precision {
+    /// Rounding to `decimals` places, or none.
+    pub fn new(decimals: Option<u32>) -> Self {
+        Precision(decimals.map(|d| 10f64.powi(d as i32)))
+    }
+
+    fn num(self, x: f64) -> Num {
+        Num(x, self.0)
+    }
+
+    fn opt(self, x: Option<f64>) -> Option<Num> {
+        x.map(|x| self.num(x))
+    }
+
+    fn point(self, p: [f64; 2]) -> [Num; 2] {
+        [self.num(p[0]), self.num(p[1])]
+    }
+
+    fn interval(self, i: Interval) -> Iv {
+        Iv {
+            min: self.num(i.min),
+            max: self.num(i.max),
+        }
     }
 }
 
-fn interval(i: Option<Interval>) -> Value {
-    match i {
-        Some(i) => json!({"min": num(i.min), "max": num(i.max)}),
-        None => Value::Null,
+/// A number as written: null when not finite, −0 as 0, rounded to the precision (a value whose
+/// rounding overflows is written unrounded).
+#[derive(Debug, Clone, Copy)]
+struct Num(f64, Option<f64>);
+
+impl Serialize for Num {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let x = self.0;
+        if !x.is_finite() {
+            return s.serialize_none();
+        }
+        let mut x = if x == 0.0 { 0.0 } else { x };
+        if let Some(scale) = self.1 {
+            let r = (x * scale).round() / scale;
+            if r.is_finite() {
+                x = if r == 0.0 { 0.0 } else { r };
+            }
+        }
+        s.serialize_f64(x)
+    }
+}
+
+#[derive(Serialize)]
+struct Iv {
+    min: Num,
+    max: Num,
+}
+
+#[derive(Serialize)]
+struct ContactJson {
+    edge: usize,
+    at: Num,
+    point: [Num; 2],
+}
+
+#[derive(Serialize)]
+struct BoundJson {
+    value: Num,
+    pair: [usize; 2],
+    opposite: usize,
+}
+
+#[derive(Serialize)]
+struct DistancesJson {
+    d1: Num,
+    d2: Num,
+    d3: Num,
+    d0: Num,
+}
+
+/// One finger: `finger`, in polygon mode `edge`, `at`, `point` (null when unknown), `alpha`,
+/// `tau`.
+struct FingerJson {
+    finger: usize,
+    contact: Option<(usize, Option<Num>, Option<[Num; 2]>)>,
+    alpha: Num,
+    tau: Option<Num>,
+}
+
+impl Serialize for FingerJson {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let n = if self.contact.is_some() { 6 } else { 3 };
+        let mut st = s.serialize_struct("Finger", n)?;
+        st.serialize_field("finger", &self.finger)?;
+        if let Some((edge, at, point)) = &self.contact {
+            st.serialize_field("edge", edge)?;
+            st.serialize_field("at", at)?;
+            st.serialize_field("point", point)?;
+        }
+        st.serialize_field("alpha", &self.alpha)?;
+        st.serialize_field("tau", &self.tau)?;
+        st.end()
+    }
+}
+
+fn fixed_finger(finger: usize, c: Option<&Contact>, w: Wrench, p: Precision) -> FingerJson {
+    FingerJson {
+        finger,
+        contact: c.map(|c| (c.edge, Some(p.num(c.at)), Some(p.point(c.point)))),
+        alpha: p.num(w.alpha),
+        tau: Some(p.num(w.tau)),
+    }
+}
+
+/// The names of candidates and steps, for faces 0..3, made once.
+struct Names {
+    stationary: [String; 3],
+    crossing: [[String; 3]; 3],
+    level: [String; 3],
+    prime: [[String; 3]; 3],
+    second: [[String; 3]; 3],
+    max: [String; 3],
+}
+
+fn names() -> &'static Names {
+    static NAMES: std::sync::OnceLock<Names> = std::sync::OnceLock::new();
+    NAMES.get_or_init(|| {
+        let one = |f: &dyn Fn(usize) -> String| [f(0), f(1), f(2)];
+        let two =
+            |f: &dyn Fn(usize, usize) -> String| [0, 1, 2].map(|a| [f(a, 0), f(a, 1), f(a, 2)]);
+        Names {
+            stationary: one(&|p| SourceName(Source::Stationary(p)).to_string()),
+            crossing: two(&|p, q| SourceName(Source::Crossing(p, q)).to_string()),
+            level: one(&|p| SourceName(Source::Level(p)).to_string()),
+            prime: two(&|j, k| StepName(Step::Prime(j, k)).to_string()),
+            second: two(&|i, j| StepName(Step::Second(i, j)).to_string()),
+            max: one(&|k| StepName(Step::Max(k)).to_string()),
+        }
+    })
+}
+
+struct SourceName(Source);
+
+impl SourceName {
+    fn fixed(&self) -> Option<&'static str> {
+        let n = names();
+        match self.0 {
+            Source::End => Some("end"),
+            Source::Stationary(p) => n.stationary.get(p).map(String::as_str),
+            Source::Crossing(p, q) => n.crossing.get(p)?.get(q).map(String::as_str),
+            Source::Level(p) => n.level.get(p).map(String::as_str),
+        }
+    }
+}
+
+impl fmt::Display for SourceName {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self.0 {
+            Source::End => f.write_str("end"),
+            Source::Stationary(p) => write!(f, "dD{}/dtau4=0", p + 1),
+            Source::Crossing(p, q) => write!(f, "D{}=D{}", p + 1, q + 1),
+            Source::Level(p) => write!(f, "D{}=plateau", p + 1),
+        }
+    }
+}
+
+impl Serialize for SourceName {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self.fixed() {
+            Some(name) => s.serialize_str(name),
+            None => s.collect_str(self),
+        }
+    }
+}
+
+struct StepName(Step);
+
+impl StepName {
+    fn fixed(&self) -> Option<&'static str> {
+        let n = names();
+        match self.0 {
+            Step::Prime(j, k) => n.prime.get(j)?.get(k).map(String::as_str),
+            Step::Second(i, j) => n.second.get(i)?.get(j).map(String::as_str),
+            Step::Max(k) => n.max.get(k).map(String::as_str),
+        }
+    }
+}
+
+impl fmt::Display for StepName {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self.0 {
+            Step::Prime(j, k) => write!(f, "tau4' : D{}=D{}", j + 1, k + 1),
+            Step::Second(i, j) => write!(f, "tau4'': D{}=D{}", i + 1, j + 1),
+            Step::Max(k) => write!(f, "tau4'''': dD{}/dtau4=0", k + 1),
+        }
+    }
+}
+
+impl Serialize for StepName {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self.fixed() {
+            Some(name) => s.serialize_str(name),
+            None => s.collect_str(self),
+        }
     }
 }
 
 fn source(s: Source) -> String {
-    match s {
-        Source::End => "end".into(),
-        Source::Stationary(p) => format!("dD{}/dtau4=0", p + 1),
-        Source::Crossing(p, q) => format!("D{}=D{}", p + 1, q + 1),
-        Source::Level(p) => format!("D{}=plateau", p + 1),
+    SourceName(s).to_string()
+}
+
+#[derive(Serialize)]
+struct CandidateJson {
+    source: SourceName,
+    tau: Num,
+    quality: Num,
+}
+
+struct CandidatesJson<'r>(&'r [Candidate], Precision);
+
+impl Serialize for CandidatesJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let p = self.1;
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for c in self.0 {
+            seq.serialize_element(&CandidateJson {
+                source: SourceName(c.source),
+                tau: p.num(c.tau),
+                quality: p.num(c.quality),
+            })?;
+        }
+        seq.end()
     }
 }
 
-fn step(s: Step) -> String {
-    match s {
-        Step::Prime(j, k) => format!("tau4' : D{}=D{}", j + 1, k + 1),
-        Step::Second(i, j) => format!("tau4'': D{}=D{}", i + 1, j + 1),
-        Step::Max(k) => format!("tau4'''': dD{}/dtau4=0", k + 1),
+#[derive(Serialize)]
+struct StepJson {
+    step: StepName,
+    tau: Num,
+    q: Num,
+    in_r_fc: bool,
+}
+
+struct StepsJson<'r>(&'r [grasp4::cases::PaperCandidate], Precision);
+
+impl Serialize for StepsJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let p = self.1;
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for c in self.0 {
+            seq.serialize_element(&StepJson {
+                step: StepName(c.step),
+                tau: p.num(c.tau),
+                q: p.num(c.q),
+                in_r_fc: c.in_range,
+            })?;
+        }
+        seq.end()
     }
+}
+
+#[derive(Serialize)]
+struct PaperJson<'r> {
+    tau: Num,
+    quality: Num,
+    agrees: bool,
+    steps: StepsJson<'r>,
+}
+
+#[derive(Serialize)]
+struct RankedJson {
+    edge: usize,
+    force_closure: bool,
+    tau: Option<Num>,
+    quality: Num,
+}
+
+struct RankingJson<'r>(&'r [Ranked], Precision);
+
+impl Serialize for RankingJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let p = self.1;
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for r in self.0 {
+            seq.serialize_element(&RankedJson {
+                edge: r.edge,
+                force_closure: r.force_closure,
+                tau: p.opt(r.tau),
+                quality: p.num(r.quality),
+            })?;
+        }
+        seq.end()
+    }
+}
+
+/// The `solve` record, fields in the documented order.
+#[derive(Serialize)]
+struct SolveJson<'r> {
+    file: &'r str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    line: Option<u64>,
+    name: Option<&'r str>,
+    mode: &'static str,
+    force_closure: bool,
+    reason: Option<&'static str>,
+    case: Option<u8>,
+    tau: Option<Num>,
+    quality: Num,
+    contact: Option<ContactJson>,
+    r_fc: Option<Iv>,
+    r_edge: Iv,
+    feasible: Option<Iv>,
+    plateau: Option<Iv>,
+    q_f: Num,
+    q_f_pair: Option<[usize; 2]>,
+    internal_bound: Option<BoundJson>,
+    fixed_face: Option<Num>,
+    distances: Option<DistancesJson>,
+    fingers: [FingerJson; 4],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lambda: Option<Num>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    center: Option<[Num; 2]>,
+    candidates: CandidatesJson<'r>,
+    paper: Option<PaperJson<'r>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ranking: Option<RankingJson<'r>>,
+}
+
+/// The record of a bad input in a batch.
+#[derive(Serialize)]
+struct ErrorJson<'r> {
+    file: &'r str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    line: Option<u64>,
+    error: &'r str,
+}
+
+/// Appends the JSON error record of a bad input (and a newline) to `out`.
+pub fn write_error_json(file: &str, line: Option<u64>, error: &str, out: &mut Vec<u8>) {
+    // Writing to a `Vec` cannot fail, and these types always serialize.
+    let _ = serde_json::to_writer(&mut *out, &ErrorJson { file, line, error });
+    out.push(b'\n');
+}
+
+/// Appends the table-format block of a bad input to `out`.
+pub fn write_error_table(
+    title: &str,
+    file: &str,
+    line: Option<u64>,
+    error: &str,
+    out: &mut String,
+) {
+    let at = line.map(|l| format!(":{l}")).unwrap_or_default();
+    let _ = writeln!(out, "grasp4 {title}: {file}{at}");
+    for l in error.lines() {
+        let _ = writeln!(out, "  error: {l}");
+    }
+    let _ = writeln!(out);
+}
+
+/// The problem a report is about (for any-edge inputs: the winning edge's).
+#[derive(Clone, Copy)]
+enum Ctx<'a> {
+    Polygon {
+        problem: &'a PolygonProblem,
+        prepared: &'a Prepared,
+    },
+    Wrench(&'a FourthFinger),
+}
+
+/// One solved input, ready to print.
+pub struct Report<'a> {
+    file: &'a str,
+    name: Option<&'a str>,
+    ctx: Ctx<'a>,
+    sol: Solution,
+    ranking: Option<Vec<Ranked>>,
 }
 
 impl<'a> Report<'a> {
-    /// Solves the loaded problem.
+    /// Solves the loaded problem (every edge, for `fourth.edge = "any"`).
     pub fn new(file: &'a str, loaded: &'a Loaded) -> Self {
-        let problem = match &loaded.kind {
-            Kind::Polygon { prepared, .. } => prepared.problem,
-            Kind::Wrench(p) => *p,
-        };
-        Report {
-            file,
-            loaded,
-            sol: solver::solve(&problem),
+        let name = loaded.name.as_deref();
+        match &loaded.kind {
+            Kind::Polygon { problem, prepared } => Report {
+                file,
+                name,
+                ctx: Ctx::Polygon { problem, prepared },
+                sol: solver::solve(&prepared.problem),
+                ranking: None,
+            },
+            Kind::Wrench(p) => Report {
+                file,
+                name,
+                ctx: Ctx::Wrench(p),
+                sol: solver::solve(p),
+                ranking: None,
+            },
+            Kind::AnyEdge { problem, edges } => {
+                let mut any = any_edge::solve_edges(edges);
+                let best = any.best;
+                // `prepare_edges` guarantees one feasible edge, which `best` is.
+                let (Some(prepared), Some(sol)) =
+                    (edges[best].as_ref(), any.solutions[best].take())
+                else {
+                    unreachable!("the winning edge has a solution");
+                };
+                Report {
+                    file,
+                    name,
+                    ctx: Ctx::Polygon { problem, prepared },
+                    sol,
+                    ranking: Some(any.ranking),
+                }
+            }
         }
     }
 
@@ -75,179 +450,152 @@ impl<'a> Report<'a> {
         self.sol.force_closure
     }
 
-    fn contact(&self) -> Value {
-        match (&self.loaded.kind, self.sol.tau) {
-            (Kind::Polygon { problem, prepared }, Some(t)) => {
-                let c = prepared.fourth_contact(&problem.polygon, t);
-                json!({"edge": c.edge, "at": num(c.at), "point": [num(c.point[0]), num(c.point[1])]})
-            }
-            _ => Value::Null,
-        }
-    }
-
-    fn fingers(&self) -> Value {
-        let mut v = Vec::new();
-        match &self.loaded.kind {
-            Kind::Polygon { problem, prepared } => {
-                for (i, c) in prepared.contacts.iter().enumerate() {
-                    v.push(json!({"finger": i + 1, "edge": c.edge, "at": num(c.at),
-                        "point": [num(c.point[0]), num(c.point[1])],
-                        "alpha": num(c.wrench.alpha), "tau": num(c.wrench.tau)}));
-                }
-                let f4 = &prepared.fourth;
-                let mut m = Map::new();
-                m.insert("finger".into(), json!(4));
-                m.insert("edge".into(), json!(f4.edge));
-                if let Some(t) = self.sol.tau {
-                    let c = prepared.fourth_contact(&problem.polygon, t);
-                    m.insert("at".into(), num(c.at));
-                    m.insert("point".into(), json!([num(c.point[0]), num(c.point[1])]));
-                } else {
-                    m.insert("at".into(), Value::Null);
-                    m.insert("point".into(), Value::Null);
-                }
-                m.insert("alpha".into(), num(f4.alpha));
-                m.insert("tau".into(), self.sol.tau.map(num).unwrap_or(Value::Null));
-                v.push(Value::Object(m));
-            }
-            Kind::Wrench(p) => {
-                for (i, w) in p.fixed.iter().enumerate() {
-                    v.push(json!({"finger": i + 1, "alpha": num(w.alpha), "tau": num(w.tau)}));
-                }
-                v.push(json!({"finger": 4, "alpha": num(p.alpha),
-                    "tau": self.sol.tau.map(num).unwrap_or(Value::Null)}));
-            }
-        }
-        Value::Array(v)
-    }
-
-    /// The JSON record (stable key order).
-    pub fn to_json(&self) -> Value {
-        let s = &self.sol;
-        let mut m = Map::new();
-        m.insert("file".into(), json!(self.file));
-        m.insert("name".into(), json!(self.loaded.name));
-        let mode = match self.loaded.kind {
-            Kind::Polygon { .. } => "polygon",
-            Kind::Wrench(_) => "wrench",
-        };
-        m.insert("mode".into(), json!(mode));
-        m.insert("force_closure".into(), json!(s.force_closure));
-        m.insert(
-            "reason".into(),
-            s.reason.map(|r| json!(r.describe())).unwrap_or(Value::Null),
-        );
-        let case = if s.force_closure {
-            s.class.map(|c| json!(c.case.number()))
+    /// Proposition 3's case of the optimum (with force closure only).
+    pub fn case(&self) -> Option<u8> {
+        if self.sol.force_closure {
+            self.sol.class.map(|c| c.case.number())
         } else {
             None
-        };
-        m.insert("case".into(), case.unwrap_or(Value::Null));
-        m.insert("tau".into(), s.tau.map(num).unwrap_or(Value::Null));
-        m.insert("quality".into(), num(s.quality));
-        m.insert("contact".into(), self.contact());
-        m.insert("r_fc".into(), interval(s.r_fc.map(|r| r.range)));
-        m.insert("r_edge".into(), interval(Some(s.r_edge)));
-        m.insert("feasible".into(), interval(s.feasible));
-        m.insert("plateau".into(), interval(s.plateau));
-        m.insert("q_f".into(), num(s.force.q_f));
-        m.insert(
-            "q_f_pair".into(),
-            s.force
-                .q_f_pair
-                .map(|p| json!([p[0] + 1, p[1] + 1]))
-                .unwrap_or(Value::Null),
-        );
-        m.insert(
-            "internal_bound".into(),
-            s.class
-                .map(|c| {
-                    json!({"value": num(c.c_ij), "pair": [c.pair[0] + 1, c.pair[1] + 1],
-                        "opposite": c.k + 1})
-                })
-                .unwrap_or(Value::Null),
-        );
-        m.insert(
-            "fixed_face".into(),
-            s.fixed_face.map(num).unwrap_or(Value::Null),
-        );
-        m.insert(
-            "distances".into(),
-            match (s.distances, s.force_closure) {
-                (Some(d), true) => {
-                    json!({"d1": num(d[0]), "d2": num(d[1]), "d3": num(d[2]), "d0": num(d[3])})
-                }
-                _ => Value::Null,
-            },
-        );
-        m.insert("fingers".into(), self.fingers());
-        if let Kind::Polygon { prepared, .. } = &self.loaded.kind {
-            m.insert("lambda".into(), num(prepared.lambda));
-            m.insert(
-                "center".into(),
-                json!([num(prepared.center[0]), num(prepared.center[1])]),
-            );
         }
-        m.insert(
-            "candidates".into(),
-            Value::Array(
-                s.candidates
-                    .iter()
-                    .map(|c| {
-                        json!({"source": source(c.source), "tau": num(c.tau),
-                            "quality": num(c.quality)})
-                    })
-                    .collect(),
+    }
+
+    fn fixed(&self) -> &FourthFinger {
+        match self.ctx {
+            Ctx::Polygon { prepared, .. } => &prepared.problem,
+            Ctx::Wrench(p) => p,
+        }
+    }
+
+    fn contact(&self) -> Option<Contact> {
+        match (self.ctx, self.sol.tau) {
+            (Ctx::Polygon { problem, prepared }, Some(t)) => {
+                Some(prepared.fourth_contact(&problem.polygon, t))
+            }
+            _ => None,
+        }
+    }
+
+    fn fingers_json(&self, p: Precision) -> [FingerJson; 4] {
+        let tau4 = p.opt(self.sol.tau);
+        match self.ctx {
+            Ctx::Polygon { problem, prepared } => {
+                let c = &prepared.contacts;
+                let f4 = &prepared.fourth;
+                let at = self
+                    .sol
+                    .tau
+                    .map(|t| prepared.fourth_contact(&problem.polygon, t));
+                [
+                    fixed_finger(1, Some(&c[0]), c[0].wrench, p),
+                    fixed_finger(2, Some(&c[1]), c[1].wrench, p),
+                    fixed_finger(3, Some(&c[2]), c[2].wrench, p),
+                    FingerJson {
+                        finger: 4,
+                        contact: Some((
+                            f4.edge,
+                            at.map(|c| p.num(c.at)),
+                            at.map(|c| p.point(c.point)),
+                        )),
+                        alpha: p.num(f4.alpha),
+                        tau: tau4,
+                    },
+                ]
+            }
+            Ctx::Wrench(w) => [
+                fixed_finger(1, None, w.fixed[0], p),
+                fixed_finger(2, None, w.fixed[1], p),
+                fixed_finger(3, None, w.fixed[2], p),
+                FingerJson {
+                    finger: 4,
+                    contact: None,
+                    alpha: p.num(w.alpha),
+                    tau: tau4,
+                },
+            ],
+        }
+    }
+
+    /// Appends the JSON record (stable key order; `line` after `file` for a JSON Lines
+    /// record) and a newline to `out`.
+    pub fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        let s = &self.sol;
+        let (mode, lambda, center) = match self.ctx {
+            Ctx::Polygon { prepared, .. } => (
+                "polygon",
+                Some(p.num(prepared.lambda)),
+                Some(p.point(prepared.center)),
             ),
-        );
-        m.insert(
-            "paper".into(),
-            match (&s.paper, s.paper_quality) {
-                (Some(p), Some(q)) => json!({
-                    "tau": num(p.tau),
-                    "quality": num(q),
-                    "agrees": q >= s.quality - 1e-9 * s.quality,
-                    "steps": p.candidates.iter().map(|c| json!({
-                        "step": step(c.step), "tau": num(c.tau), "q": num(c.q),
-                        "in_r_fc": c.in_range})).collect::<Vec<_>>(),
+            Ctx::Wrench(_) => ("wrench", None, None),
+        };
+        let rec = SolveJson {
+            file: self.file,
+            line,
+            name: self.name,
+            mode,
+            force_closure: s.force_closure,
+            reason: s.reason.map(|r| r.describe()),
+            case: self.case(),
+            tau: p.opt(s.tau),
+            quality: p.num(s.quality),
+            contact: self.contact().map(|c| ContactJson {
+                edge: c.edge,
+                at: p.num(c.at),
+                point: p.point(c.point),
+            }),
+            r_fc: s.r_fc.map(|r| p.interval(r.range)),
+            r_edge: p.interval(s.r_edge),
+            feasible: s.feasible.map(|i| p.interval(i)),
+            plateau: s.plateau.map(|i| p.interval(i)),
+            q_f: p.num(s.force.q_f),
+            q_f_pair: s.force.q_f_pair.map(|q| [q[0] + 1, q[1] + 1]),
+            internal_bound: s.class.map(|c| BoundJson {
+                value: p.num(c.c_ij),
+                pair: [c.pair[0] + 1, c.pair[1] + 1],
+                opposite: c.k + 1,
+            }),
+            fixed_face: p.opt(s.fixed_face),
+            distances: match (s.distances, s.force_closure) {
+                (Some(d), true) => Some(DistancesJson {
+                    d1: p.num(d[0]),
+                    d2: p.num(d[1]),
+                    d3: p.num(d[2]),
+                    d0: p.num(d[3]),
                 }),
-                _ => Value::Null,
+                _ => None,
             },
-        );
-        Value::Object(m)
+            fingers: self.fingers_json(p),
+            lambda,
+            center,
+            candidates: CandidatesJson(&s.candidates, p),
+            paper: match (&s.paper, s.paper_quality) {
+                (Some(pp), Some(q)) => Some(PaperJson {
+                    tau: p.num(pp.tau),
+                    quality: p.num(q),
+                    agrees: q >= s.quality - 1e-9 * s.quality,
+                    steps: StepsJson(&pp.candidates, p),
+                }),
+                _ => None,
+            },
+            ranking: self.ranking.as_deref().map(|r| RankingJson(r, p)),
+        };
+        let _ = serde_json::to_writer(&mut *out, &rec);
+        out.push(b'\n');
     }
 
     /// The text report, numbers with `prec` decimals.
     pub fn to_table(&self, prec: u32) -> String {
-        let p = prec as usize;
         let s = &self.sol;
-        let f = |x: f64| {
-            if x.is_finite() {
-                let s = format!("{x:.p$}");
-                // A roundoff-sized negative (-5.6e-17) would print as "-0.0000".
-                match s.strip_prefix('-') {
-                    Some(abs) if abs.bytes().all(|b| b == b'0' || b == b'.') => abs.to_string(),
-                    _ => s,
-                }
-            } else if x > 0.0 {
-                "+inf".to_string()
-            } else {
-                "-inf".to_string()
-            }
-        };
+        let f = fmt_num(prec);
         let iv = |i: Interval| {
             let lo = if i.min.is_finite() { "[" } else { "(" };
             let hi = if i.max.is_finite() { "]" } else { ")" };
             format!("{lo}{}, {}{hi}", f(i.min), f(i.max))
         };
         let mut o = String::new();
-        let title = self.loaded.name.as_deref().unwrap_or(self.file);
+        let title = self.name.unwrap_or(self.file);
         let _ = writeln!(o, "grasp4 solve: {title}");
         let _ = writeln!(o, "  finger       alpha         tau");
-        let fixed = match &self.loaded.kind {
-            Kind::Polygon { prepared, .. } => prepared.problem,
-            Kind::Wrench(p) => *p,
-        };
+        let fixed = self.fixed();
         for (i, w) in fixed.fixed.iter().enumerate() {
             let _ = writeln!(o, "  {:>6}  {:>10}  {:>10}", i + 1, f(w.alpha), f(w.tau));
         }
@@ -341,13 +689,8 @@ impl<'a> Report<'a> {
         match (s.force_closure, s.tau) {
             (true, Some(t)) => {
                 let _ = write!(o, "Solution: tau4opt = {}, Q = {}", f(t), f(s.quality));
-                if let Some(c) = self.contact().as_object() {
-                    let _ = write!(
-                        o,
-                        " at edge {} (at = {})",
-                        c["edge"],
-                        c["at"].as_f64().map(f).unwrap_or_default()
-                    );
+                if let Some(c) = self.contact() {
+                    let _ = write!(o, " at edge {} (at = {})", c.edge, f(c.at));
                 }
                 let _ = writeln!(o);
                 if let Some(pl) = s.plateau {
@@ -363,28 +706,163 @@ impl<'a> Report<'a> {
                 let _ = writeln!(o, "No force-closure position: {why}");
             }
         }
+        if let Some(ranking) = &self.ranking {
+            let _ = writeln!(o, "Edges, best first:");
+            for r in ranking {
+                match r.tau {
+                    Some(t) if r.force_closure => {
+                        let _ = writeln!(
+                            o,
+                            "  edge {:>3}  Q = {}  tau4 = {}",
+                            r.edge,
+                            f(r.quality),
+                            f(t)
+                        );
+                    }
+                    _ => {
+                        let _ = writeln!(o, "  edge {:>3}  no force closure", r.edge);
+                    }
+                }
+            }
+        }
         let _ = writeln!(o);
         o
     }
 }
 
-/// Rounds every number of `v` to `decimals` places (and turns −0 into 0).
-pub fn round_json(v: &mut Value, decimals: u32) {
-    match v {
-        Value::Number(n) if n.is_f64() => {
-            if let Some(x) = n.as_f64() {
-                let s = 10f64.powi(decimals as i32);
-                let mut r = (x * s).round() / s;
-                if r == 0.0 {
-                    r = 0.0;
+/// One evaluated grasp (`grasp4 quality`), ready to print.
+pub struct GraspReport<'a> {
+    file: &'a str,
+    loaded: &'a LoadedGrasp,
+    q: QualityReport,
+}
+
+/// The `quality` record, fields in the documented order.
+#[derive(Serialize)]
+struct GraspJson<'r> {
+    file: &'r str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    line: Option<u64>,
+    name: Option<&'r str>,
+    mode: &'static str,
+    force_closure: bool,
+    quality: Num,
+    face: Vec<usize>,
+    normal: Option<[Num; 3]>,
+    q_f: Num,
+    fingers: Vec<FingerJson>,
+}
+
+impl<'a> GraspReport<'a> {
+    /// Evaluates the Ferrari–Canny Q of the loaded grasp over all hull faces.
+    pub fn new(file: &'a str, loaded: &'a LoadedGrasp) -> Self {
+        let w: Vec<Wrench> = loaded.fingers.iter().map(|f| f.wrench).collect();
+        GraspReport {
+            file,
+            loaded,
+            q: quality::quality(&w),
+        }
+    }
+
+    /// Whether the grasp is force closure.
+    pub fn force_closure(&self) -> bool {
+        self.q.force_closure
+    }
+
+    /// Appends the JSON record and a newline to `out`.
+    pub fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        let q = &self.q;
+        let rec = GraspJson {
+            file: self.file,
+            line,
+            name: self.loaded.name.as_deref(),
+            mode: if self.loaded.polygon {
+                "polygon"
+            } else {
+                "wrench"
+            },
+            force_closure: q.force_closure,
+            quality: p.num(q.quality),
+            face: q.face.iter().map(|i| i + 1).collect(),
+            normal: q.normal.map(|n| [p.num(n[0]), p.num(n[1]), p.num(n[2])]),
+            q_f: p.num(q.q_f),
+            fingers: self
+                .loaded
+                .fingers
+                .iter()
+                .enumerate()
+                .map(|(i, f)| fixed_finger(i + 1, f.contact.as_ref(), f.wrench, p))
+                .collect(),
+        };
+        let _ = serde_json::to_writer(&mut *out, &rec);
+        out.push(b'\n');
+    }
+
+    /// The text report, numbers with `prec` decimals.
+    pub fn to_table(&self, prec: u32) -> String {
+        let f = fmt_num(prec);
+        let mut o = String::new();
+        let title = self.loaded.name.as_deref().unwrap_or(self.file);
+        let _ = writeln!(o, "grasp4 quality: {title}");
+        if self.loaded.polygon {
+            let _ = writeln!(o, "  finger  edge          at       alpha         tau");
+        } else {
+            let _ = writeln!(o, "  finger       alpha         tau");
+        }
+        for (i, fi) in self.loaded.fingers.iter().enumerate() {
+            let (a, t) = (f(fi.wrench.alpha), f(fi.wrench.tau));
+            match fi.contact {
+                Some(c) => {
+                    let _ = writeln!(
+                        o,
+                        "  {:>6}  {:>4}  {:>10}  {:>10}  {:>10}",
+                        i + 1,
+                        c.edge,
+                        f(c.at),
+                        a,
+                        t
+                    );
                 }
-                if let Some(m) = serde_json::Number::from_f64(r) {
-                    *n = m;
+                None => {
+                    let _ = writeln!(o, "  {:>6}  {a:>10}  {t:>10}", i + 1);
                 }
             }
         }
-        Value::Array(a) => a.iter_mut().for_each(|x| round_json(x, decimals)),
-        Value::Object(o) => o.values_mut().for_each(|x| round_json(x, decimals)),
-        _ => {}
+        let q = &self.q;
+        let _ = writeln!(o, "Q_f = {}", f(q.q_f));
+        let face = q
+            .face
+            .iter()
+            .map(|i| format!("f{}", i + 1))
+            .collect::<Vec<_>>()
+            .join(" ");
+        if q.force_closure {
+            let _ = writeln!(o, "Q = {}  (binding face: {face})", f(q.quality));
+        } else if face.is_empty() {
+            let _ = writeln!(o, "No force closure: Q = 0 (the wrenches span no face)");
+        } else {
+            let _ = writeln!(o, "No force closure: Q = 0 (separating face: {face})");
+        }
+        let _ = writeln!(o);
+        o
+    }
+}
+
+/// Formats a number with `prec` decimals; no "-0.000"; ±inf for infinities.
+fn fmt_num(prec: u32) -> impl Fn(f64) -> String + Copy {
+    let p = prec as usize;
+    move |x: f64| {
+        if x.is_finite() {
+            let s = format!("{x:.p$}");
+            // A roundoff-sized negative (-5.6e-17) would print as "-0.0000".
+            match s.strip_prefix('-') {
+                Some(abs) if abs.bytes().all(|b| b == b'0' || b == b'.') => abs.to_string(),
+                _ => s,
+            }
+        } else if x > 0.0 {
+            "+inf".to_string()
+        } else {
+            "-inf".to_string()
+        }
     }
 }

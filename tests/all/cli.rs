@@ -804,9 +804,26 @@ fn bad_missing_fourth_edge() {
 }
 
 #[test]
-fn bad_fourth_edge_any_not_supported() {
-    let text = square("", &[F0, F1, F2], "edge = \"any\"");
-    assert_bad("any.toml", &text, &["fourth.edge", "\"any\""]);
+fn bad_fourth_edge_any_in_wrench_mode() {
+    let text = wrench("", &[W0, W1, W2], "alpha = 4.1123\nedge = \"any\"");
+    assert_bad(
+        "any.toml",
+        &text,
+        &["fourth.edge", "\"any\"", "polygon mode"],
+    );
+}
+
+#[test]
+fn bad_fourth_edge_flag_in_wrench_mode() {
+    let text = wrench("", &[W0, W1, W2], W4);
+    for flag in ["any", "2"] {
+        let r = solve_text("flag.toml", &text, &["--fourth-edge", flag]);
+        check_bad(
+            &r,
+            "flag.toml",
+            &["fourth.edge", "--fourth-edge", "polygon mode"],
+        );
+    }
 }
 
 #[test]
@@ -874,13 +891,31 @@ fn bad_no_extension() {
     assert_bad("problem", &text, &["unknown input format"]);
 }
 
+/// A directory is a batch (every .toml/.json file under it); an empty one is a bad item: an
+/// error record naming it, its message on stderr, exit 2.
 #[test]
-fn bad_directory_instead_of_file() {
+fn bad_empty_directory_is_an_error_record() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir(dir.path().join("dir.toml")).unwrap();
     let mut c = assert_cmd::cargo::cargo_bin_cmd!("grasp4");
     c.current_dir(dir.path()).args(["solve", "dir.toml"]);
-    check_bad(&run(&mut c), "dir.toml", &["cannot read file"]);
+    let r = run(&mut c);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let v = json(&r.stdout);
+    assert_eq!(v["file"], "dir.toml");
+    assert!(
+        v["error"]
+            .as_str()
+            .unwrap()
+            .contains("no .toml or .json files"),
+        "{v}"
+    );
+    assert!(
+        r.stderr
+            .starts_with("grasp4: dir.toml: no .toml or .json files"),
+        "{}",
+        r.stderr
+    );
 }
 
 #[test]
@@ -1249,22 +1284,23 @@ fn several_files_bad_one_in_the_middle_keeps_the_others_worst_code_wins() {
         "polygons/paper-case1.toml",
     ]));
     assert_eq!(r.code, Some(2), "worst of 0, 2, 1, 0");
-    let files: Vec<Value> = r.stdout.lines().map(|l| json(l)["file"].clone()).collect();
+    let lines: Vec<Value> = r.stdout.lines().map(json).collect();
+    let files: Vec<&Value> = lines.iter().map(|v| &v["file"]).collect();
     assert_eq!(
         files,
         [
             "polygons/square.toml",
+            bad.as_str(),
             "polygons/u-channel-slot-no-closure.toml",
             "polygons/paper-case1.toml"
         ]
     );
-    assert!(
-        r.stderr.starts_with(&format!("grasp4: {bad}: ")),
-        "{}",
-        r.stderr
-    );
-    assert!(r.stderr.contains("fourth.edge"), "{}", r.stderr);
-    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    // The bad file's line is an error record: `file` and `error` only.
+    let rec = lines[1].as_object().unwrap();
+    assert_eq!(rec.keys().collect::<Vec<_>>(), ["file", "error"]);
+    let msg = rec["error"].as_str().unwrap();
+    assert!(msg.contains("fourth.edge"), "{msg}");
+    assert_eq!(r.stderr, format!("grasp4: {bad}: {msg}\n"));
 }
 
 #[test]
@@ -1682,9 +1718,11 @@ fn precision_rounds_every_number() {
         let rounded = json(&r.stdout);
         compare_rounded(&file, &full, &rounded, 4);
     }
-    // Without the flag there are more digits.
+    // Without the flag there are more digits (and roundoff-sized values such as 2e-17 may be
+    // written in exponent notation, so `max_decimals` does not apply).
     let r = run(grasp4().args(["solve", "polygons/paper-case3.toml"]));
-    assert!(max_decimals(&r.stdout) > 4);
+    let tau = f(&json(&r.stdout)["tau"]);
+    assert_ne!(tau, (tau * 1e4).round() / 1e4);
 }
 
 /// `rounded` is `full` with every number rounded to `d` decimals (same keys, same shape).
@@ -1809,4 +1847,999 @@ fn golden_files_have_examples() {
             "tests/golden/{name} has no polygons/{stem}.*"
         );
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Batches: directories, JSON Lines, --jobs, --summary
+// ---------------------------------------------------------------------------------------------
+
+/// `grasp4 solve|quality ARGS…` run in `dir`.
+fn run_in(dir: &Path, args: &[&str]) -> Run {
+    let mut c = assert_cmd::cargo::cargo_bin_cmd!("grasp4");
+    c.current_dir(dir).args(args);
+    run(&mut c)
+}
+
+/// An example file as one line of JSON (TOML converted).
+fn example_as_json_line(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let v: Value = if path.extension().unwrap() == "json" {
+        json(&text)
+    } else {
+        serde_json::to_value(toml::from_str::<toml::Value>(&text).unwrap()).unwrap()
+    };
+    serde_json::to_string(&v).unwrap()
+}
+
+/// `v` without the key `key`.
+fn without(v: &Value, key: &str) -> Value {
+    let mut v = v.clone();
+    v.as_object_mut().unwrap().shift_remove(key);
+    v
+}
+
+/// Seeded random problems, one JSON object per line: polygon mode (star-shaped polygons,
+/// contacts by `at` or `point`, margins, gyration) and wrench mode, with a bad line every
+/// `bad_every` lines.
+fn generated_lines(n: usize, seed: u64, bad_every: usize) -> Vec<String> {
+    use std::f64::consts::TAU;
+    let mut rng = crate::rng::Rng::new(seed);
+    let r6 = |x: f64| (x * 1e6).round() / 1e6;
+    (0..n)
+        .map(|i| {
+            if bad_every > 0 && i % bad_every == bad_every - 1 {
+                return ["{\"fingers\": [", "{\"vertices\": 3}", "{\"colour\": 1}"][i % 3].into();
+            }
+            if rng.below(2) == 0 {
+                let k = 3 + rng.below(5);
+                let verts: Vec<[f64; 2]> = (0..k)
+                    .map(|j| {
+                        let a = (j as f64 + 0.1 + 0.8 * rng.unit()) * TAU / k as f64;
+                        let r = rng.range(0.6, 1.4);
+                        [r6(r * a.cos()), r6(r * a.sin())]
+                    })
+                    .collect();
+                let start = rng.below(k);
+                let edge = |j: usize| (start + (j * k).div_ceil(4)) % k;
+                let fingers: Vec<Value> = (0..3)
+                    .map(|j| {
+                        let (e, at) = (edge(j), r6(rng.range(0.05, 0.95)));
+                        if rng.below(5) == 0 {
+                            let (a, b) = (verts[e], verts[(e + 1) % k]);
+                            let p = [a[0] + at * (b[0] - a[0]), a[1] + at * (b[1] - a[1])];
+                            serde_json::json!({"edge": e, "point": p})
+                        } else {
+                            serde_json::json!({"edge": e, "at": at})
+                        }
+                    })
+                    .collect();
+                let mut v = serde_json::json!({"name": format!("p{i}"), "vertices": verts,
+                    "fingers": fingers, "fourth": {"edge": edge(3)}});
+                if rng.below(5) == 0 {
+                    v["fourth"]["margin"] = serde_json::json!(0.02);
+                }
+                if rng.below(5) == 0 {
+                    v["lambda"] = serde_json::json!("gyration");
+                }
+                v.to_string()
+            } else {
+                let base = rng.range(0.0, TAU);
+                let mut alpha =
+                    |j: usize| r6((base + j as f64 * TAU / 4.0 + rng.range(-0.6, 0.6)) % TAU);
+                let a: Vec<f64> = (0..4).map(&mut alpha).collect();
+                let t: Vec<f64> = (0..3).map(|_| r6(rng.range(-1.0, 1.0))).collect();
+                let (lo, hi) = (r6(rng.range(-2.0, 0.0)), r6(rng.range(0.0, 2.0)));
+                serde_json::json!({"name": format!("w{i}"),
+                    "fingers": [{"alpha": a[0], "tau": t[0]}, {"alpha": a[1], "tau": t[1]},
+                                {"alpha": a[2], "tau": t[2]}],
+                    "fourth": {"alpha": a[3], "tau_range": [lo, hi]}})
+                .to_string()
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn directory_input_is_recursive_and_sorted_by_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().join("set");
+    std::fs::create_dir_all(d.join("a/z")).unwrap();
+    let sq = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
+    let hex = std::fs::read_to_string(root().join("polygons/hexagon.json")).unwrap();
+    let c1 = std::fs::read_to_string(root().join("polygons/paper-case1.toml")).unwrap();
+    std::fs::write(d.join("b.toml"), &sq).unwrap();
+    std::fs::write(d.join("a/c.json"), &hex).unwrap();
+    std::fs::write(d.join("a/z/d.toml"), &c1).unwrap();
+    std::fs::write(d.join("a/e.TOML"), &sq).unwrap();
+    std::fs::write(d.join("notes.txt"), "not a problem").unwrap();
+    std::fs::write(d.join("a/z/README"), "not a problem").unwrap();
+    let r = run_in(dir.path(), &["solve", "set"]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let files: Vec<String> = r
+        .stdout
+        .lines()
+        .map(|l| json(l)["file"].as_str().unwrap().replace('\\', "/"))
+        .collect();
+    assert_eq!(
+        files,
+        [
+            "set/a/c.json",
+            "set/a/e.TOML",
+            "set/a/z/d.toml",
+            "set/b.toml"
+        ]
+    );
+    // Each record is the single-file record of that file.
+    for line in r.stdout.lines() {
+        let file = json(line)["file"].as_str().unwrap().to_string();
+        let single = run_in(dir.path(), &["solve", &file]);
+        assert_eq!(single.stdout, format!("{line}\n"), "{file}");
+    }
+    // Directories and files mix, in argument order.
+    let r = run_in(dir.path(), &["solve", "set/b.toml", "set/a", "set/b.toml"]);
+    let files: Vec<String> = r
+        .stdout
+        .lines()
+        .map(|l| json(l)["file"].as_str().unwrap().replace('\\', "/"))
+        .collect();
+    assert_eq!(
+        files,
+        [
+            "set/b.toml",
+            "set/a/c.json",
+            "set/a/e.TOML",
+            "set/a/z/d.toml",
+            "set/b.toml"
+        ]
+    );
+}
+
+#[test]
+fn directory_with_a_bad_file_gives_an_error_record_and_exit_two() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().join("set");
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(d.join("1.toml"), square("", &[F0, F1, F2], "edge = 3")).unwrap();
+    std::fs::write(
+        d.join("2.toml"),
+        square("lambda = 0", &[F0, F1, F2], "edge = 3"),
+    )
+    .unwrap();
+    std::fs::write(d.join("3.json"), "{").unwrap();
+    std::fs::write(d.join("4.toml"), square("", &[F0, F1, F2], "edge = 3")).unwrap();
+    let r = run_in(dir.path(), &["solve", "set"]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 4, "{}", r.stdout);
+    assert_eq!(v[0]["force_closure"], true);
+    assert!(
+        v[1]["error"].as_str().unwrap().contains("lambda"),
+        "{}",
+        v[1]
+    );
+    assert!(v[2]["error"].as_str().unwrap().contains("JSON parse error"));
+    assert_eq!(v[3]["force_closure"], true);
+    let err: Vec<&str> = r
+        .stderr
+        .lines()
+        .filter(|l| l.starts_with("grasp4: "))
+        .collect();
+    assert_eq!(err.len(), 2, "{}", r.stderr);
+    assert!(
+        err[0]
+            .replace('\\', "/")
+            .starts_with("grasp4: set/2.toml: ")
+    );
+    assert!(
+        err[1]
+            .replace('\\', "/")
+            .starts_with("grasp4: set/3.json: ")
+    );
+}
+
+/// A single bad file keeps the old contract (nothing on stdout); in a batch it gets a record.
+#[test]
+fn single_bad_file_prints_nothing_but_in_a_batch_it_gets_a_record() {
+    let text = square("", &[F0, F1, F2], "edge = 9");
+    let r = solve_text("bad.toml", &text, &[]);
+    check_bad(&r, "bad.toml", &["fourth.edge"]);
+    let r = solve_text("bad.toml", &text, &["bad.toml"]);
+    assert_eq!(r.code, Some(2));
+    assert_eq!(r.stdout.lines().count(), 2);
+    assert!(json(r.stdout.lines().next().unwrap())["error"].is_string());
+}
+
+#[test]
+fn lines_bad_line_in_the_middle() {
+    let good = example_as_json_line(&root().join("polygons/square.toml"));
+    let none = example_as_json_line(&root().join("polygons/u-channel-slot-no-closure.toml"));
+    // Line 2 blank (skipped, counted), line 3 bad, line 5 whitespace only.
+    let text = format!("{good}\n\n{{\"vertices\": [[0,0],[1,0]], oops}}\n{none}\n   \n{good}\r\n");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("in.jsonl"), &text).unwrap();
+    let r = run_in(dir.path(), &["solve", "--lines", "in.jsonl"]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 4, "{}", r.stdout);
+    let lines: Vec<u64> = v.iter().map(|v| v["line"].as_u64().unwrap()).collect();
+    assert_eq!(lines, [1, 3, 4, 6]);
+    for x in &v {
+        assert_eq!(x["file"], "in.jsonl");
+    }
+    // The error record: file, line, error; the message gives the line of the file.
+    let rec = v[1].as_object().unwrap();
+    assert_eq!(rec.keys().collect::<Vec<_>>(), ["file", "line", "error"]);
+    let msg = rec["error"].as_str().unwrap();
+    assert!(msg.contains("JSON parse error at line 3, column"), "{msg}");
+    assert!(msg.contains("3 | {\"vertices\""), "{msg}");
+    assert_eq!(v[0]["force_closure"], true);
+    assert_eq!(v[2]["force_closure"], false);
+    assert_eq!(v[3]["force_closure"], true);
+    // stderr: the bad line's message, naming file and line.
+    assert!(
+        r.stderr.starts_with("grasp4: in.jsonl:3: JSON parse error"),
+        "{}",
+        r.stderr
+    );
+    assert_eq!(r.stderr.matches("grasp4: ").count(), 1, "{}", r.stderr);
+    assert_eq!(r.stderr, format!("grasp4: in.jsonl:3: {msg}\n"));
+}
+
+#[test]
+fn lines_exit_codes_and_stdin() {
+    let good = example_as_json_line(&root().join("polygons/paper-case3.toml"));
+    let none = example_as_json_line(&root().join("polygons/u-channel-slot-no-closure.toml"));
+    let r = run(grasp4()
+        .args(["solve", "--lines", "-"])
+        .write_stdin(format!("{good}\n{good}")));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 2, "a last line without newline counts");
+    assert_eq!(v[1]["file"], "-");
+    assert_eq!(v[1]["line"], 2);
+    let r = run(grasp4()
+        .args(["solve", "--lines", "-"])
+        .write_stdin(format!("{good}\n{none}\n")));
+    assert_eq!(r.code, Some(1));
+    assert_eq!(r.stderr, "");
+    // An empty input: no records, exit 0.
+    let r = run(grasp4().args(["solve", "--lines", "-"]).write_stdin("\n\n"));
+    assert_eq!((r.code, r.stdout.as_str()), (Some(0), ""));
+}
+
+/// A --lines record is the file's record with `line` after `file`.
+#[test]
+fn lines_records_equal_file_records() {
+    let mut text = String::new();
+    let files: Vec<String> = examples().iter().map(|p| rel(p)).collect();
+    for p in examples() {
+        text.push_str(&example_as_json_line(&p));
+        text.push('\n');
+    }
+    for precision in [None, Some("10")] {
+        let mut args = vec!["solve", "--lines", "-"];
+        let mut fargs = vec!["solve"];
+        if let Some(p) = precision {
+            args.extend(["--precision", p]);
+            fargs.extend(["--precision", p]);
+        }
+        let r = run(grasp4().args(&args).write_stdin(text.clone()));
+        let lines: Vec<&str> = r.stdout.lines().collect();
+        assert_eq!(lines.len(), files.len());
+        let f = run(grasp4().args(&fargs).args(&files));
+        for (i, (line, file_line)) in lines.iter().zip(f.stdout.lines()).enumerate() {
+            let v = json(line);
+            let keys: Vec<&String> = v.as_object().unwrap().keys().take(3).collect();
+            assert_eq!(keys, ["file", "line", "name"]);
+            assert_eq!(v["line"], i + 1);
+            let mut want = json(file_line);
+            want["file"] = "-".into();
+            assert_eq!(without(&v, "line"), want, "{}", files[i]);
+            let want_keys: Vec<&String> = want.as_object().unwrap().keys().collect();
+            let got = without(&v, "line");
+            let got_keys: Vec<&String> = got.as_object().unwrap().keys().collect();
+            assert_eq!(got_keys, want_keys);
+        }
+    }
+}
+
+#[test]
+fn lines_invalid_utf8_line_is_a_bad_record() {
+    let good = example_as_json_line(&root().join("polygons/square.toml"));
+    let mut bytes = good.clone().into_bytes();
+    bytes.extend_from_slice(b"\n{\"name\": \"\xff\"}\n");
+    bytes.extend_from_slice(good.as_bytes());
+    let r = run(grasp4().args(["solve", "--lines", "-"]).write_stdin(bytes));
+    assert_eq!(r.code, Some(2));
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 3);
+    assert_eq!(v[1]["line"], 2);
+    assert!(v[1]["error"].as_str().unwrap().contains("UTF-8"));
+    assert!(r.stderr.starts_with("grasp4: -:2: "), "{}", r.stderr);
+}
+
+#[test]
+fn lines_usage_errors() {
+    // --lines and FILE together; a missing --lines file.
+    assert_usage_error(
+        &["solve", "--lines", "x.jsonl", "polygons/square.toml"],
+        "--lines",
+    );
+    let r = run(grasp4().args(["solve", "--lines", "no-such.jsonl"]));
+    assert_eq!(r.code, Some(2));
+    assert_eq!(r.stdout, "");
+    assert!(r.stderr.contains("no-such.jsonl"), "{}", r.stderr);
+    assert!(r.stderr.contains("cannot read"), "{}", r.stderr);
+    assert_usage_error(&["solve", "--jobs", "0", "polygons/square.toml"], "--jobs");
+}
+
+/// The output does not depend on the number of worker threads, byte for byte.
+#[test]
+fn jobs_one_and_two_are_byte_identical() {
+    let lines = generated_lines(240, 20_260_101, 37);
+    let dir = tempfile::tempdir().unwrap();
+    let text = lines.join("\n") + "\n";
+    std::fs::write(dir.path().join("batch.jsonl"), &text).unwrap();
+    let set = dir.path().join("set");
+    std::fs::create_dir(&set).unwrap();
+    for (i, l) in lines.iter().enumerate() {
+        std::fs::write(set.join(format!("{i:04}.json")), l).unwrap();
+    }
+    for cmd in ["solve", "quality"] {
+        for format in ["json", "table"] {
+            for input in [&["--lines", "batch.jsonl"][..], &["set"][..]] {
+                let mut outs = Vec::new();
+                for jobs in ["1", "2"] {
+                    let mut args = vec![cmd, "--format", format, "--jobs", jobs, "--summary"];
+                    args.extend(input);
+                    outs.push(run_in(dir.path(), &args));
+                }
+                let (a, b) = (&outs[0], &outs[1]);
+                assert!(!a.stdout.is_empty());
+                assert_eq!(a.stdout, b.stdout, "{cmd} {format} {input:?}");
+                assert_eq!(a.stderr, b.stderr, "{cmd} {format} {input:?}");
+                assert_eq!(a.code, Some(2), "{cmd}: the batch has bad lines");
+                assert_eq!(a.code, b.code);
+            }
+        }
+    }
+    // And the batch is varied: solved, no force closure and bad records, every case.
+    let r = run_in(
+        dir.path(),
+        &["solve", "--lines", "batch.jsonl", "--summary"],
+    );
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 240);
+    let solved = v.iter().filter(|v| v["force_closure"] == true).count();
+    let bad = v.iter().filter(|v| v["error"].is_string()).count();
+    assert_eq!(bad, 6);
+    assert!(solved > 60 && solved + bad < 240, "solved {solved}");
+    for case in 1..=4 {
+        assert!(
+            v.iter()
+                .any(|v| v["case"] == case && v["force_closure"] == true)
+        );
+    }
+}
+
+#[test]
+fn summary_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "nonsense").unwrap();
+    let bad = bad.to_str().unwrap();
+    let r = run(grasp4().args([
+        "solve",
+        "--summary",
+        "polygons/square.toml",
+        "polygons/paper-case1.toml",
+        "polygons/paper-case3.toml",
+        "polygons/u-channel-slot-no-closure.toml",
+        bad,
+        "polygons/hexagon.json",
+    ]));
+    assert_eq!(r.code, Some(2));
+    let cases: Vec<u64> = r
+        .stdout
+        .lines()
+        .map(json)
+        .filter(|v| v["force_closure"] == true)
+        .map(|v| v["case"].as_u64().unwrap())
+        .collect();
+    let n = |c: u64| cases.iter().filter(|&&x| x == c).count();
+    let tail: Vec<&str> = r.stderr.lines().rev().take(2).collect();
+    assert_eq!(
+        tail[1], "grasp4: summary: 6 inputs: 4 solved, 1 no force closure, 1 bad",
+        "{}",
+        r.stderr
+    );
+    assert_eq!(
+        tail[0],
+        format!(
+            "grasp4: solved by case: 1: {}, 2: {}, 3: {}, 4: {}",
+            n(1),
+            n(2),
+            n(3),
+            n(4)
+        )
+    );
+    assert_eq!(n(1) + n(2) + n(3) + n(4), 4);
+    assert!(n(1) >= 1 && n(3) >= 1, "paper-case1 and paper-case3");
+    // Without --summary, nothing but the bad file's message.
+    let r = run(grasp4().args(["solve", "polygons/square.toml", bad]));
+    assert_eq!(r.stderr.matches("grasp4: ").count(), 1, "{}", r.stderr);
+    assert!(!r.stderr.contains("summary"));
+}
+
+/// No progress bar when stderr is not a terminal, however long the batch.
+#[test]
+fn long_batch_is_silent_when_stderr_is_not_a_terminal() {
+    let text = generated_lines(1500, 7, 0).join("\n");
+    let r = run(grasp4().args(["solve", "--lines", "-"]).write_stdin(text));
+    assert!(matches!(r.code, Some(0 | 1)), "{}", r.stderr);
+    assert_eq!(r.stdout.lines().count(), 1500);
+    assert_eq!(r.stderr, "");
+}
+
+#[test]
+fn help_mentions_the_batch_flags() {
+    let r = run(grasp4().args(["solve", "--help"]));
+    for flag in ["--lines", "--jobs", "--summary", "--fourth-edge"] {
+        assert!(r.stdout.contains(flag), "{flag}:\n{}", r.stdout);
+    }
+    let r = run(grasp4().args(["quality", "--help"]));
+    assert_eq!(r.code, Some(0));
+    for flag in ["--lines", "--jobs", "--summary", "--format", "--precision"] {
+        assert!(r.stdout.contains(flag), "{flag}:\n{}", r.stdout);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The best edge for the fourth finger: `fourth.edge = "any"`, `--fourth-edge any`
+// ---------------------------------------------------------------------------------------------
+
+fn polygon_examples() -> Vec<String> {
+    examples()
+        .iter()
+        .map(|p| rel(p))
+        .filter(|f| json(&run(grasp4().args(["solve", f])).stdout)["mode"] == "polygon")
+        .collect()
+}
+
+/// The ranking is best first (Q descending, ties by edge; infeasible edges last in edge order).
+fn check_ranking(file: &str, v: &Value, edges: usize) {
+    let ranking = v["ranking"].as_array().expect("ranking");
+    assert_eq!(ranking.len(), edges, "{file}: every edge");
+    let mut seen: Vec<u64> = ranking
+        .iter()
+        .map(|r| r["edge"].as_u64().unwrap())
+        .collect();
+    seen.sort();
+    assert_eq!(seen, (0..edges as u64).collect::<Vec<_>>());
+    for r in ranking {
+        let keys: Vec<&String> = r.as_object().unwrap().keys().collect();
+        assert_eq!(keys, ["edge", "force_closure", "tau", "quality"]);
+        if r["force_closure"] == false {
+            assert!(r["tau"].is_null());
+            assert_eq!(r["quality"], 0.0);
+        }
+    }
+    for w in ranking.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        match (a["force_closure"] == true, b["force_closure"] == true) {
+            (true, true) => {
+                let (qa, qb) = (f(&a["quality"]), f(&b["quality"]));
+                assert!(qa >= qb - 1e-12, "{file}: {a} before {b}");
+                if (qa - qb).abs() <= 1e-12 * qa.max(1.0) {
+                    assert!(a["edge"].as_u64() < b["edge"].as_u64(), "{file}: tie");
+                }
+            }
+            (false, true) => panic!("{file}: infeasible {a} before feasible {b}"),
+            (true, false) => {}
+            (false, false) => assert!(a["edge"].as_u64() < b["edge"].as_u64(), "{file}"),
+        }
+    }
+}
+
+#[test]
+fn any_edge_ranking_and_the_winner_equals_a_direct_solve() {
+    let files = polygon_examples();
+    assert!(files.len() >= 5);
+    for file in &files {
+        let r = run(grasp4().args(["solve", file, "--fourth-edge", "any"]));
+        let v = json(&r.stdout);
+        let edges = json(&run(grasp4().args(["solve", file])).stdout)["fingers"]
+            .as_array()
+            .unwrap()
+            .len();
+        assert_eq!(edges, 4);
+        let text = std::fs::read_to_string(root().join(file)).unwrap();
+        let n = {
+            let input: Value = if file.ends_with(".json") {
+                json(&text)
+            } else {
+                serde_json::to_value(toml::from_str::<toml::Value>(&text).unwrap()).unwrap()
+            };
+            input["vertices"].as_array().unwrap().len()
+        };
+        check_ranking(file, &v, n);
+        let best = &v["ranking"][0];
+        let fc = best["force_closure"] == true;
+        assert_eq!(r.code, Some(if fc { 0 } else { 1 }), "{file}: {}", r.stderr);
+        assert_eq!(v["force_closure"], best["force_closure"]);
+        // The winning edge's record is exactly the record of a direct solve of that edge.
+        let e = best["edge"].as_u64().unwrap().to_string();
+        let direct = json(&run(grasp4().args(["solve", file, "--fourth-edge", &e])).stdout);
+        assert_eq!(without(&v, "ranking"), direct, "{file}: edge {e}");
+        assert_eq!(v["fingers"][3]["edge"], best["edge"]);
+        if fc {
+            assert_eq!(v["contact"]["edge"], best["edge"]);
+            assert_eq!(v["tau"], best["tau"]);
+            assert_eq!(v["quality"], best["quality"]);
+            // No edge beats it: each ranked Q is the direct solve's Q on that edge.
+            for rk in v["ranking"].as_array().unwrap() {
+                let e = rk["edge"].as_u64().unwrap().to_string();
+                let d = json(&run(grasp4().args(["solve", file, "--fourth-edge", &e])).stdout);
+                assert_eq!(rk["quality"], d["quality"], "{file}: edge {e}");
+                assert_eq!(rk["tau"], d["tau"], "{file}: edge {e}");
+                assert!(f(&rk["quality"]) <= f(&v["quality"]));
+            }
+        }
+        // The key order is the single-edge record's, with `ranking` last.
+        let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+        let mut want: Vec<&String> = direct.as_object().unwrap().keys().collect();
+        let ranking = "ranking".to_string();
+        want.push(&ranking);
+        assert_eq!(keys, want);
+    }
+}
+
+#[test]
+fn any_edge_in_the_file_equals_the_flag() {
+    let text = square("", &[F0, F1, F2], "edge = \"any\"");
+    let a = solve_text("any.toml", &text, &[]);
+    assert_eq!(a.code, Some(0), "{}", a.stderr);
+    let b = solve_text(
+        "any.toml",
+        &square("", &[F0, F1, F2], "edge = 1"),
+        &["--fourth-edge", "any"],
+    );
+    assert_eq!(a.stdout, b.stdout);
+    let v = json(&a.stdout);
+    check_ranking("square", &v, 4);
+    // The flag also overrides an "any" file with an index.
+    let c = solve_text("any.toml", &text, &["--fourth-edge", "3"]);
+    assert!(json(&c.stdout).get("ranking").is_none());
+    assert_eq!(json(&c.stdout)["contact"]["edge"], 3);
+    // Table format: the winner's report, then the ranking.
+    let t = solve_text("any.toml", &text, &["--format", "table"]);
+    assert!(t.stdout.contains("Edges, best first:"), "{}", t.stdout);
+    let best = v["ranking"][0]["edge"].as_u64().unwrap();
+    assert!(
+        t.stdout.contains(&format!("at edge {best} ")),
+        "{}",
+        t.stdout
+    );
+}
+
+#[test]
+fn any_edge_margin_makes_short_edges_infeasible_not_bad() {
+    // A trapezoid with a short top edge (2, 0.2 long): margin 0.15 leaves nothing of it.
+    let verts = "[[0, 0], [3, 0], [2.1, 1], [1.9, 1]]";
+    let fingers = [
+        "edge = 0\nat = 0.3",
+        "edge = 1\nat = 0.5",
+        "edge = 3\nat = 0.5",
+    ];
+    let text = polygon(verts, "", &fingers, "edge = \"any\"\nmargin = 0.15");
+    let r = solve_text("trap.toml", &text, &[]);
+    assert!(matches!(r.code, Some(0 | 1)), "{}", r.stderr);
+    let v = json(&r.stdout);
+    check_ranking("trap", &v, 4);
+    let short = v["ranking"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["edge"] == 2)
+        .unwrap();
+    assert_eq!(short["force_closure"], false);
+    assert!(short["tau"].is_null());
+    // Choosing the short edge explicitly is an error.
+    let text = polygon(verts, "", &fingers, "edge = 2\nmargin = 0.15");
+    assert_bad(
+        "trap.toml",
+        &text,
+        &["fourth.margin", "leaves nothing of edge 2"],
+    );
+    // A margin too large for every edge is an error too.
+    let text = polygon(verts, "", &fingers, "edge = \"any\"\nmargin = 5");
+    assert_bad("trap.toml", &text, &["fourth.margin", "any edge"]);
+}
+
+#[test]
+fn any_edge_without_force_closure_anywhere_exits_one() {
+    // Three fingers on one edge push the same way: no fourth finger closes the grasp.
+    let fingers = [
+        "edge = 0\nat = 0.2",
+        "edge = 0\nat = 0.5",
+        "edge = 0\nat = 0.8",
+    ];
+    let r = solve_text("same.toml", &square("", &fingers, "edge = \"any\""), &[]);
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    let v = json(&r.stdout);
+    check_ranking("same", &v, 4);
+    assert_eq!(v["force_closure"], false);
+    assert!(v["reason"].is_string());
+    let order: Vec<u64> = v["ranking"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["edge"].as_u64().unwrap())
+        .collect();
+    assert_eq!(order, [0, 1, 2, 3], "infeasible edges in edge order");
+    assert_eq!(v["fingers"][3]["edge"], 0, "the record is edge 0's");
+}
+
+#[test]
+fn any_edge_precision_rounds_the_ranking() {
+    let r = run(grasp4().args([
+        "solve",
+        "polygons/l-bracket.toml",
+        "--fourth-edge",
+        "any",
+        "--precision",
+        "3",
+    ]));
+    assert!(max_decimals(&r.stdout) <= 3, "{}", r.stdout);
+    let full = run(grasp4().args(["solve", "polygons/l-bracket.toml", "--fourth-edge", "any"]));
+    compare_rounded("l-bracket", &json(&full.stdout), &json(&r.stdout), 3);
+}
+
+#[test]
+fn fourth_edge_flag_usage() {
+    assert_usage_error(
+        &["solve", "--fourth-edge", "best", "polygons/square.toml"],
+        "\"any\"",
+    );
+    assert_usage_error(
+        &["solve", "--fourth-edge", "-1", "polygons/square.toml"],
+        "-1",
+    );
+    let r = run(grasp4().args(["solve", "polygons/square.toml", "--fourth-edge", "9"]));
+    check_bad(
+        &r,
+        "polygons/square.toml",
+        &["fourth.edge", "edge 9 does not exist"],
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// `grasp4 quality`: Ferrari–Canny Q of any grasp
+// ---------------------------------------------------------------------------------------------
+
+fn quality_text(name: &str, text: &str, extra: &[&str]) -> Run {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join(name), text).unwrap();
+    let mut c = assert_cmd::cargo::cargo_bin_cmd!("grasp4");
+    c.current_dir(dir.path())
+        .arg("quality")
+        .arg(name)
+        .args(extra);
+    run(&mut c)
+}
+
+/// A grasp on the unit square (no `[fourth]`).
+fn square_grasp(fingers: &[&str]) -> String {
+    let mut s = format!("name = \"grasp\"\nvertices = {SQUARE}\n");
+    for fi in fingers {
+        s.push_str(&format!("\n[[fingers]]\n{fi}\n"));
+    }
+    s
+}
+
+/// On the unit square (centre (½, ½), λ = 1) a finger at fraction `at` of any edge has torque
+/// τ = at − ½ (edge 0 at (at, 0) pushing +y: (at − ½)·1 − (−½)·0; the others by symmetry).
+/// With at = ½ + t on edges 0 and 2 and ½ − t on edges 1 and 3 the wrenches are
+/// (0, 1, t), (−1, 0, −t), (0, −1, t), (1, 0, −t). The face through the first three contains
+/// the direction (0, 1, 0) − (0, −1, 0) … more simply: w1 − w3 = (0, 2, 0) and
+/// w2 − w1 = (−1, −1, −2t), so its normal is (2t, 0, −1)/√(1 + 4t²) up to sign, and its distance
+/// from the origin is |w1 · n| = t/√(1 + 4t²). The symmetry of the grasp (a quarter turn with
+/// τ → −τ) maps the four faces onto each other, so Q = t/√(1 + 4t²): 1/(2√5) ≈ 0.2236 for
+/// t = ¼.
+#[test]
+fn quality_of_a_square_grasp_known_by_hand() {
+    for t in [0.25f64, 0.1, 0.4] {
+        let (hi, lo) = (0.5 + t, 0.5 - t);
+        let fingers = [
+            format!("edge = 0\nat = {hi}"),
+            format!("edge = 1\nat = {lo}"),
+            format!("edge = 2\nat = {hi}"),
+            format!("edge = 3\nat = {lo}"),
+        ];
+        let fingers: Vec<&str> = fingers.iter().map(String::as_str).collect();
+        let r = quality_text("sq.toml", &square_grasp(&fingers), &[]);
+        assert_eq!(r.code, Some(0), "{}", r.stderr);
+        let v = json(&r.stdout);
+        let want = t / (1.0 + 4.0 * t * t).sqrt();
+        close("Q", f(&v["quality"]), want, 1e-12);
+        assert_eq!(v["force_closure"], true);
+        // Q_f of four forces a quarter turn apart: cos(π/4).
+        close("q_f", f(&v["q_f"]), 0.5f64.sqrt(), 1e-12);
+        for (i, fi) in v["fingers"].as_array().unwrap().iter().enumerate() {
+            let want_tau = if i % 2 == 0 { t } else { -t };
+            close("tau", f(&fi["tau"]), want_tau, 1e-12);
+        }
+        // The binding face: three fingers, and its normal is a unit vector at distance Q.
+        let face = v["face"].as_array().unwrap();
+        assert_eq!(face.len(), 3, "{v}");
+        let nrm: Vec<f64> = v["normal"].as_array().unwrap().iter().map(f).collect();
+        close(
+            "|normal|",
+            nrm.iter().map(|x| x * x).sum::<f64>().sqrt(),
+            1.0,
+            1e-12,
+        );
+    }
+    assert!((0.25f64 / 1.25f64.sqrt() - 1.0 / (2.0 * 5f64.sqrt())).abs() < 1e-15);
+}
+
+/// Four fingers at the middles of a square's sides have zero torque: the four wrenches lie in
+/// the plane τ = 0 with the origin, so no torque can be resisted and Q = 0.
+#[test]
+fn quality_midpoints_of_a_square_is_zero() {
+    let fingers = [
+        "edge = 0\nat = 0.5",
+        "edge = 1\nat = 0.5",
+        "edge = 2\nat = 0.5",
+        "edge = 3\nat = 0.5",
+    ];
+    let r = quality_text("mid.toml", &square_grasp(&fingers), &[]);
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    let v = json(&r.stdout);
+    assert_eq!(v["force_closure"], false);
+    assert_eq!(v["quality"], 0.0);
+    assert!(!r.stderr.contains("panicked"));
+}
+
+/// Degenerate sets: a correct 0 (exit 1), never a panic.
+#[test]
+fn quality_degenerate_sets_are_zero() {
+    let cases: Vec<(&str, String)> = vec![
+        ("one finger", square_grasp(&["edge = 0\nat = 0.3"])),
+        (
+            "two fingers",
+            square_grasp(&["edge = 0\nat = 0.3", "edge = 2\nat = 0.3"]),
+        ),
+        (
+            "three fingers",
+            square_grasp(&[
+                "edge = 0\nat = 0.3",
+                "edge = 1\nat = 0.6",
+                "edge = 2\nat = 0.5",
+            ]),
+        ),
+        ("repeated contact", square_grasp(&["edge = 1\nat = 0.3"; 5])),
+        (
+            "all on one edge",
+            square_grasp(&[
+                "edge = 0\nat = 0.1",
+                "edge = 0\nat = 0.5",
+                "edge = 0\nat = 0.9",
+                "edge = 0\nat = 0.7",
+            ]),
+        ),
+        (
+            "collinear wrenches",
+            "[[fingers]]\nalpha = 0.0\ntau = 0.0\n[[fingers]]\nalpha = 0.0\ntau = 1.0\n\
+             [[fingers]]\nalpha = 0.0\ntau = -1.0\n[[fingers]]\nalpha = 0.0\ntau = 2.0\n"
+                .to_string(),
+        ),
+        (
+            "coplanar wrenches",
+            "[[fingers]]\nalpha = 0.0\ntau = 0.3\n[[fingers]]\nalpha = 2.0\ntau = 0.3\n\
+             [[fingers]]\nalpha = 4.0\ntau = 0.3\n[[fingers]]\nalpha = 5.0\ntau = 0.3\n"
+                .to_string(),
+        ),
+        (
+            "zero torques",
+            "[[fingers]]\nalpha = 0.0\ntau = 0\n[[fingers]]\nalpha = 2.0\ntau = 0\n\
+             [[fingers]]\nalpha = 4.0\ntau = 0\n"
+                .to_string(),
+        ),
+    ];
+    for (what, text) in &cases {
+        let r = quality_text("deg.toml", text, &[]);
+        assert_eq!(r.code, Some(1), "{what}: {}", r.stderr);
+        assert!(!r.stderr.contains("panicked"), "{what}");
+        let v = json(&r.stdout);
+        assert_eq!(v["quality"], 0.0, "{what}");
+        assert_eq!(v["force_closure"], false, "{what}");
+        let t = quality_text("deg.toml", text, &["--format", "table"]);
+        assert_eq!(t.code, Some(1), "{what}");
+        assert!(
+            t.stdout.contains("No force closure"),
+            "{what}: {}",
+            t.stdout
+        );
+    }
+}
+
+#[test]
+fn quality_with_no_fingers_is_bad_input() {
+    for text in [
+        format!("vertices = {SQUARE}\n"),
+        format!("vertices = {SQUARE}\nfingers = []\n"),
+        "fingers = []\n".to_string(),
+    ] {
+        let r = quality_text("none.toml", &text, &[]);
+        check_bad(&r, "none.toml", &["fingers", "at least one"]);
+    }
+}
+
+#[test]
+fn quality_bad_inputs_name_the_field() {
+    let r = quality_text("b.toml", &square_grasp(&["edge = 0\nat = 1.5"]), &[]);
+    check_bad(&r, "b.toml", &["fingers[0].at", "[0, 1]"]);
+    let r = quality_text("b.toml", &square_grasp(&["alpha = 0.0\ntau = 1.0"]), &[]);
+    check_bad(&r, "b.toml", &["fingers[0]", "wrench mode"]);
+    let r = quality_text("b.toml", "[[fingers]]\nalpha = 0.0\n", &[]);
+    check_bad(&r, "b.toml", &["fingers[0].tau", "missing"]);
+    let r = quality_text(
+        "b.toml",
+        "lambda = 2\n[[fingers]]\nalpha = 0.0\ntau = 1\n",
+        &[],
+    );
+    check_bad(&r, "b.toml", &["lambda", "polygon mode"]);
+    let r = quality_text(
+        "b.toml",
+        &square_grasp(&["edge = 0\nat = 0.5\ncolour = 1"]),
+        &[],
+    );
+    check_bad(&r, "b.toml", &["unknown field", "colour"]);
+}
+
+/// `[fourth]` is ignored (a `solve` file can be evaluated as is), and the record's fields are
+/// in the documented order.
+#[test]
+fn quality_ignores_fourth_and_has_the_documented_fields() {
+    let r = run(grasp4().args(["quality", "polygons/square.toml"]));
+    let v = json(&r.stdout);
+    let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+    assert_eq!(
+        keys,
+        [
+            "file",
+            "name",
+            "mode",
+            "force_closure",
+            "quality",
+            "face",
+            "normal",
+            "q_f",
+            "fingers"
+        ]
+    );
+    assert_eq!(
+        v["fingers"].as_array().unwrap().len(),
+        3,
+        "the fixed fingers only"
+    );
+    assert_eq!(v["quality"], 0.0, "three wrenches never enclose the origin");
+    assert_eq!(r.code, Some(1));
+    let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
+    assert_eq!(fk, ["finger", "edge", "at", "point", "alpha", "tau"]);
+    let r = run(grasp4().args(["quality", "polygons/paper-case1.toml"]));
+    let v = json(&r.stdout);
+    assert_eq!(v["mode"], "wrench");
+    let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
+    assert_eq!(fk, ["finger", "alpha", "tau"]);
+}
+
+/// The quality of `solve`'s four fingers (given by `edge`/`at` or `alpha`/`tau`) is `solve`'s
+/// `quality`.
+#[test]
+fn quality_of_the_solved_grasp_equals_solve() {
+    let mut checked = 0;
+    for p in examples() {
+        let file = rel(&p);
+        let s = json(&run(grasp4().args(["solve", &file])).stdout);
+        let polygon = s["mode"] == "polygon";
+        let mut text = String::new();
+        if polygon {
+            let src = example_as_json_line(&p);
+            let src = json(&src);
+            text.push_str(&format!("vertices = {}\n", src["vertices"]));
+            if let Some(l) = src.get("lambda") {
+                text.push_str(&format!("lambda = {l}\n"));
+            }
+            if let Some(c) = src.get("center") {
+                text.push_str(&format!("center = {c}\n"));
+            }
+        }
+        if s["force_closure"] != true {
+            continue;
+        }
+        for fi in s["fingers"].as_array().unwrap() {
+            if polygon {
+                text.push_str(&format!(
+                    "[[fingers]]\nedge = {}\nat = {}\n",
+                    fi["edge"], fi["at"]
+                ));
+            } else {
+                text.push_str(&format!(
+                    "[[fingers]]\nalpha = {}\ntau = {}\n",
+                    fi["alpha"], fi["tau"]
+                ));
+            }
+        }
+        let r = quality_text("solved.toml", &text, &[]);
+        assert_eq!(r.code, Some(0), "{file}: {}\n{text}", r.stderr);
+        let q = json(&r.stdout);
+        close(&file, f(&q["quality"]), f(&s["quality"]), 1e-12);
+        close(&file, f(&q["q_f"]), f(&s["q_f"]), 1e-12);
+        for k in 0..4 {
+            close(
+                &file,
+                f(&q["fingers"][k]["tau"]),
+                f(&s["fingers"][k]["tau"]),
+                1e-12,
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 6, "{checked}");
+}
+
+#[test]
+fn quality_batches_lines_and_summary() {
+    let good = "{\"fingers\":[{\"alpha\":0,\"tau\":0.3},{\"alpha\":1.5707963267948966,\"tau\":-0.3},\
+                {\"alpha\":3.141592653589793,\"tau\":0.3},{\"alpha\":4.71238898038469,\"tau\":-0.3}]}";
+    let none = "{\"fingers\":[{\"alpha\":0,\"tau\":0.3}]}";
+    let text = format!("{good}\n{none}\n{{\"fingers\": 1}}\n\n{good}\n");
+    let r = run(grasp4()
+        .args(["quality", "--lines", "-", "--summary"])
+        .write_stdin(text));
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 4);
+    let lines: Vec<u64> = v.iter().map(|x| x["line"].as_u64().unwrap()).collect();
+    assert_eq!(lines, [1, 2, 3, 5]);
+    close(
+        "Q",
+        f(&v[0]["quality"]),
+        0.3 / (1.0f64 + 4.0 * 0.09).sqrt(),
+        1e-12,
+    );
+    assert_eq!(v[1]["force_closure"], false);
+    assert!(v[2]["error"].is_string());
+    assert!(r.stderr.starts_with("grasp4: -:3: "), "{}", r.stderr);
+    assert!(
+        r.stderr
+            .ends_with("grasp4: summary: 4 inputs: 2 force closure, 1 no force closure, 1 bad\n"),
+        "{}",
+        r.stderr
+    );
+    // Several files; exit 1 when one has no force closure.
+    let r = run(grasp4().args(["quality", "polygons/square.toml", "polygons/hexagon.json"]));
+    assert_eq!(r.code, Some(1));
+    assert_eq!(r.stdout.lines().count(), 2);
+    // Table format.
+    let r = quality_text(
+        "t.toml",
+        &square_grasp(&[
+            "edge = 0\nat = 0.75",
+            "edge = 1\nat = 0.25",
+            "edge = 2\nat = 0.75",
+            "edge = 3\nat = 0.25",
+        ]),
+        &["--format", "table"],
+    );
+    assert_eq!(r.code, Some(0));
+    assert!(
+        r.stdout.starts_with("grasp4 quality: grasp"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("Q = 0.2236"), "{}", r.stdout);
 }

@@ -1,0 +1,191 @@
+//! The best edge for the fourth finger: the optimum of §III on every edge of the polygon, and
+//! the edges ranked by their optimal Q.
+//!
+//! The security margin applies to every edge; an edge too short for it cannot hold the fourth
+//! finger and ranks as infeasible (it is not an error, unlike an explicitly chosen edge).
+
+use crate::error::{Error, ErrorKind};
+use crate::math::EPS_QUALITY;
+use crate::problem::{PolygonProblem, Prepared, prepare};
+use crate::solver::{Solution, solve};
+
+/// Every edge resolved into wrench space: `None` for an edge too short for the margin.
+///
+/// # Errors
+/// Whatever [`prepare`] reports for the problem itself (fingers, λ, centre, a negative or
+/// non-finite margin), and a margin that leaves nothing of *any* edge (field `fourth.margin`).
+pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error> {
+    let mut q = p.clone();
+    let mut edges = Vec::with_capacity(p.polygon.len());
+    for e in 0..p.polygon.len() {
+        q.fourth_edge = e;
+        match prepare(&q) {
+            Ok(prep) => edges.push(Some(prep)),
+            Err(Error {
+                kind: ErrorKind::MarginTooLarge { .. },
+                ..
+            }) => edges.push(None),
+            Err(err) => return Err(err),
+        }
+    }
+    if edges.iter().all(Option::is_none) {
+        let longest = (0..p.polygon.len())
+            .map(|e| p.polygon.edge_length(e))
+            .fold(0.0, f64::max);
+        return Err(Error::new(
+            "fourth.margin",
+            ErrorKind::Invalid(format!(
+                "margin {} leaves nothing of any edge (the longest has length {longest}; need \
+                 2 x margin <= length)",
+                p.margin
+            )),
+        ));
+    }
+    Ok(edges)
+}
+
+/// One edge of the ranking.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ranked {
+    /// The edge.
+    pub edge: usize,
+    /// Whether a force-closure position exists on it.
+    pub force_closure: bool,
+    /// Its optimal τ4 (`None` without force closure).
+    pub tau: Option<f64>,
+    /// Its optimal Q (0 without force closure).
+    pub quality: f64,
+}
+
+/// The edges best first: force-closure edges by Q descending (Q within [`EPS_QUALITY`]
+/// relative of the best of its group counts as a tie, broken by the lower edge index), then the
+/// others in edge order. `solutions[e]` is edge `e`'s solution, `None` when it is infeasible.
+pub fn rank(solutions: &[Option<&Solution>]) -> Vec<Ranked> {
+    let entry = |edge: usize, s: Option<&Solution>| match s {
+        Some(s) if s.force_closure => Ranked {
+            edge,
+            force_closure: true,
+            tau: s.tau,
+            quality: s.quality,
+        },
+        _ => Ranked {
+            edge,
+            force_closure: false,
+            tau: None,
+            quality: 0.0,
+        },
+    };
+    let all: Vec<Ranked> = solutions
+        .iter()
+        .enumerate()
+        .map(|(e, s)| entry(e, *s))
+        .collect();
+    let mut good: Vec<Ranked> = all.iter().copied().filter(|r| r.force_closure).collect();
+    good.sort_by(|a, b| b.quality.total_cmp(&a.quality).then(a.edge.cmp(&b.edge)));
+    // Ties: each group of qualities within tolerance of its first (largest) member, by edge.
+    let mut i = 0;
+    while i < good.len() {
+        let top = good[i].quality;
+        let tol = EPS_QUALITY * top.abs().max(1.0);
+        let mut j = i + 1;
+        while j < good.len() && top - good[j].quality <= tol {
+            j += 1;
+        }
+        good[i..j].sort_by_key(|r| r.edge);
+        i = j;
+    }
+    good.extend(all.into_iter().filter(|r| !r.force_closure));
+    good
+}
+
+/// The optimum on every edge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnyEdge {
+    /// Edge `e`'s solution (`None`: too short for the margin).
+    pub solutions: Vec<Option<Solution>>,
+    /// The ranking, best first (see [`rank`]).
+    pub ranking: Vec<Ranked>,
+    /// The winning edge: the first of the ranking that could hold the finger.
+    pub best: usize,
+}
+
+/// Solves the fourth-finger problem on every edge of [`prepare_edges`].
+pub fn solve_edges(edges: &[Option<Prepared>]) -> AnyEdge {
+    let solutions: Vec<Option<Solution>> = edges
+        .iter()
+        .map(|p| p.as_ref().map(|p| solve(&p.problem)))
+        .collect();
+    let ranking = rank(&solutions.iter().map(Option::as_ref).collect::<Vec<_>>());
+    let best = ranking
+        .iter()
+        .map(|r| r.edge)
+        .find(|&e| solutions[e].is_some())
+        .unwrap_or(0);
+    AnyEdge {
+        solutions,
+        ranking,
+        best,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::polygon::Polygon;
+    use crate::problem::{ContactSpec, Lambda};
+
+    fn square(margin: f64) -> PolygonProblem {
+        PolygonProblem {
+            polygon: Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap(),
+            lambda: Lambda::Value(1.0),
+            center: None,
+            fingers: vec![
+                ContactSpec::At { edge: 0, at: 0.3 },
+                ContactSpec::At { edge: 1, at: 0.6 },
+                ContactSpec::At { edge: 2, at: 0.5 },
+            ],
+            fourth_edge: 0,
+            margin,
+        }
+    }
+
+    #[test]
+    fn best_edge_is_first_and_matches_a_direct_solve() {
+        let p = square(0.0);
+        let edges = prepare_edges(&p).unwrap();
+        let any = solve_edges(&edges);
+        assert_eq!(any.ranking.len(), 4);
+        let best = any.ranking[0];
+        assert_eq!(best.edge, any.best);
+        for w in any.ranking.windows(2) {
+            if w[1].force_closure {
+                assert!(w[0].quality >= w[1].quality);
+            }
+        }
+        let mut q = p.clone();
+        q.fourth_edge = best.edge;
+        let direct = solve(&prepare(&q).unwrap().problem);
+        assert_eq!(Some(&direct), any.solutions[best.edge].as_ref());
+    }
+
+    #[test]
+    fn margin_too_large_for_every_edge_is_an_error() {
+        let err = prepare_edges(&square(0.6)).unwrap_err();
+        assert_eq!(err.field, "fourth.margin");
+    }
+
+    #[test]
+    fn ties_go_to_the_lower_edge_and_infeasible_edges_come_last() {
+        let fc = |q: f64| Solution {
+            force_closure: true,
+            tau: Some(0.0),
+            quality: q,
+            ..solve(&prepare(&square(0.0)).unwrap().problem)
+        };
+        let (a, b, c) = (fc(0.5), fc(0.5 + 1e-15), fc(0.7));
+        let r = rank(&[None, Some(&b), Some(&a), Some(&c), None]);
+        let order: Vec<usize> = r.iter().map(|r| r.edge).collect();
+        assert_eq!(order, [3, 1, 2, 0, 4]);
+        assert!(!r[3].force_closure && r[3].tau.is_none() && r[3].quality == 0.0);
+    }
+}
