@@ -27,6 +27,10 @@ enum Command {
     Solve(SolveArgs),
     /// Ferrari–Canny quality Q of a given grasp (any number of fingers).
     Quality(QualityArgs),
+    /// The best place for all four fingers, with a proven upper bound (beyond the paper).
+    Synth(SynthArgs),
+    /// Draw the grasp and its quality curves (the paper's Figs. 4 and 5) as SVG.
+    Plot(PlotArgs),
 }
 
 /// Inputs, output and batch flags shared by the commands.
@@ -69,12 +73,48 @@ struct SolveArgs {
     /// replaces the files' `fourth.edge`.
     #[arg(long, value_name = "EDGE|any")]
     fourth_edge: Option<EdgeSel>,
+    /// Also draw the grasp and its quality curves to this SVG file (one input file only).
+    #[arg(long, value_name = "OUT")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Debug)]
 struct QualityArgs {
     #[command(flatten)]
     common: Common,
+}
+
+#[derive(clap::Args, Debug)]
+struct SynthArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Absolute tolerance on Q of the certificate (overrides the files' `synth.tol`;
+    /// default 1e-9).
+    #[arg(long, value_name = "T")]
+    tol: Option<f64>,
+    /// How many edge multisets to list in `top`.
+    #[arg(long, value_name = "K", default_value_t = 5)]
+    top: usize,
+    /// Independent contact regions: every placement inside them keeps Q >= F x quality
+    /// (0 < F < 1).
+    #[arg(long, value_name = "F")]
+    regions: Option<f64>,
+    /// Add the search's wall time (`seconds`) to the JSON records (not deterministic).
+    #[arg(long)]
+    timings: bool,
+}
+
+#[derive(clap::Args, Debug)]
+struct PlotArgs {
+    /// The problem file (.toml or .json), as for `solve`; `-` reads standard input.
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// Where to write the SVG (`-`: standard output).
+    #[arg(short, long, value_name = "OUT")]
+    output: PathBuf,
+    /// Format of standard input (`-`).
+    #[arg(long, value_enum, default_value_t = InputFormat::Toml)]
+    input_format: InputFormat,
 }
 
 /// Parses the flags and runs the command.
@@ -98,7 +138,10 @@ pub fn run() -> Result<ExitCode> {
                     fourth_edge: args.fourth_edge,
                 },
             };
-            run_task(&task, &args.common)
+            match &args.plot {
+                None => run_task(&task, &args.common),
+                Some(out) => solve_and_plot(&task, &args.common, out),
+            }
         }
         Command::Quality(args) => {
             let task = QualityTask {
@@ -108,6 +151,8 @@ pub fn run() -> Result<ExitCode> {
             };
             run_task(&task, &args.common)
         }
+        Command::Synth(args) => synth_command(args),
+        Command::Plot(args) => plot_command(args),
     };
     // Report failures here rather than in `main`, whose `eprintln!` panics when stderr is a
     // closed pipe. A broken stdout pipe (e.g. `grasp4 solve … | head`) ends quietly.
@@ -225,4 +270,243 @@ impl Task for QualityTask {
             case: None,
         })
     }
+}
+
+fn synth_command(args: SynthArgs) -> Result<ExitCode> {
+    if let Some(t) = args.tol
+        && !(t.is_finite() && t > 0.0)
+    {
+        let _ = writeln!(
+            std::io::stderr(),
+            "grasp4: --tol: expected a number > 0, got {t}"
+        );
+        return Ok(ExitCode::from(2));
+    }
+    if let Some(f) = args.regions
+        && !(f > 0.0 && f < 1.0)
+    {
+        let _ = writeln!(
+            std::io::stderr(),
+            "grasp4: --regions: expected a fraction 0 < F < 1, got {f}"
+        );
+        return Ok(ExitCode::from(2));
+    }
+    let task = SynthTask {
+        format: args.common.format,
+        decimals: args.common.precision,
+        precision: Precision::new(args.common.precision),
+        tol: args.tol,
+        top: args.top,
+        regions: args.regions,
+        timings: args.timings,
+    };
+    run_task(&task, &args.common)
+}
+
+/// `grasp4 synth`.
+struct SynthTask {
+    format: Format,
+    decimals: Option<u32>,
+    precision: Precision,
+    tol: Option<f64>,
+    top: usize,
+    regions: Option<f64>,
+    timings: bool,
+}
+
+impl Task for SynthTask {
+    fn name(&self) -> &'static str {
+        "synth"
+    }
+
+    fn solved_word(&self) -> &'static str {
+        "force closure"
+    }
+
+    fn run(
+        &self,
+        file: &str,
+        line: Option<u64>,
+        text: &str,
+        format: InputFormat,
+        out: &mut Vec<u8>,
+    ) -> Result<Good> {
+        let first_line = line.unwrap_or(1) as usize;
+        let loaded = input::load_synth_at(text, format, first_line)?;
+        let opts = grasp4::synth::SynthOptions {
+            tol: self.tol.or(loaded.tol).unwrap_or(1e-9),
+            top: self.top,
+            regions: self.regions,
+            ..Default::default()
+        };
+        let start = std::time::Instant::now();
+        let result = grasp4::synth::synthesize(&loaded.problem, &opts);
+        let report = crate::synth_out::SynthReport {
+            file,
+            loaded: &loaded,
+            result,
+            seconds: start.elapsed().as_secs_f64(),
+        };
+        match self.format {
+            Format::Json => report.write_json(line, self.precision, self.timings, out),
+            Format::Table => {
+                out.extend_from_slice(report.to_table(self.decimals.unwrap_or(4)).as_bytes())
+            }
+        }
+        Ok(Good {
+            outcome: if report.result.force_closure {
+                Outcome::Solved
+            } else {
+                Outcome::NoForceClosure
+            },
+            case: None,
+        })
+    }
+}
+
+/// The SVG of one loaded `solve` problem (single fourth edge; with `"any"`, the winning edge).
+fn render_plot(file: &str, loaded: &input::Loaded) -> Result<String> {
+    use grasp4::svg::{PlotInput, PolygonPlot, render};
+    let title = loaded.name.clone().unwrap_or_else(|| {
+        std::path::Path::new(file)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or(file)
+            .to_string()
+    });
+    let draw = |problem: &grasp4::problem::PolygonProblem, prep: &grasp4::problem::Prepared| {
+        let solution = grasp4::solver::solve(&prep.problem);
+        render(&PlotInput {
+            title: &title,
+            problem: &prep.problem,
+            solution: &solution,
+            polygon: Some(PolygonPlot {
+                polygon: &problem.polygon,
+                center: prep.center,
+                contacts: prep.contacts,
+                fourth: prep.fourth,
+            }),
+        })
+    };
+    Ok(match &loaded.kind {
+        input::Kind::Wrench(p) => {
+            let solution = grasp4::solver::solve(p);
+            render(&PlotInput {
+                title: &title,
+                problem: p,
+                solution: &solution,
+                polygon: None,
+            })
+        }
+        input::Kind::Polygon { problem, prepared } => draw(problem, prepared),
+        input::Kind::AnyEdge { problem, edges } => {
+            // The best edge, as `solve` ranks them: largest Q, ties to the lower index.
+            let best = edges
+                .iter()
+                .flatten()
+                .map(|p| (p, grasp4::solver::solve(&p.problem).quality))
+                .fold(
+                    None::<(&grasp4::problem::Prepared, f64)>,
+                    |acc, (p, q)| match acc {
+                        Some((_, bq)) if bq >= q => acc,
+                        _ => Some((p, q)),
+                    },
+                );
+            match best {
+                Some((p, _)) => draw(problem, p),
+                None => anyhow::bail!("no edge of the polygon is long enough for the margin"),
+            }
+        }
+    })
+}
+
+/// `solve FILE --plot OUT`: the usual record, and the picture of the same problem.
+fn solve_and_plot(task: &SolveTask, c: &Common, out: &std::path::Path) -> Result<ExitCode> {
+    let single = c.lines.is_none() && c.files.len() == 1 && !c.files[0].is_dir();
+    if !single {
+        let _ = writeln!(
+            std::io::stderr(),
+            "grasp4: --plot needs exactly one input file (not a directory or --lines)"
+        );
+        return Ok(ExitCode::from(2));
+    }
+    let code = run_task(task, c)?;
+    let file = &c.files[0];
+    let name = file.display().to_string();
+    let text = if file.as_os_str() == "-" {
+        // Standard input was consumed by the solve; it cannot be read twice.
+        let _ = writeln!(
+            std::io::stderr(),
+            "grasp4: --plot cannot be used with standard input"
+        );
+        return Ok(ExitCode::from(2));
+    } else {
+        match std::fs::read_to_string(file) {
+            Ok(t) => t,
+            // The solve already reported the problem with the file.
+            Err(_) => return Ok(code),
+        }
+    };
+    let format = match InputFormat::from_path(file) {
+        Ok(f) => f,
+        Err(_) => return Ok(code),
+    };
+    if let Ok(loaded) = input::load_at(&text, format, 1, task.opts) {
+        let svg = render_plot(&name, &loaded)?;
+        write_svg(out, &svg)?;
+    }
+    Ok(code)
+}
+
+fn write_svg(path: &std::path::Path, svg: &str) -> Result<()> {
+    use anyhow::Context;
+    if path.as_os_str() == "-" {
+        let mut out = std::io::stdout().lock();
+        out.write_all(svg.as_bytes())?;
+        out.flush()?;
+        Ok(())
+    } else {
+        std::fs::write(path, svg)
+            .with_context(|| format!("{}: cannot write the SVG", path.display()))
+    }
+}
+
+fn plot_command(args: PlotArgs) -> Result<ExitCode> {
+    use std::io::Read;
+    let name = args.file.display().to_string();
+    let loaded = (|| -> Result<input::Loaded> {
+        let (text, format) = if args.file.as_os_str() == "-" {
+            let mut s = String::new();
+            std::io::stdin().read_to_string(&mut s)?;
+            (s, args.input_format)
+        } else {
+            let format = InputFormat::from_path(&args.file)?;
+            (
+                std::fs::read_to_string(&args.file)
+                    .map_err(|e| anyhow::anyhow!("cannot read file: {e}"))?,
+                format,
+            )
+        };
+        input::load_at(&text, format, 1, LoadOptions::default())
+    })();
+    let loaded = match loaded {
+        Ok(l) => l,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
+            return Ok(ExitCode::from(2));
+        }
+    };
+    let svg = render_plot(&name, &loaded)?;
+    write_svg(&args.output, &svg)?;
+    let fc = match &loaded.kind {
+        input::Kind::Wrench(p) => grasp4::solver::solve(p).force_closure,
+        input::Kind::Polygon { prepared, .. } => {
+            grasp4::solver::solve(&prepared.problem).force_closure
+        }
+        input::Kind::AnyEdge { edges, .. } => edges
+            .iter()
+            .flatten()
+            .any(|p| grasp4::solver::solve(&p.problem).force_closure),
+    };
+    Ok(ExitCode::from(if fc { 0 } else { 1 }))
 }

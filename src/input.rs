@@ -613,3 +613,108 @@ fn build_grasp(
         }
     }
 }
+
+/// `[synth]`: settings of `grasp4 synth`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSynth {
+    margin: Option<f64>,
+    tol: Option<f64>,
+}
+
+/// `grasp4 synth`: polygon mode; `[[fingers]]` and `[fourth]` may be present and are not used.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSynthProblem {
+    name: Option<String>,
+    vertices: Option<Vec<Pair>>,
+    lambda: Option<RawLambda>,
+    center: Option<Pair>,
+    #[allow(dead_code)]
+    fingers: Option<IgnoredAny>,
+    #[allow(dead_code)]
+    fourth: Option<IgnoredAny>,
+    synth: Option<RawSynth>,
+}
+
+/// A loaded synthesis problem.
+#[derive(Debug, Clone)]
+pub struct LoadedSynth {
+    /// Its `name`, if any.
+    pub name: Option<String>,
+    /// The problem (λ and the centre resolved).
+    pub problem: grasp4::synth::SynthProblem,
+    /// `synth.tol`, if given.
+    pub tol: Option<f64>,
+}
+
+/// Parses and validates one synthesis problem, starting at line `first_line`.
+pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedSynth> {
+    let raw: RawSynthProblem = parse(text, format, first_line)?;
+    let build = || -> Result<LoadedSynth, Error> {
+        let vertices = raw.vertices.ok_or_else(|| {
+            invalid(
+                "vertices",
+                "missing: `grasp4 synth` needs the polygon (polygon mode)",
+            )
+        })?;
+        let polygon = Polygon::new(vertices.into_iter().map(|p| p.0).collect())
+            .map_err(|e| Error::new("vertices", e.into()))?;
+        let lambda = match raw.lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)) {
+            Lambda::Value(l) => {
+                finite("lambda", l)?;
+                if l <= 0.0 {
+                    return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
+                }
+                l
+            }
+            Lambda::Gyration => polygon.radius_of_gyration(),
+        };
+        let center = match pair(raw.center) {
+            Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
+            None => polygon.centroid(),
+        };
+        let (margin, tol) = match &raw.synth {
+            Some(s) => (s.margin, s.tol),
+            None => (None, None),
+        };
+        let margin = finite("synth.margin", margin.unwrap_or(0.0))?;
+        if margin < 0.0 {
+            return Err(Error::new("synth.margin", ErrorKind::Negative(margin)));
+        }
+        if let Some(t) = tol {
+            finite("synth.tol", t)?;
+            if t <= 0.0 {
+                return Err(Error::new("synth.tol", ErrorKind::NotPositive(t)));
+            }
+        }
+        if (0..polygon.len()).all(|e| polygon.edge_length(e) < 2.0 * margin) {
+            return Err(invalid(
+                "synth.margin",
+                &format!(
+                    "margin {margin} leaves nothing of any edge (every edge is shorter than 2 x margin)"
+                ),
+            ));
+        }
+        let scale = polygon.diameter_scale() / lambda;
+        if !scale.is_finite() {
+            return Err(invalid(
+                "lambda",
+                &format!(
+                    "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too small for this object"
+                ),
+            ));
+        }
+        Ok(LoadedSynth {
+            name: raw.name.clone(),
+            problem: grasp4::synth::SynthProblem {
+                polygon,
+                lambda,
+                center,
+                margin,
+            },
+            tol,
+        })
+    };
+    build().map_err(|e| anyhow!("invalid problem: {e}"))
+}

@@ -4,6 +4,7 @@ mod batch;
 mod cli;
 mod input;
 mod output;
+mod synth_out;
 
 use std::process::ExitCode;
 

@@ -36,7 +36,7 @@ impl Precision {
         Precision(decimals.map(|d| 10f64.powi(d as i32)))
     }
 
-    fn num(self, x: f64) -> Num {
+    pub(crate) fn num(self, x: f64) -> Num {
         Num(x, self.0)
     }
 
@@ -44,7 +44,7 @@ impl Precision {
         x.map(|x| self.num(x))
     }
 
-    fn point(self, p: [f64; 2]) -> [Num; 2] {
+    pub(crate) fn point(self, p: [f64; 2]) -> [Num; 2] {
         [self.num(p[0]), self.num(p[1])]
     }
 
@@ -59,7 +59,7 @@ impl Precision {
 /// A number as written: null when not finite, −0 as 0, rounded to the precision (a value whose
 /// rounding overflows is written unrounded).
 #[derive(Debug, Clone, Copy)]
-struct Num(f64, Option<f64>);
+pub(crate) struct Num(f64, Option<f64>);
 
 impl Serialize for Num {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {

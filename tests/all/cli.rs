@@ -1840,6 +1840,7 @@ fn golden_files_have_examples() {
         let name = e.unwrap().file_name().into_string().unwrap();
         let stem = name
             .strip_suffix(".table.txt")
+            .or_else(|| name.strip_suffix(".synth.json"))
             .or_else(|| name.strip_suffix(".json"))
             .unwrap_or_else(|| panic!("unexpected file tests/golden/{name}"));
         assert!(
@@ -2842,4 +2843,223 @@ fn quality_batches_lines_and_summary() {
         r.stdout
     );
     assert!(r.stdout.contains("Q = 0.2236"), "{}", r.stdout);
+}
+
+// ---------------------------------------------------------------------------------------------
+// grasp4 synth and grasp4 plot
+// ---------------------------------------------------------------------------------------------
+
+/// Golden synth records of every polygon-mode example (6 decimals: the optimum is certified to
+/// 1e-9, so the printed digits are stable).
+#[test]
+fn golden_synth_of_every_polygon_example() {
+    let mut failures = Vec::new();
+    let mut seen = 0;
+    for p in examples() {
+        let file = rel(&p);
+        let text = std::fs::read_to_string(&p).unwrap();
+        if !text.contains("vertices") {
+            continue;
+        }
+        let r = run(grasp4().args(["synth", &file, "--precision", "6"]));
+        assert_eq!(r.code, Some(0), "{file}: {}", r.stderr);
+        let v = json(&r.stdout);
+        assert_eq!(v["certified"], true, "{file}");
+        assert_eq!(v["contacts"].as_array().unwrap().len(), 4);
+        let stem = p.file_stem().unwrap().to_str().unwrap();
+        golden(
+            &root().join(format!("tests/golden/{stem}.synth.json")),
+            &r.stdout,
+            &mut failures,
+        );
+        seen += 1;
+    }
+    assert!(seen >= 6);
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// The synth record's fields, and that its contacts' Q (by `grasp4 quality`) is its `quality`.
+#[test]
+fn synth_record_fields_and_quality_agree_with_quality_command() {
+    let r = run(grasp4().args(["synth", "polygons/l-bracket.toml", "--top", "3"]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let v = json(&r.stdout);
+    for k in [
+        "file",
+        "name",
+        "force_closure",
+        "quality",
+        "upper_bound",
+        "certified",
+        "tol",
+        "contacts",
+        "edge_sets",
+        "boxes",
+        "top",
+        "regions",
+        "lambda",
+        "center",
+        "margin",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    assert!(v.get("seconds").is_none(), "timings must be opt-in");
+    assert_eq!(v["top"].as_array().unwrap().len(), 3);
+    let es = &v["edge_sets"];
+    assert_eq!(
+        es["total"].as_u64().unwrap(),
+        es["examined"].as_u64().unwrap() + es["pruned"].as_u64().unwrap()
+    );
+    let q = v["quality"].as_f64().unwrap();
+    let ub = v["upper_bound"].as_f64().unwrap();
+    assert!(ub >= q && ub - q <= 1e-9);
+    // Contacts sorted by edge then at.
+    let cs = v["contacts"].as_array().unwrap();
+    for w in cs.windows(2) {
+        let a = (w[0]["edge"].as_u64().unwrap(), w[0]["at"].as_f64().unwrap());
+        let b = (w[1]["edge"].as_u64().unwrap(), w[1]["at"].as_f64().unwrap());
+        assert!(a <= b);
+    }
+    // Feed the contacts to `grasp4 quality`.
+    let src = std::fs::read_to_string(root().join("polygons/l-bracket.toml")).unwrap();
+    let head: String = src
+        .lines()
+        .take_while(|l| !l.starts_with("[[fingers]]"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let mut grasp = format!("{head}\n");
+    for c in cs {
+        grasp += &format!("[[fingers]]\nedge = {}\nat = {}\n", c["edge"], c["at"]);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("g.toml");
+    std::fs::write(&f, grasp).unwrap();
+    let r = run(grasp4().args(["quality", f.to_str().unwrap()]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let qq = json(&r.stdout)["quality"].as_f64().unwrap();
+    assert!((qq - q).abs() <= 1e-12, "quality command {qq} vs synth {q}");
+}
+
+#[test]
+fn synth_regions_and_table_and_timings() {
+    let r = run(grasp4().args([
+        "synth",
+        "polygons/square.toml",
+        "--regions",
+        "0.9",
+        "--timings",
+    ]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let v = json(&r.stdout);
+    let g = &v["regions"];
+    assert_eq!(g["segments"].as_array().unwrap().len(), 4);
+    assert!(g["min_quality"].as_f64().unwrap() >= 0.9 * v["quality"].as_f64().unwrap() - 1e-12);
+    assert!(v["seconds"].as_f64().unwrap() >= 0.0);
+    let r = run(grasp4().args(["synth", "polygons/square.toml", "--format", "table"]));
+    assert_eq!(r.code, Some(0));
+    assert!(
+        r.stdout.contains("upper bound") && r.stdout.contains("certified"),
+        "{}",
+        r.stdout
+    );
+}
+
+#[test]
+fn synth_bad_inputs_exit_2() {
+    // Wrench mode has no polygon.
+    let r = run(grasp4().args(["synth", "polygons/paper-case1.toml"]));
+    assert_eq!(r.code, Some(2));
+    assert!(r.stdout.is_empty());
+    assert!(
+        r.stderr.contains("polygons/paper-case1.toml") && r.stderr.contains("vertices"),
+        "{}",
+        r.stderr
+    );
+    for (body, field) in [
+        ("[synth]\nmargin = -1.0\n", "synth.margin"),
+        ("[synth]\nmargin = 5.0\n", "synth.margin"),
+        ("[synth]\ntol = 0.0\n", "synth.tol"),
+        ("[synth]\ncolour = 1\n", "colour"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("p.toml");
+        std::fs::write(&f, format!("vertices = [[0,0],[1,0],[1,1],[0,1]]\n{body}")).unwrap();
+        let r = run(grasp4().args(["synth", f.to_str().unwrap()]));
+        assert_eq!(r.code, Some(2), "{body}");
+        assert!(r.stdout.is_empty());
+        assert!(r.stderr.contains(field), "{body}: {}", r.stderr);
+    }
+    for (arg, flag) in [
+        ("--tol=-1", "--tol"),
+        ("--tol=0", "--tol"),
+        ("--regions=1.5", "--regions"),
+    ] {
+        let r = run(grasp4().args(["synth", "polygons/square.toml", arg]));
+        assert_eq!(r.code, Some(2));
+        assert!(r.stdout.is_empty());
+        assert!(r.stderr.contains(flag), "{arg}: {}", r.stderr);
+    }
+}
+
+/// A batch over the examples directory keeps the good records and flags the wrench-mode ones.
+#[test]
+fn synth_batch_over_directory() {
+    let r = run(grasp4().args(["synth", "polygons", "--jobs", "2", "--precision", "6"]));
+    assert_eq!(r.code, Some(2));
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(lines.len(), examples().len());
+    assert_eq!(lines.iter().filter(|l| l.contains("\"error\"")).count(), 2);
+    let r1 = run(grasp4().args(["synth", "polygons", "--jobs", "1", "--precision", "6"]));
+    assert_eq!(r.stdout, r1.stdout, "--jobs must not change the output");
+}
+
+#[test]
+fn plot_command_and_solve_plot_flag_write_the_same_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.svg");
+    let b = dir.path().join("b.svg");
+    let r = run(grasp4().args([
+        "plot",
+        "polygons/paper-case3.toml",
+        "-o",
+        a.to_str().unwrap(),
+    ]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let r = run(grasp4().args([
+        "solve",
+        "polygons/paper-case3.toml",
+        "--plot",
+        b.to_str().unwrap(),
+    ]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(json(&r.stdout)["force_closure"] == true);
+    let sa = std::fs::read_to_string(&a).unwrap();
+    assert_eq!(sa, std::fs::read_to_string(&b).unwrap());
+    assert!(sa.starts_with("<svg") || sa.starts_with("<?xml"));
+    assert_eq!(
+        sa,
+        std::fs::read_to_string(root().join("docs/gallery/paper-case3.svg")).unwrap()
+    );
+    // No force closure: the picture is still drawn, exit 1.
+    let c = dir.path().join("c.svg");
+    let r = run(grasp4().args([
+        "plot",
+        "polygons/u-channel-slot-no-closure.toml",
+        "-o",
+        c.to_str().unwrap(),
+    ]));
+    assert_eq!(r.code, Some(1));
+    assert!(
+        std::fs::read_to_string(&c)
+            .unwrap()
+            .contains("no force closure")
+    );
+    // Bad input: exit 2, nothing written.
+    let d = dir.path().join("d.svg");
+    let r = run(grasp4().args(["plot", "missing.toml", "-o", d.to_str().unwrap()]));
+    assert_eq!(r.code, Some(2));
+    assert!(!d.exists());
+    // --plot needs one file.
+    let r = run(grasp4().args(["solve", "polygons", "--plot", d.to_str().unwrap()]));
+    assert_eq!(r.code, Some(2));
 }

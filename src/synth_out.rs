@@ -1,0 +1,215 @@
+//! Output of `grasp4 synth`: the JSON record (deterministic: no timings unless `--timings`)
+//! and a text report.
+
+use crate::input::LoadedSynth;
+use crate::output::{Num, Precision};
+use grasp4::synth::SynthResult;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+#[derive(Serialize)]
+struct ContactJson {
+    edge: usize,
+    at: Num,
+    point: [Num; 2],
+    alpha: Num,
+    tau: Num,
+}
+
+#[derive(Serialize)]
+struct EdgeSetsJson {
+    total: usize,
+    examined: usize,
+    pruned: usize,
+}
+
+#[derive(Serialize)]
+struct TopJson {
+    edges: [usize; 4],
+    quality: Num,
+}
+
+#[derive(Serialize)]
+struct SegmentJson {
+    edge: usize,
+    at_min: Num,
+    at_max: Num,
+}
+
+#[derive(Serialize)]
+struct RegionsJson {
+    fraction: Num,
+    min_quality: Num,
+    segments: Vec<SegmentJson>,
+}
+
+#[derive(Serialize)]
+struct SynthJson<'a> {
+    file: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    line: Option<u64>,
+    name: Option<&'a str>,
+    force_closure: bool,
+    quality: Num,
+    upper_bound: Num,
+    certified: bool,
+    tol: f64,
+    contacts: Vec<ContactJson>,
+    edge_sets: EdgeSetsJson,
+    boxes: usize,
+    top: Vec<TopJson>,
+    regions: Option<RegionsJson>,
+    lambda: Num,
+    center: [Num; 2],
+    margin: Num,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    seconds: Option<f64>,
+}
+
+/// One synthesised input.
+pub struct SynthReport<'a> {
+    /// Source.
+    pub file: &'a str,
+    /// The loaded problem.
+    pub loaded: &'a LoadedSynth,
+    /// The result.
+    pub result: SynthResult,
+    /// Wall time of the search.
+    pub seconds: f64,
+}
+
+impl SynthReport<'_> {
+    /// Appends the JSON record (one line).
+    pub fn write_json(&self, line: Option<u64>, p: Precision, timings: bool, out: &mut Vec<u8>) {
+        let r = &self.result;
+        let rec = SynthJson {
+            file: self.file,
+            line,
+            name: self.loaded.name.as_deref(),
+            force_closure: r.force_closure,
+            quality: p.num(r.quality),
+            upper_bound: p.num(r.upper_bound),
+            certified: r.certified,
+            tol: r.tol,
+            contacts: r
+                .contacts
+                .iter()
+                .map(|c| ContactJson {
+                    edge: c.edge,
+                    at: p.num(c.at),
+                    point: p.point(c.point),
+                    alpha: p.num(c.alpha),
+                    tau: p.num(c.tau),
+                })
+                .collect(),
+            edge_sets: EdgeSetsJson {
+                total: r.edge_sets.total,
+                examined: r.edge_sets.examined,
+                pruned: r.edge_sets.pruned,
+            },
+            boxes: r.boxes,
+            top: r
+                .top
+                .iter()
+                .map(|(e, q)| TopJson {
+                    edges: *e,
+                    quality: p.num(*q),
+                })
+                .collect(),
+            regions: r.regions.as_ref().map(|g| RegionsJson {
+                fraction: p.num(g.fraction),
+                min_quality: p.num(g.min_quality),
+                segments: g
+                    .segments
+                    .iter()
+                    .map(|s| SegmentJson {
+                        edge: s.edge,
+                        at_min: p.num(s.at_min),
+                        at_max: p.num(s.at_max),
+                    })
+                    .collect(),
+            }),
+            lambda: p.num(self.loaded.problem.lambda),
+            center: p.point(self.loaded.problem.center),
+            margin: p.num(self.loaded.problem.margin),
+            seconds: timings.then_some(self.seconds),
+        };
+        // Writing into a Vec cannot fail.
+        let _ = serde_json::to_writer(&mut *out, &rec);
+        out.push(b'\n');
+    }
+
+    /// The text report, numbers with `prec` decimals (timings included).
+    pub fn to_table(&self, prec: u32) -> String {
+        let p = prec as usize;
+        let r = &self.result;
+        let mut o = String::new();
+        let title = self.loaded.name.as_deref().unwrap_or(self.file);
+        let _ = writeln!(o, "grasp4 synth: {title}");
+        if r.force_closure {
+            let _ = writeln!(
+                o,
+                "  finger  edge        at             point       alpha         tau"
+            );
+            for (i, c) in r.contacts.iter().enumerate() {
+                let _ = writeln!(
+                    o,
+                    "  {:>6}  {:>4}  {:>8.p$}  ({:>8.p$}, {:>8.p$})  {:>10.p$}  {:>10.p$}",
+                    i + 1,
+                    c.edge,
+                    c.at,
+                    c.point[0],
+                    c.point[1],
+                    c.alpha,
+                    c.tau
+                );
+            }
+            let _ = writeln!(o, "  Q = {:.p$}", r.quality);
+        } else {
+            let _ = writeln!(o, "  no force-closure grasp on the usable edges");
+        }
+        let cert = if r.certified {
+            "certified"
+        } else {
+            "NOT certified"
+        };
+        let _ = writeln!(
+            o,
+            "  upper bound = {:.p$}  ({cert}: gap {:.1e} <= tol {:.1e})",
+            r.upper_bound,
+            r.upper_bound - r.quality,
+            r.tol
+        );
+        let _ = writeln!(
+            o,
+            "  edge multisets: {} total, {} examined, {} pruned; {} boxes; {:.2} ms",
+            r.edge_sets.total,
+            r.edge_sets.examined,
+            r.edge_sets.pruned,
+            r.boxes,
+            self.seconds * 1e3
+        );
+        if !r.top.is_empty() {
+            let _ = writeln!(o, "  best edge multisets:");
+            for (e, q) in &r.top {
+                let _ = writeln!(o, "    {:?}  Q = {q:.p$}", e);
+            }
+        }
+        if let Some(g) = &r.regions {
+            let _ = writeln!(
+                o,
+                "  regions (every placement inside keeps Q >= {} x Q; exact minimum {:.p$}):",
+                g.fraction, g.min_quality
+            );
+            for s in &g.segments {
+                let _ = writeln!(
+                    o,
+                    "    edge {:>3}: at in [{:.p$}, {:.p$}]",
+                    s.edge, s.at_min, s.at_max
+                );
+            }
+        }
+        let _ = writeln!(o);
+        o
+    }
+}
