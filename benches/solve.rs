@@ -6,7 +6,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use grasp4::quality::quality_value;
 use grasp4::range::Interval;
-use grasp4::solver::{FourthFinger, solve};
+use grasp4::solver::{FourthFinger, solve, solve_optimum};
 use grasp4::wrench::Wrench;
 use std::hint::black_box;
 
@@ -88,7 +88,7 @@ fn bench(c: &mut Criterion) {
             let mut k = 0;
             b.iter(|| {
                 k = (k + 1) % set.len();
-                black_box(solve(black_box(&set[k])))
+                black_box(solve_optimum(black_box(&set[k])))
             })
         });
     }
@@ -96,6 +96,14 @@ fn bench(c: &mut Criterion) {
         .flat_map(|i| sets.iter().map(move |s| s[i]))
         .collect();
     g.bench_function("mixed", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % mixed.len();
+            black_box(solve_optimum(black_box(&mixed[k])))
+        })
+    });
+    // The full report: also runs the paper's §III-D procedure for comparison.
+    g.bench_function("mixed_with_paper_report", |b| {
         let mut k = 0;
         b.iter(|| {
             k = (k + 1) % mixed.len();

@@ -188,6 +188,16 @@ fn constant_face(fixed: &[Wrench; 3], alpha4: f64, face: &FaceDistance, p: usize
 /// Never fails: a problem without force closure is a [`Solution`] with `force_closure` false and
 /// a `reason`.
 pub fn solve(problem: &FourthFinger) -> Solution {
+    solve_impl(problem, true)
+}
+
+/// [`solve`] without the comparison with the paper's procedure (`paper` and `paper_quality`
+/// are `None`): the same optimum, for hot loops (synthesis, planners).
+pub fn solve_optimum(problem: &FourthFinger) -> Solution {
+    solve_impl(problem, false)
+}
+
+fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
     let fixed = &problem.fixed;
     let alphas = [
         fixed[0].alpha,
@@ -261,7 +271,7 @@ pub fn solve(problem: &FourthFinger) -> Solution {
     } else {
         sol.reason = Some(NoForceClosure::TouchesBoundary);
     }
-    if let Some(class) = sol.class {
+    if let (true, Some(class)) = (with_paper, sol.class) {
         let paper = paper_procedure(&faces, &r_fc, class, feasible);
         sol.paper_quality = Some(true_quality(&faces, d0, paper.tau));
         sol.paper = Some(paper);

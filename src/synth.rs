@@ -20,7 +20,7 @@
 //!    nor the next unopened multiset can beat the best grasp by more than `tol`: then
 //!    `upper_bound − quality ≤ tol` is proven (in floating-point arithmetic).
 //! 4. **Incumbents.** Each box's centre is evaluated, and each multiset's first box is improved
-//!    by coordinate ascent with the paper's one-finger analytic solver ([`crate::solver::solve`]);
+//!    by coordinate ascent with the paper's one-finger analytic solver ([`crate::solver::solve_optimum`]);
 //!    coordinate ascent alone stalls at kinks, which is why it is only a source of incumbents.
 //! 5. **Regions.** Over a box, the *smallest* Q is attained at one of two corners: all fingers at
 //!    their lower torque, or all at their upper torque ([`box_min_quality`]; proof in
@@ -31,7 +31,7 @@ use crate::polygon::Polygon;
 use crate::problem::{EdgeTorque, edge_torque};
 use crate::quality::quality_value;
 use crate::range::Interval;
-use crate::solver::{FourthFinger, solve};
+use crate::solver::{FourthFinger, solve_optimum};
 use crate::wrench::Wrench;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -287,7 +287,7 @@ impl Search<'_> {
                     Wrench::new(self.edges[set[j]].map.alpha, tau[j])
                 });
                 let e = &self.edges[set[i]];
-                let sol = solve(&FourthFinger {
+                let sol = solve_optimum(&FourthFinger {
                     fixed,
                     alpha: e.map.alpha,
                     edge_range: e.range,

@@ -238,11 +238,16 @@ impl FaceDistance {
     /// difference and stay in `[lo, hi]`.
     fn polish_crossing(&self, other: &FaceDistance, t: f64, lo: f64, hi: f64) -> f64 {
         let d = |x: f64| self.eval(x) - other.eval(x);
-        let (mut x0, mut d0) = (t, d(t));
+        let d0 = d(t);
+        // Already at the rounding level of D (values of order 1): nothing to gain.
+        if d0.abs() <= 4.0 * f64::EPSILON * (1.0 + self.eval(t).abs()) {
+            return t;
+        }
+        let (mut x0, mut d0) = (t, d0);
         let mut x1 = t + 1e-7 * (1.0 + t.abs());
         let mut d1 = d(x1);
         let (mut best, mut best_d) = (t, d0.abs());
-        for _ in 0..6 {
+        for _ in 0..4 {
             if d1 == d0 || best_d == 0.0 {
                 break;
             }
@@ -254,6 +259,8 @@ impl FaceDistance {
             if d2.abs() < best_d {
                 best = x2;
                 best_d = d2.abs();
+            } else {
+                break;
             }
             (x0, d0, x1, d1) = (x1, d1, x2, d2);
         }
