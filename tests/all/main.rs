@@ -7,3 +7,5 @@ mod paper;
 mod plot;
 mod rng;
 mod synth;
+mod synth_cross;
+mod synth_oracle;
