@@ -2,6 +2,7 @@
 
 mod cli;
 mod cross_check;
+mod invariance;
 mod oracle;
 mod paper;
 mod plot;
