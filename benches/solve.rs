@@ -13,21 +13,13 @@ use std::hint::black_box;
 #[path = "../tests/all/oracle.rs"]
 mod oracle;
 
-/// SplitMix64, as in the tests.
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+mod common;
+
+use common::SplitMix;
 
 /// Seeded random instances with force closure, bucketed by case (index 0 = case 1).
 fn instances(per_case: usize) -> [Vec<FourthFinger>; 4] {
-    let mut rng = Rng(0xBE4C_0001);
+    let mut rng = SplitMix(0xBE4C_0001);
     let mut out: [Vec<FourthFinger>; 4] = Default::default();
     while out.iter().any(|v| v.len() < per_case) {
         let a: Vec<f64> = (0..4).map(|_| rng.unit() * std::f64::consts::TAU).collect();

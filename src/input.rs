@@ -557,20 +557,11 @@ fn build_grasp(
                 .map(|(i, f)| polygon_finger(i, f))
                 .collect::<Result<Vec<_>, _>>()?;
             // λ and the centre exactly as `problem::prepare` resolves them.
-            let lambda = match lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)) {
-                Lambda::Value(l) => {
-                    finite("lambda", l)?;
-                    if l <= 0.0 {
-                        return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
-                    }
-                    l
-                }
-                Lambda::Gyration => polygon.radius_of_gyration(),
-            };
-            let center = match center {
-                Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
-                None => polygon.centroid(),
-            };
+            let (lambda, center) = problem::lambda_and_center(
+                &polygon,
+                lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)),
+                center,
+            )?;
             let mut out = Vec::with_capacity(specs.len());
             for (i, spec) in specs.into_iter().enumerate() {
                 let c = problem::resolve_contact(
@@ -660,20 +651,11 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
         })?;
         let polygon = Polygon::new(vertices.into_iter().map(|p| p.0).collect())
             .map_err(|e| Error::new("vertices", e.into()))?;
-        let lambda = match raw.lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)) {
-            Lambda::Value(l) => {
-                finite("lambda", l)?;
-                if l <= 0.0 {
-                    return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
-                }
-                l
-            }
-            Lambda::Gyration => polygon.radius_of_gyration(),
-        };
-        let center = match pair(raw.center) {
-            Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
-            None => polygon.centroid(),
-        };
+        let (lambda, center) = problem::lambda_and_center(
+            &polygon,
+            raw.lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)),
+            pair(raw.center),
+        )?;
         let (margin, tol) = match &raw.synth {
             Some(s) => (s.margin, s.tol),
             None => (None, None),

@@ -227,6 +227,33 @@ pub fn resolve_contact(
     })
 }
 
+/// λ (a value > 0, or the radius of gyration) and the centre of mass (given, or the area
+/// centroid) of a polygon-mode input.
+///
+/// # Errors
+/// `lambda` not finite or ≤ 0; `center` not finite.
+pub fn lambda_and_center(
+    polygon: &Polygon,
+    lambda: Lambda,
+    center: Option<[f64; 2]>,
+) -> Result<(f64, [f64; 2]), Error> {
+    let lambda = match lambda {
+        Lambda::Value(l) => {
+            finite("lambda", l)?;
+            if l <= 0.0 {
+                return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
+            }
+            l
+        }
+        Lambda::Gyration => polygon.radius_of_gyration(),
+    };
+    let center = match center {
+        Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
+        None => polygon.centroid(),
+    };
+    Ok((lambda, center))
+}
+
 /// Resolves a polygon-mode problem into wrench space.
 ///
 /// # Errors
@@ -241,20 +268,7 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
             ErrorKind::FingerCount(p.fingers.len()),
         ));
     }
-    let lambda = match p.lambda {
-        Lambda::Value(l) => {
-            finite("lambda", l)?;
-            if l <= 0.0 {
-                return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
-            }
-            l
-        }
-        Lambda::Gyration => polygon.radius_of_gyration(),
-    };
-    let center = match p.center {
-        Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
-        None => polygon.centroid(),
-    };
+    let (lambda, center) = lambda_and_center(polygon, p.lambda, p.center)?;
     let mut contacts = [Contact {
         edge: 0,
         at: 0.0,

@@ -219,6 +219,10 @@ struct Search<'a> {
     boxes: usize,
     /// The largest bound of any box or multiset dropped so far: every grasp in it has Q ≤ this.
     dropped_bound: f64,
+    /// Boxes still to split, best bound first.
+    heap: BinaryHeap<BoxNode>,
+    /// Insertion counter (ties in the heap go to the earlier box).
+    seq: u64,
 }
 
 impl Search<'_> {
@@ -240,6 +244,30 @@ impl Search<'_> {
             self.best_q = q;
             self.best = Some((self.sets[s], tau));
         }
+    }
+
+    /// Queues the box (bound `ub`) unless it is proven unable to beat the incumbent by more
+    /// than `tol`, by its bound or by the relaxation; a dropped box's bound is remembered.
+    fn queue(&mut self, s: usize, iv: [Interval; 4], ub: f64, tol: f64) {
+        if ub <= self.best_q + tol {
+            self.dropped_bound = self.dropped_bound.max(ub);
+            return;
+        }
+        if !self.relaxation_alive(s, &iv, tol) {
+            return;
+        }
+        // The relaxation's point may have raised the incumbent.
+        if ub <= self.best_q + tol {
+            self.dropped_bound = self.dropped_bound.max(ub);
+            return;
+        }
+        self.heap.push(BoxNode {
+            ub,
+            seq: self.seq,
+            set: s as u32,
+            iv,
+        });
+        self.seq += 1;
     }
 
     /// Whether the box may still hold a grasp with Q > best + tol, by the second-order tight
@@ -355,17 +383,17 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
         per_set: vec![0.0; n_sets],
         boxes: 0,
         dropped_bound: 0.0,
+        heap: BinaryHeap::new(),
+        seq: 0,
     };
     // Prune at half the tolerance, so that the proven gap stays within `tol` after rounding.
     let tol = 0.5 * opts.tol;
-    let mut heap: BinaryHeap<BoxNode> = BinaryHeap::new();
-    let mut seq = 0u64;
     let mut next = 0usize;
     let mut examined = 0usize;
     let mut capped = false;
     loop {
         let next_qf = if next < n_sets { qfs[next] } else { 0.0 };
-        let top_ub = heap.peek().map(|b| b.ub).unwrap_or(0.0);
+        let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
         if next_qf.max(top_ub) <= search.best_q + tol {
             break;
         }
@@ -386,21 +414,12 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
             if ub <= search.best_q + tol {
                 // Its bound cannot beat the incumbent: no need for an incumbent from it.
                 search.dropped_bound = search.dropped_bound.max(ub);
-            } else if {
+            } else {
                 search.ascend(s, centre);
-                ub > search.best_q + tol
-            } && search.relaxation_alive(s, &iv, tol)
-            {
-                heap.push(BoxNode {
-                    ub,
-                    seq,
-                    set: s as u32,
-                    iv,
-                });
-                seq += 1;
+                search.queue(s, iv, ub, tol);
             }
         } else {
-            let Some(node) = heap.pop() else { break };
+            let Some(node) = search.heap.pop() else { break };
             let s = node.set as usize;
             let set = search.sets[s];
             let alphas = search.alphas(&set);
@@ -435,22 +454,12 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
                 } else {
                     search.offer(s, centre, q);
                 }
-                if ub <= search.best_q + tol {
-                    search.dropped_bound = search.dropped_bound.max(ub);
-                } else if search.relaxation_alive(s, &iv, tol) {
-                    heap.push(BoxNode {
-                        ub,
-                        seq,
-                        set: s as u32,
-                        iv,
-                    });
-                    seq += 1;
-                }
+                search.queue(s, iv, ub, tol);
             }
         }
     }
     let next_qf = if next < n_sets { qfs[next] } else { 0.0 };
-    let top_ub = heap.peek().map(|b| b.ub).unwrap_or(0.0);
+    let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
     // Every placement lies in an unopened multiset (Q ≤ its Q_f), a box still queued (Q ≤ its
     // bound) or a box dropped on the way (Q ≤ dropped_bound).
     let upper_bound = next_qf
