@@ -16,6 +16,7 @@
 //! | [`solver`] | III-B, III-C | the true global optimum of the fourth finger |
 //! | [`quality`] | eq. (2) | the Ferrari–Canny Q of any set of frictionless wrenches |
 //! | [`problem`] | III-C | from a polygon and contacts to the wrench-space problem |
+//! | [`any_edge`] | III (re-grasping) | the fourth finger on every edge, ranked |
 //! | [`synth`] | V (beyond the paper) | the best place for all four fingers, certified |
 //! | [`svg`] | Figs. 4, 5 | pictures of the grasp and of the distances D_p(τ4) |
 //! | [`poly`] | — | real roots of polynomials up to degree 4 |

@@ -260,3 +260,69 @@ fn regions_hold_their_guarantee() {
         }
     }
 }
+
+/// Fact 2 of the issue: coordinate ascent with the one-finger analytic solver stalls at kinks.
+/// On the unit square (optimum 1/(2√2), pairs of fingers meeting at opposite corners), started
+/// from random placements on the four sides, it mostly ends below the optimum — which is why
+/// synthesis uses it only for incumbents and proves the optimum by bounds.
+#[test]
+fn coordinate_ascent_alone_stalls_below_the_optimum() {
+    use grasp4::problem::edge_torque;
+    use grasp4::solver::{FourthFinger, solve_optimum};
+    let sq = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap();
+    let c = sq.centroid();
+    let maps: Vec<_> = (0..4)
+        .map(|e| edge_torque(&sq, e, c, 1.0, 0.0).unwrap())
+        .collect();
+    let best = 1.0 / 8f64.sqrt();
+    let mut rng = Rng::new(36);
+    let (mut stalled, mut runs) = (0, 0);
+    for _ in 0..200 {
+        let mut tau: [f64; 4] = std::array::from_fn(|i| maps[i].tau(rng.unit()));
+        let q_of = |t: &[f64; 4]| q_of(&std::array::from_fn(|i| maps[i].alpha), t);
+        if q_of(&tau) <= 0.0 {
+            continue;
+        }
+        for _ in 0..50 {
+            let mut moved = false;
+            for i in 0..4 {
+                let others: Vec<usize> = (0..4).filter(|&j| j != i).collect();
+                let sol = solve_optimum(&FourthFinger {
+                    fixed: std::array::from_fn(|k| {
+                        Wrench::new(maps[others[k]].alpha, tau[others[k]])
+                    }),
+                    alpha: maps[i].alpha,
+                    edge_range: maps[i].range(),
+                });
+                if let Some(t) = sol.tau
+                    && sol.quality > q_of(&tau) * (1.0 + 1e-12)
+                {
+                    tau[i] = t;
+                    moved = true;
+                }
+            }
+            if !moved {
+                break;
+            }
+        }
+        runs += 1;
+        let q = q_of(&tau);
+        assert!(q <= best + 1e-12);
+        if q < best - 1e-6 {
+            stalled += 1;
+        }
+    }
+    println!(
+        "coordinate ascent on the square: {stalled} of {runs} runs end more than 1e-6 below the optimum"
+    );
+    assert!(runs >= 50 && 2 * stalled > runs, "{stalled} of {runs}");
+    let r = synthesize(
+        &problem(
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            1.0,
+            0.0,
+        ),
+        &SynthOptions::default(),
+    );
+    assert!((r.quality - best).abs() < 1e-9);
+}
