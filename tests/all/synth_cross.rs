@@ -1,6 +1,6 @@
 //! `grasp4 synth` against the independent brute force of `synth_oracle.rs` (grid over the four
 //! positions of every edge multiset + local refinement; no code shared with `src/`), on seeded
-//! random simple polygons: convex and not, 3–8 edges, λ = 1 and "gyration", margins.
+//! random simple polygons: convex and not, 3–10 edges, λ = 1 and "gyration", margins.
 
 use crate::synth_oracle as oracle;
 use grasp4::polygon::Polygon;
@@ -13,7 +13,7 @@ fn synth_never_beaten_by_brute_force() {
     let mut count = 0;
     let mut with_fc = 0;
     for seed in 0..48u64 {
-        let n = 3 + (seed as usize % 6);
+        let n = 3 + (seed as usize % 8);
         let convex = seed % 2 == 0;
         let gyration = seed % 3 == 0;
         let margin = if seed % 4 == 1 { 0.03 } else { 0.0 };
@@ -38,7 +38,11 @@ fn synth_never_beaten_by_brute_force() {
         } else {
             oracle::Lambda::Value(1.0)
         };
-        let grid = if n <= 6 { 7 } else { 5 };
+        let grid = match n {
+            0..=6 => 7,
+            7..=8 => 5,
+            _ => 4,
+        };
         let (bq, bc) = oracle::best_grasp(&v, ol, None, margin, grid);
         // Synth is never beaten by more than 1e-9, and its upper bound never by anything.
         assert!(
