@@ -104,14 +104,26 @@ struct SynthArgs {
     timings: bool,
 }
 
+/// `grasp4 plot --format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum PictureFormat {
+    /// Scalable vector graphics (byte-stable).
+    Svg,
+    /// A 2000-pixel-wide PNG rasterised with resvg.
+    Png,
+}
+
 #[derive(clap::Args, Debug)]
 struct PlotArgs {
     /// The problem file (.toml or .json), as for `solve`; `-` reads standard input.
     #[arg(value_name = "FILE")]
     file: PathBuf,
-    /// Where to write the SVG (`-`: standard output).
+    /// Where to write the picture (`-`: standard output).
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
+    /// Picture format (default: from OUT's extension, `.png` for PNG, else SVG).
+    #[arg(long, value_enum)]
+    format: Option<PictureFormat>,
     /// Format of standard input (`-`).
     #[arg(long, value_enum, default_value_t = InputFormat::Toml)]
     input_format: InputFormat,
@@ -459,16 +471,39 @@ fn solve_and_plot(task: &SolveTask, c: &Common, out: &std::path::Path) -> Result
 }
 
 fn write_svg(path: &std::path::Path, svg: &str) -> Result<()> {
+    write_bytes(path, svg.as_bytes())
+}
+
+fn write_bytes(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     use anyhow::Context;
     if path.as_os_str() == "-" {
         let mut out = std::io::stdout().lock();
-        out.write_all(svg.as_bytes())?;
+        out.write_all(bytes)?;
         out.flush()?;
         Ok(())
     } else {
-        std::fs::write(path, svg)
-            .with_context(|| format!("{}: cannot write the SVG", path.display()))
+        std::fs::write(path, bytes)
+            .with_context(|| format!("{}: cannot write the picture", path.display()))
     }
+}
+
+/// The SVG rasterised by resvg at twice its size (2000 px wide), white background, as PNG.
+fn rasterise(svg: &str) -> Result<Vec<u8>> {
+    use resvg::{tiny_skia, usvg};
+    let mut opt = usvg::Options::default();
+    opt.fontdb_mut().load_system_fonts();
+    let tree = usvg::Tree::from_str(svg, &opt)?;
+    let size = tree.size().to_int_size();
+    let (w, h) = (size.width() * 2, size.height() * 2);
+    let mut pix = tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| anyhow::anyhow!("cannot allocate a {w}x{h} picture"))?;
+    pix.fill(tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(2.0, 2.0),
+        &mut pix.as_mut(),
+    );
+    Ok(pix.encode_png()?)
 }
 
 fn plot_command(args: PlotArgs) -> Result<ExitCode> {
@@ -497,7 +532,20 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
         }
     };
     let svg = render_plot(&name, &loaded)?;
-    write_svg(&args.output, &svg)?;
+    let png = match args.format {
+        Some(f) => f == PictureFormat::Png,
+        None => args
+            .output
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("png")),
+    };
+    if png {
+        let bytes = rasterise(&svg)?;
+        write_bytes(&args.output, &bytes)?;
+    } else {
+        write_svg(&args.output, &svg)?;
+    }
     let fc = match &loaded.kind {
         input::Kind::Wrench(p) => grasp4::solver::solve(p).force_closure,
         input::Kind::Polygon { prepared, .. } => {

@@ -69,7 +69,22 @@ pub enum PolygonError {
     /// The signed area is negligible (see [`EPS_ZERO_AREA`]), e.g. all vertices collinear.
     #[error("polygon has zero area")]
     ZeroArea,
+    /// The polygon's size (bounding-box diagonal) is outside [`MIN_SCALE`, `MAX_SCALE`]: its
+    /// area or second moment would overflow or underflow in double precision.
+    #[error(
+        "polygon size {scale:e} is outside the supported range 1e-100 to 1e100 (change the units)"
+    )]
+    OutOfScale {
+        /// The bounding-box diagonal.
+        scale: f64,
+    },
 }
+
+/// Smallest supported polygon size (bounding-box diagonal).
+pub const MIN_SCALE: f64 = 1e-100;
+/// Largest supported polygon size (bounding-box diagonal): its second moment, of order
+/// size⁴, must stay finite.
+pub const MAX_SCALE: f64 = 1e100;
 
 /// Why a point could not be placed on the polygon boundary by [`Polygon::locate`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -150,6 +165,13 @@ impl Polygon {
         }
         if let Some(vertex) = (0..n).find(|&i| vertices[i] == vertices[(i + 1) % n]) {
             return Err(PolygonError::DuplicateVertex { vertex });
+        }
+        {
+            let (lo, hi) = bounding_box(&vertices);
+            let scale = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+            if !(MIN_SCALE..=MAX_SCALE).contains(&scale) {
+                return Err(PolygonError::OutOfScale { scale });
+            }
         }
         // vertices[0] != vertices[1] here, so they define a line.
         if vertices[2..]
@@ -493,6 +515,22 @@ fn find_self_intersection(v: &[[f64; 2]]) -> Option<(usize, usize)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A square of side 1e200 used to be reported as "zero area" (its area overflows).
+    #[test]
+    fn regression_huge_polygon_is_out_of_scale_not_zero_area() {
+        for side in [1e200, 1e-200] {
+            let v = vec![[0.0, 0.0], [side, 0.0], [side, side], [0.0, side]];
+            assert!(matches!(
+                Polygon::new(v),
+                Err(PolygonError::OutOfScale { .. })
+            ));
+        }
+        let v = vec![[0.0, 0.0], [1e50, 0.0], [1e50, 1e50], [0.0, 1e50]];
+        let p = Polygon::new(v).unwrap();
+        assert!((p.area() - 1e100).abs() < 1e86);
+        assert!(p.radius_of_gyration().is_finite());
+    }
     use std::f64::consts::{FRAC_PI_2, PI};
 
     fn approx(a: f64, b: f64, tol: f64) -> bool {

@@ -3063,3 +3063,33 @@ fn plot_command_and_solve_plot_flag_write_the_same_svg() {
     let r = run(grasp4().args(["solve", "polygons", "--plot", d.to_str().unwrap()]));
     assert_eq!(r.code, Some(2));
 }
+
+/// `--format png` (or an `.png` name): a PNG rasterised with resvg, twice the SVG's size.
+#[test]
+fn plot_png_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.png");
+    let r = run(grasp4().args(["plot", "polygons/hexagon.json", "-o", a.to_str().unwrap()]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let bytes = std::fs::read(&a).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    // IHDR: width and height, big-endian, at bytes 16..24.
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!((w, h), (2000, 980));
+    let b = dir.path().join("b.svg");
+    let r = run(grasp4().args([
+        "plot",
+        "polygons/hexagon.json",
+        "-o",
+        b.to_str().unwrap(),
+        "--format",
+        "png",
+    ]));
+    assert_eq!(r.code, Some(0));
+    assert_eq!(
+        std::fs::read(&b).unwrap(),
+        bytes,
+        "--format png overrides the extension"
+    );
+}
