@@ -143,9 +143,7 @@ pub fn run() -> Result<ExitCode> {
     let result = match cli.command {
         Command::Solve(args) => {
             let task = SolveTask {
-                format: args.common.format,
-                decimals: args.common.precision,
-                precision: Precision::new(args.common.precision),
+                emit: Emit::new(&args.common),
                 opts: LoadOptions {
                     fourth_edge: args.fourth_edge,
                 },
@@ -157,9 +155,7 @@ pub fn run() -> Result<ExitCode> {
         }
         Command::Quality(args) => {
             let task = QualityTask {
-                format: args.common.format,
-                decimals: args.common.precision,
-                precision: Precision::new(args.common.precision),
+                emit: Emit::new(&args.common),
             };
             run_task(&task, &args.common)
         }
@@ -195,11 +191,52 @@ fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {
     Ok(ExitCode::from(worst as u8))
 }
 
-/// `grasp4 solve`.
-struct SolveTask {
+/// How a command writes its records: the format and the `--precision` settings.
+#[derive(Debug, Clone, Copy)]
+struct Emit {
     format: Format,
     decimals: Option<u32>,
     precision: Precision,
+}
+
+impl Emit {
+    fn new(c: &Common) -> Self {
+        Emit {
+            format: c.format,
+            decimals: c.precision,
+            precision: Precision::new(c.precision),
+        }
+    }
+
+    /// Appends the record in the chosen format (tables default to 4 decimals).
+    fn write(
+        &self,
+        out: &mut Vec<u8>,
+        json: impl FnOnce(Precision, &mut Vec<u8>),
+        table: impl FnOnce(u32) -> String,
+    ) {
+        match self.format {
+            Format::Json => json(self.precision, out),
+            Format::Table => out.extend_from_slice(table(self.decimals.unwrap_or(4)).as_bytes()),
+        }
+    }
+}
+
+/// The outcome of one good input.
+fn good(force_closure: bool, case: Option<u8>) -> Good {
+    Good {
+        outcome: if force_closure {
+            Outcome::Solved
+        } else {
+            Outcome::NoForceClosure
+        },
+        case,
+    }
+}
+
+/// `grasp4 solve`.
+struct SolveTask {
+    emit: Emit,
     opts: LoadOptions,
 }
 
@@ -223,28 +260,18 @@ impl Task for SolveTask {
         let first_line = line.unwrap_or(1) as usize;
         let loaded = input::load_at(text, format, first_line, self.opts)?;
         let report = output::Report::new(file, &loaded);
-        match self.format {
-            Format::Json => report.write_json(line, self.precision, out),
-            Format::Table => {
-                out.extend_from_slice(report.to_table(self.decimals.unwrap_or(4)).as_bytes())
-            }
-        }
-        Ok(Good {
-            outcome: if report.force_closure() {
-                Outcome::Solved
-            } else {
-                Outcome::NoForceClosure
-            },
-            case: report.case(),
-        })
+        self.emit.write(
+            out,
+            |p, o| report.write_json(line, p, o),
+            |d| report.to_table(d),
+        );
+        Ok(good(report.force_closure(), report.case()))
     }
 }
 
 /// `grasp4 quality`.
 struct QualityTask {
-    format: Format,
-    decimals: Option<u32>,
-    precision: Precision,
+    emit: Emit,
 }
 
 impl Task for QualityTask {
@@ -267,20 +294,12 @@ impl Task for QualityTask {
         let first_line = line.unwrap_or(1) as usize;
         let loaded = input::load_grasp_at(text, format, first_line)?;
         let report = output::GraspReport::new(file, &loaded);
-        match self.format {
-            Format::Json => report.write_json(line, self.precision, out),
-            Format::Table => {
-                out.extend_from_slice(report.to_table(self.decimals.unwrap_or(4)).as_bytes())
-            }
-        }
-        Ok(Good {
-            outcome: if report.force_closure() {
-                Outcome::Solved
-            } else {
-                Outcome::NoForceClosure
-            },
-            case: None,
-        })
+        self.emit.write(
+            out,
+            |p, o| report.write_json(line, p, o),
+            |d| report.to_table(d),
+        );
+        Ok(good(report.force_closure(), None))
     }
 }
 
@@ -304,9 +323,7 @@ fn synth_command(args: SynthArgs) -> Result<ExitCode> {
         return Ok(ExitCode::from(2));
     }
     let task = SynthTask {
-        format: args.common.format,
-        decimals: args.common.precision,
-        precision: Precision::new(args.common.precision),
+        emit: Emit::new(&args.common),
         tol: args.tol,
         top: args.top,
         regions: args.regions,
@@ -317,9 +334,7 @@ fn synth_command(args: SynthArgs) -> Result<ExitCode> {
 
 /// `grasp4 synth`.
 struct SynthTask {
-    format: Format,
-    decimals: Option<u32>,
-    precision: Precision,
+    emit: Emit,
     tol: Option<f64>,
     top: usize,
     regions: Option<f64>,
@@ -359,20 +374,12 @@ impl Task for SynthTask {
             result,
             seconds: start.elapsed().as_secs_f64(),
         };
-        match self.format {
-            Format::Json => report.write_json(line, self.precision, self.timings, out),
-            Format::Table => {
-                out.extend_from_slice(report.to_table(self.decimals.unwrap_or(4)).as_bytes())
-            }
-        }
-        Ok(Good {
-            outcome: if report.result.force_closure {
-                Outcome::Solved
-            } else {
-                Outcome::NoForceClosure
-            },
-            case: None,
-        })
+        self.emit.write(
+            out,
+            |p, o| report.write_json(line, p, self.timings, o),
+            |d| report.to_table(d),
+        );
+        Ok(good(report.result.force_closure, None))
     }
 }
 
