@@ -315,21 +315,32 @@ fn optimise(
         }
     }
     let varying = &varying[..nv];
-    let h = |t: f64| {
-        varying
-            .iter()
-            .map(|&p| faces[p].eval(t))
-            .fold(f64::INFINITY, f64::min)
-    };
-    let quality_at = |t: f64| true_quality(faces, d0, t);
+    let is_varying = |p: usize| varying.contains(&p);
     let mut cands: Vec<Candidate> = Vec::with_capacity(12);
-    let push = |source: Source, tau: f64, cands: &mut Vec<Candidate>| {
-        if f.contains(tau) {
-            cands.push(Candidate {
-                source,
-                tau,
-                quality: quality_at(tau),
-            });
+    // τ_h: the maximiser of the varying part h = min over varying D_p (unique where h is not
+    // flat); ties → smallest τ. Each candidate's D_p are evaluated once for both Q and h.
+    let mut best_tau = f.min;
+    let mut best_h = f64::NEG_INFINITY;
+    let mut push = |source: Source, tau: f64, cands: &mut Vec<Candidate>| {
+        if !f.contains(tau) {
+            return;
+        }
+        let d = [faces[0].eval(tau), faces[1].eval(tau), faces[2].eval(tau)];
+        let (mut q, mut hv) = (d0, f64::INFINITY);
+        for (p, &dp) in d.iter().enumerate() {
+            q = q.min(dp);
+            if is_varying(p) {
+                hv = hv.min(dp);
+            }
+        }
+        cands.push(Candidate {
+            source,
+            tau,
+            quality: q.max(0.0),
+        });
+        if hv > best_h || (hv == best_h && tau < best_tau) {
+            best_h = hv;
+            best_tau = tau;
         }
     };
     push(Source::End, f.min, &mut cands);
@@ -344,16 +355,6 @@ fn optimise(
             for t in cross.of(p, q).iter() {
                 push(Source::Crossing(p, q), t, &mut cands);
             }
-        }
-    }
-    // τ_h: the maximiser of the varying part h (unique where h is not flat); ties → smallest τ.
-    let mut best_tau = f.min;
-    let mut best_h = f64::NEG_INFINITY;
-    for cand in &cands {
-        let v = h(cand.tau);
-        if v > best_h || (v == best_h && cand.tau < best_tau) {
-            best_h = v;
-            best_tau = cand.tau;
         }
     }
     if varying.is_empty() {
@@ -376,7 +377,11 @@ fn optimise(
         let (mut lo, mut hi) = (f.min, f.max);
         for &p in varying {
             for t in real_roots_in(&faces[p].level_poly(c), f.min, f.max).iter() {
-                push(Source::Level(p), t, &mut cands);
+                cands.push(Candidate {
+                    source: Source::Level(p),
+                    tau: t,
+                    quality: true_quality(faces, d0, t),
+                });
                 if t <= best_tau {
                     lo = lo.max(t);
                 } else {
