@@ -3093,3 +3093,32 @@ fn plot_png_output() {
         "--format png overrides the extension"
     );
 }
+
+/// `synth --lines`: one JSON problem per line, records in order with their line numbers, a bad
+/// line becomes an error record.
+#[test]
+fn synth_lines_stream_with_a_bad_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.jsonl");
+    std::fs::write(
+        &f,
+        "{\"vertices\": [[0,0],[1,0],[1,1],[0,1]]}\n\
+         {\"vertices\": [[0,0],[1,0]]}\n\
+         \n\
+         {\"name\": \"tri\", \"vertices\": [[0,0],[4,0],[1,3]], \"synth\": {\"margin\": 0.1}}\n",
+    )
+    .unwrap();
+    let r = run(grasp4().args(["synth", "--lines", f.to_str().unwrap(), "--precision", "6"]));
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let lines: Vec<serde_json::Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(lines.len(), 3);
+    assert_eq!(lines[0]["line"], 1);
+    assert!((lines[0]["quality"].as_f64().unwrap() - 0.353553).abs() < 1e-6);
+    assert_eq!(lines[1]["line"], 2);
+    assert!(lines[1]["error"].as_str().unwrap().contains("vertices"));
+    assert_eq!(lines[2]["line"], 4);
+    assert_eq!(lines[2]["name"], "tri");
+    assert_eq!(lines[2]["margin"], 0.1);
+    assert_eq!(lines[2]["certified"], true);
+    assert!(r.stderr.contains(":2:"), "{}", r.stderr);
+}
