@@ -33,9 +33,11 @@ enum Kind {
     FarEdge,
     /// Four forces 90° apart (a rectangle-like object).
     Rectangle,
+    /// Nearly parallel or antiparallel forces (1e-14 to 1e-6 rad off): the tolerance borders.
+    NearParallel,
 }
 
-const KINDS: [Kind; 8] = [
+const KINDS: [Kind; 9] = [
     Kind::Generic,
     Kind::TwoOnOneEdge,
     Kind::FourthParallel,
@@ -44,6 +46,7 @@ const KINDS: [Kind; 8] = [
     Kind::NearFixedFace,
     Kind::FarEdge,
     Kind::Rectangle,
+    Kind::NearParallel,
 ];
 
 /// An instance of `kind`; four in five (except [`Kind::FarEdge`]) are redrawn until they have a
@@ -97,6 +100,14 @@ fn draw(rng: &mut Rng, kind: Kind) -> FourthFinger {
             lo = if rng.unit() < 0.5 { -8.0 } else { 6.0 };
             len = 1.0;
         }
+        Kind::NearParallel => {
+            let i = rng.below(4);
+            let j = (i + 1 + rng.below(3)) % 4;
+            let off =
+                10f64.powf(rng.range(-14.0, -6.0)) * if rng.unit() < 0.5 { -1.0 } else { 1.0 };
+            let flip = if rng.unit() < 0.3 { PI } else { 0.0 };
+            a[j] = (a[i] + flip + off).rem_euclid(TAU);
+        }
         Kind::Rectangle => {
             let base = rng.range(0.0, TAU);
             let perm = [0usize, 1, 2, 3];
@@ -146,6 +157,7 @@ fn analytic_never_beaten_by_brute_force() {
     let mut worst = (0.0f64, String::new());
     let mut paper_examples: Vec<String> = Vec::new();
     let mut r_fc_checked = 0usize;
+    let mut r_fc_far = 0usize;
     for &kind in &KINDS {
         for _ in 0..per_kind {
             let p = instance(&mut rng, kind);
@@ -210,8 +222,12 @@ fn analytic_never_beaten_by_brute_force() {
                 }
                 None => 10.0,
             };
+            // Far ends (nearly parallel forces put them at 1e6 and beyond) are beyond the
+            // sampling oracle's resolution: there only the edge-range optimum is compared.
             let o = oracle::fc_window(as_pairs(&p), p.alpha, -window, window);
+            let o = if window > 1e3 { None } else { o };
             match (fc, o) {
+                _ if window > 1e3 => r_fc_far += 1,
                 (None, None) => {}
                 (Some(i), Some((a, b))) => {
                     let tol = 1e-6 * window;
@@ -284,7 +300,9 @@ fn analytic_never_beaten_by_brute_force() {
         }
     }
     let total: usize = by_case.values().map(|t| t.instances).sum();
-    println!("cross-check: {total} instances, R_fc compared on {r_fc_checked}");
+    println!(
+        "cross-check: {total} instances, R_fc compared on {r_fc_checked} (not compared: {r_fc_far} with an end beyond ±500)"
+    );
     println!(
         "{:<18} {:>9} {:>7} {:>6} {:>9} {:>9} {:>12} {:>9} {:>10}",
         "",
