@@ -3122,3 +3122,101 @@ fn synth_lines_stream_with_a_bad_line() {
     assert_eq!(lines[2]["certified"], true);
     assert!(r.stderr.contains(":2:"), "{}", r.stderr);
 }
+
+/// Robustness: 3,000 mutated problems (bytes flipped, dropped or inserted; numbers replaced by
+/// extreme values) through `solve --lines` and `quality --lines` never panic, and every
+/// non-blank line gets exactly one record.
+#[test]
+fn mutated_inputs_never_panic() {
+    let base = r#"{"vertices": [[0,0],[2,0],[2,1],[1,1],[1,2],[0,2]], "lambda": "gyration", "fingers": [{"edge": 0, "at": 0.25}, {"edge": 1, "at": 0.5}, {"point": [0.4, 2]}], "fourth": {"edge": 5, "margin": 0.05}}"#;
+    let wrench = r#"{"fingers": [{"alpha": 0.0, "tau": -0.2}, {"alpha": 4.9574, "tau": 0.5}, {"alpha": 2.7744, "tau": 1.0}], "fourth": {"alpha": 4.1123, "tau_range": [-2.4630, -0.1609]}}"#;
+    let extremes = [
+        "1e308",
+        "-1e308",
+        "5e-324",
+        "-0.0",
+        "0",
+        "1e16",
+        "-1",
+        "3",
+        "99999999999999999999",
+    ];
+    let mut state = 0x1234_5678_9abc_def0u64;
+    let mut next = |n: usize| {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 33) as usize) % n
+    };
+    let mut lines = Vec::new();
+    for k in 0..3000 {
+        let src = if k % 3 == 0 { wrench } else { base };
+        let mut b: Vec<u8> = src.as_bytes().to_vec();
+        match k % 4 {
+            0 => {
+                let i = next(b.len());
+                b[i] = b" ,:[]{}\"0123456789.-eE"[next(22)];
+            }
+            1 => {
+                let i = next(b.len());
+                b.remove(i);
+            }
+            2 => {
+                let i = next(b.len());
+                b.insert(i, b"[]{},:0-.\"a"[next(11)]);
+            }
+            _ => {
+                // Replace one number by an extreme value.
+                let text = String::from_utf8(b.clone()).unwrap();
+                let starts: Vec<usize> = text
+                    .char_indices()
+                    .filter(|&(i, c)| {
+                        (c.is_ascii_digit() || c == '-')
+                            && (i == 0 || !text.as_bytes()[i - 1].is_ascii_digit())
+                    })
+                    .map(|(i, _)| i)
+                    .collect();
+                let s = starts[next(starts.len())];
+                let e = s + text[s..]
+                    .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+                    .unwrap_or(0);
+                b = format!(
+                    "{}{}{}",
+                    &text[..s],
+                    extremes[next(extremes.len())],
+                    &text[e..]
+                )
+                .into_bytes();
+            }
+        }
+        let line = String::from_utf8_lossy(&b).replace('\n', " ");
+        lines.push(line);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("mutated.jsonl");
+    std::fs::write(&f, lines.join("\n") + "\n").unwrap();
+    let expected = lines.iter().filter(|l| !l.trim().is_empty()).count();
+    for cmd in ["solve", "quality"] {
+        let r = run(grasp4().args([cmd, "--lines", f.to_str().unwrap(), "--jobs", "2"]));
+        assert!(matches!(r.code, Some(0..=2)), "{cmd}: exit {:?}", r.code);
+        assert!(!r.stderr.contains("panicked"), "{cmd}: {}", r.stderr);
+        assert_eq!(
+            r.stdout.lines().count(),
+            expected,
+            "{cmd}: one record per line"
+        );
+        for l in r.stdout.lines() {
+            serde_json::from_str::<serde_json::Value>(l).expect("every record is valid JSON");
+        }
+        let bad = r.stdout.lines().filter(|l| l.contains("\"error\"")).count();
+        let good = r
+            .stdout
+            .lines()
+            .filter(|l| l.contains("\"force_closure\":true"))
+            .count();
+        assert!(
+            bad > 300 && good > 300,
+            "{cmd}: {bad} bad, {good} good records"
+        );
+    }
+}
