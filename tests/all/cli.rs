@@ -3209,10 +3209,14 @@ fn mutated_inputs_never_panic() {
             serde_json::from_str::<serde_json::Value>(l).expect("every record is valid JSON");
         }
         let bad = r.stdout.lines().filter(|l| l.contains("\"error\"")).count();
+        // `solve` finds optima; `quality` of the three given fingers is a valid (zero) record.
         let good = r
             .stdout
             .lines()
-            .filter(|l| l.contains("\"force_closure\":true"))
+            .filter(|l| {
+                l.contains("\"force_closure\":true")
+                    || (cmd == "quality" && l.contains("\"quality\":"))
+            })
             .count();
         assert!(
             bad > 300 && good > 300,
