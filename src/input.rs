@@ -670,7 +670,20 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
                 return Err(Error::new("synth.tol", ErrorKind::NotPositive(t)));
             }
         }
-        if (0..polygon.len()).all(|e| polygon.edge_length(e) < 2.0 * margin) {
+        let usable = (0..polygon.len())
+            .filter(|&e| polygon.edge_length(e) >= 2.0 * margin)
+            .count();
+        if usable > grasp4::synth::MAX_EDGES {
+            return Err(invalid(
+                "vertices",
+                &format!(
+                    "{usable} usable edges: `grasp4 synth` enumerates the C(n+3, 4) edge multisets and \
+                     handles up to {} usable edges (simplify the polygon or raise synth.margin)",
+                    grasp4::synth::MAX_EDGES
+                ),
+            ));
+        }
+        if usable == 0 {
             return Err(invalid(
                 "synth.margin",
                 &format!(
