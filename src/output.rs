@@ -649,15 +649,24 @@ impl<'a> Report<'a> {
                 f(c.c_ij)
             );
             n += 1;
-            let cmp = if c.c_ij >= c.q_f { ">=" } else { "<" };
+            // As `cases::classify` decides it (ties, within 1e-12, go to cases 1 and 2).
+            let cmp = match c.case {
+                grasp4::cases::Case::One | grasp4::cases::Case::Two => ">=",
+                _ => "<",
+            };
             let kind = if s.r_fc.map(|r| r.range.is_bounded()).unwrap_or(false) {
                 "Limited"
             } else {
                 "Infinite"
             };
+            let note = if s.force_closure {
+                ""
+            } else {
+                " (but no force-closure position on this edge)"
+            };
             let _ = writeln!(
                 o,
-                "  {n}. C{i}{j} {cmp} Q_f, R_fc4 is {kind} => Case {}",
+                "  {n}. C{i}{j} {cmp} Q_f, R_fc4 is {kind} => Case {}{note}",
                 c.case.number()
             );
             n += 1;
