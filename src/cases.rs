@@ -128,27 +128,6 @@ fn min3(faces: &[FaceDistance; 3], t: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The crossings D_a = D_b > 0 on R_fc of the three pairs of faces, computed once per problem
-/// and shared by the solver and the paper's procedure: `pair_index(a, b)` selects one.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Crossings(pub [Roots; 3]);
-
-impl Crossings {
-    /// The crossings of every pair of `faces` on `range`.
-    pub fn new(faces: &[FaceDistance; 3], range: Interval) -> Self {
-        Crossings([
-            faces[0].crossings(&faces[1], range.min, range.max),
-            faces[0].crossings(&faces[2], range.min, range.max),
-            faces[1].crossings(&faces[2], range.min, range.max),
-        ])
-    }
-
-    /// The crossings of faces `a` and `b` (any order, a ≠ b).
-    pub fn of(&self, a: usize, b: usize) -> &Roots {
-        &self.0[a + b - 1]
-    }
-}
-
 /// The efficient procedure of §III-D, then the edge constraint of §III-C.
 ///
 /// `faces[p]` is D_p (0-based), `feasible` is R_edge ∩ R_fc (non-empty).

@@ -77,9 +77,3 @@ pub fn wrap_angle(a: f64) -> f64 {
     let r = a.rem_euclid(tau);
     if r >= tau { 0.0 } else { r }
 }
-
-/// Whether `a` and `b` agree to a relative tolerance `rel` (with the same absolute floor).
-#[inline]
-pub fn close(a: f64, b: f64, rel: f64) -> bool {
-    (a - b).abs() <= rel * a.abs().max(b.abs()).max(1.0)
-}

@@ -22,12 +22,13 @@
 //! returns the τ4 in it that maximises the remaining, varying distances — the most robust
 //! position among the optimal ones.
 
-use crate::cases::{Classification, Crossings, PaperOutcome, classify, paper_procedure};
+use crate::cases::{Classification, PaperOutcome, classify, paper_procedure};
 use crate::force::{ForceSpace, chord_distance, same_direction};
 use crate::math::{EPS_FORCE_CLOSURE, EPS_QUALITY};
+use crate::poly::Roots;
 use crate::poly::real_roots_in;
 use crate::range::{EmptyRange, ForceClosureRange, Interval, force_closure_range_of_forces};
-use crate::wrench::{FaceDistance, Wrench, plane_distance};
+use crate::wrench::{FaceDistance, Wrench, origin_plane_distance};
 
 /// The problem of §III in wrench space: three fixed wrenches, the direction of the fourth force
 /// and the torque range of the fourth edge.
@@ -123,7 +124,8 @@ pub struct Solution {
     pub plateau: Option<Interval>,
     /// The force polygon and Q_f.
     pub force: ForceSpace,
-    /// D0, the distance to the fixed face w1 w2 w3 (independent of τ4).
+    /// D0, the distance from the origin to the plane of the fixed face w1 w2 w3 (independent
+    /// of τ4; always present).
     pub fixed_face: Option<f64>,
     /// D1, D2, D3 (faces opposite fixed fingers 1, 2, 3) and D0 at `tau`.
     pub distances: Option<[f64; 4]>,
@@ -206,6 +208,15 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         problem.alpha,
     ];
     let force = ForceSpace::new(&alphas);
+    let forces = [
+        fixed[0].force(),
+        fixed[1].force(),
+        fixed[2].force(),
+        [problem.alpha.cos(), problem.alpha.sin()],
+    ];
+    let v3 = |i: usize| [forces[i][0], forces[i][1], fixed[i].tau];
+    // D0 depends on the fixed wrenches only: reported whatever the outcome.
+    let d0 = origin_plane_distance(v3(0), v3(1), v3(2));
     let mut sol = Solution {
         force_closure: false,
         reason: None,
@@ -217,7 +228,7 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         feasible: None,
         plateau: None,
         force,
-        fixed_face: None,
+        fixed_face: Some(d0),
         distances: None,
         candidates: Vec::new(),
         paper: None,
@@ -227,12 +238,6 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         sol.reason = Some(NoForceClosure::ForcesDoNotSpan);
         return sol;
     }
-    let forces = [
-        fixed[0].force(),
-        fixed[1].force(),
-        fixed[2].force(),
-        [problem.alpha.cos(), problem.alpha.sin()],
-    ];
     let r_fc = match force_closure_range_of_forces(fixed, &forces) {
         Ok(r) => r,
         Err(EmptyRange::FixedCoplanar) => {
@@ -246,9 +251,6 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
     };
     sol.r_fc = Some(r_fc);
     sol.class = classify(&r_fc, &sol.force);
-    let v3 = |i: usize| [forces[i][0], forces[i][1], fixed[i].tau];
-    let d0 = plane_distance(v3(0), v3(1), v3(2), [0.0; 3]).abs();
-    sol.fixed_face = Some(d0);
     let Some(feasible) = r_fc.range.intersect(&problem.edge_range) else {
         sol.reason = Some(NoForceClosure::EdgeOutsideRange);
         return sol;
@@ -277,6 +279,26 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         sol.paper = Some(paper);
     }
     sol
+}
+
+/// The crossings D_a = D_b > 0 on R_edge ∩ R_fc of the three pairs of faces, computed once per
+/// problem: `of(a, b)` selects one pair.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Crossings([Roots; 3]);
+
+impl Crossings {
+    fn new(faces: &[FaceDistance; 3], range: Interval) -> Self {
+        Crossings([
+            faces[0].crossings(&faces[1], range.min, range.max),
+            faces[0].crossings(&faces[2], range.min, range.max),
+            faces[1].crossings(&faces[2], range.min, range.max),
+        ])
+    }
+
+    /// The crossings of faces `a` and `b` (any order, a ≠ b).
+    fn of(&self, a: usize, b: usize) -> &Roots {
+        &self.0[a + b - 1]
+    }
 }
 
 /// Q(τ4) = max(0, min(D1, D2, D3, D0)).

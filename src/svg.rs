@@ -31,7 +31,7 @@ use crate::polygon::Polygon;
 use crate::problem::{Contact, EdgeTorque};
 use crate::range::Interval;
 use crate::solver::{FourthFinger, Solution, faces};
-use crate::wrench::{FaceDistance, det_wrenches, plane_distance};
+use crate::wrench::{FaceDistance, det_wrenches};
 
 /// Width of the SVG viewBox (pixels).
 pub const WIDTH: f64 = 1000.0;
@@ -182,10 +182,7 @@ fn face_sign(problem: &FourthFinger, solution: &Solution) -> f64 {
 fn curves(input: &PlotInput) -> Curves {
     let (problem, sol) = (input.problem, input.solution);
     let faces = faces(&problem.fixed, problem.alpha, face_sign(problem, sol));
-    let d0 = sol.fixed_face.unwrap_or_else(|| {
-        let w = problem.fixed.map(|w| w.vector());
-        plane_distance(w[0], w[1], w[2], [0.0; 3]).abs()
-    });
+    let d0 = sol.fixed_face.unwrap_or(0.0);
     // The τ4 window: R_edge, extended to the finite ends of R_fc that are not too far away.
     let e = sol.r_edge;
     let le = if e.len() > 1e-9 * (1.0 + e.min.abs()) {

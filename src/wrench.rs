@@ -34,7 +34,7 @@
 //! multiplies it by an orientation sign so that it is positive when the origin is on the inner
 //! side of the face (see [`FaceDistance::new`]).
 
-use crate::math::{cross3, det3, dot3, norm3, sub3};
+use crate::math::{cross3, det3, norm3, sub3};
 use crate::poly::{Roots, real_roots_in};
 
 /// A frictionless contact in wrench space: a unit force of direction `alpha` (radians) with
@@ -293,20 +293,16 @@ fn mul_quad(p: [f64; 3], q: [f64; 3]) -> [f64; 5] {
     ]
 }
 
-/// Signed distance from the origin to the plane through three points `a, b, c` of R³, positive
-/// when the origin is on the same side as `inner` (a point known to be inside). Returns 0 for a
-/// degenerate (collinear) triple. This is the direct formula that eq. (3) rewrites; it is used
-/// for the fixed face w1 w2 w3 and in tests.
-pub fn plane_distance(a: [f64; 3], b: [f64; 3], c: [f64; 3], inner: [f64; 3]) -> f64 {
+/// Distance from the origin to the plane through three points of R³, `|det(a, b, c)| / |n|`
+/// with `n = (b − a) × (c − a)` — the direct formula that eq. (3) rewrites; used for the fixed
+/// face w1 w2 w3. 0 for a degenerate (collinear) triple.
+pub fn origin_plane_distance(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
     let n = cross3(sub3(b, a), sub3(c, a));
     let len = norm3(n);
     if len == 0.0 {
         return 0.0;
     }
-    // Distance of the origin along n: n·(0 − a) = −n·a; side of `inner`: n·(inner − a).
-    let side = dot3(n, sub3(inner, a));
-    let s = if side >= 0.0 { 1.0 } else { -1.0 };
-    s * (-dot3(n, a)) / len
+    det3(a, b, c).abs() / len
 }
 
 /// `det(w1, w2, w3)` of three wrenches: the numerator of eq. (3) for the plane through them.
@@ -407,13 +403,9 @@ mod tests {
     }
 
     #[test]
-    fn plane_distance_signs() {
-        let a = [1.0, 0.0, 0.0];
-        let b = [0.0, 1.0, 0.0];
-        let c = [0.0, 0.0, 1.0];
-        let d = plane_distance(a, b, c, [0.0, 0.0, 0.0]);
-        assert!((d - 1.0 / 3f64.sqrt()).abs() < 1e-15);
-        let d = plane_distance(a, b, c, [1.0, 1.0, 1.0]);
-        assert!((d + 1.0 / 3f64.sqrt()).abs() < 1e-15);
+    fn origin_plane_distance_of_unit_simplex() {
+        let (a, b, c) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+        assert!((origin_plane_distance(a, b, c) - 1.0 / 3f64.sqrt()).abs() < 1e-15);
+        assert_eq!(origin_plane_distance(a, a, c), 0.0);
     }
 }

@@ -168,10 +168,7 @@ fn check_curve_panel(svg: &str, input: &PlotInput) {
         assert!(pts.windows(2).all(|w| w[1][0] >= w[0][0]), "x increases");
     }
     // D0 is the horizontal line at the fixed-face distance.
-    let d0 = sol.fixed_face.unwrap_or_else(|| {
-        let w = input.problem.fixed.map(|w| w.vector());
-        grasp4::wrench::plane_distance(w[0], w[1], w[2], [0.0; 3]).abs()
-    });
+    let d0 = sol.fixed_face.expect("the solver always reports D0");
     let y0 = axes.px(0.0, d0)[1];
     let pts = path_points(one(&doc, "curve-D0").attribute("d").unwrap());
     assert!(pts.iter().all(|p| (p[1] - y0).abs() < PX_TOL), "D0 line");
