@@ -1,8 +1,9 @@
 //! How `grasp4 synth` scales with the number of edges: seeded random star-shaped polygons
 //! (non-convex in general), certified to tol 1e-9, λ = 1, centre = centroid.
 //!
-//! `cargo run --release --example synth_scaling [-- POLYGONS_PER_SIZE]` prints the table of
-//! docs/performance.md.
+//! `cargo run --release --example synth_scaling [-- POLYGONS_PER_SIZE [EDGES...]]` prints the
+//! table of docs/performance.md (default: 15 polygons for each of 4, 5, 6, 8, 12, 16, 24, 32,
+//! 48 and 64 edges).
 
 use grasp4::synth::{SynthOptions, synthesize};
 use std::time::Instant;
@@ -26,7 +27,14 @@ fn main() {
         "| edges | polygons | median time (ms) | max time (ms) | multisets (total) | median examined | median boxes | certified |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
-    for n in [4usize, 5, 6, 8, 12, 16, 24, 32, 48, 64] {
+    let mut sizes: Vec<usize> = std::env::args()
+        .skip(2)
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    if sizes.is_empty() {
+        sizes = vec![4, 5, 6, 8, 12, 16, 24, 32, 48, 64];
+    }
+    for n in sizes {
         let mut rng = SplitMix(0x5EED_0000 + n as u64);
         let (mut times, mut examined, mut boxes) = (Vec::new(), Vec::new(), Vec::new());
         let (mut total, mut certified) = (0, 0);

@@ -37,8 +37,8 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 /// The largest number of usable edges [`synthesize`] is meant for: it enumerates the
-/// C(m+3, 4) edge multisets of m usable edges (3.8 million at 96 edges, about 150 MB and several
-/// seconds); the command line refuses larger polygons.
+/// C(m+3, 4) edge multisets of m usable edges (3.8 million at 96 edges: about 145 MB and 2 s
+/// in docs/performance.md); the command line refuses larger polygons.
 pub const MAX_EDGES: usize = 96;
 
 /// Slack allowed before the linear relaxation declares a box empty (the relaxation's values are

@@ -19,28 +19,16 @@ impl SplitMix {
     }
 }
 
-/// A random star-shaped (generally non-convex) polygon with `n` vertices at radii in [0.5, 1],
-/// angles at least 0.2·2π/n apart, as a synthesis problem with λ = 1 and the centroid as centre.
+/// A random star-shaped (generally non-convex) polygon with `n` vertices: jittered angles
+/// `(k + 0.8 u_k) 2π/n` (so consecutive vertices are at least 0.2·2π/n apart) at radii in
+/// [0.5, 1], as a synthesis problem with λ = 1 and the centroid as centre. (Rejection sampling
+/// of uniform angles, used before, never finishes for large n.)
 pub fn star(rng: &mut SplitMix, n: usize) -> SynthProblem {
     let tau = std::f64::consts::TAU;
     loop {
-        let mut ang: Vec<f64> = (0..n).map(|_| rng.unit() * tau).collect();
-        ang.sort_by(f64::total_cmp);
-        let gap = 0.2 * tau / n as f64;
-        let spaced = (0..n).all(|i| {
-            let d = if i + 1 < n {
-                ang[i + 1] - ang[i]
-            } else {
-                ang[0] + tau - ang[i]
-            };
-            d > gap
-        });
-        if !spaced {
-            continue;
-        }
-        let v: Vec<[f64; 2]> = ang
-            .iter()
-            .map(|a| {
+        let v: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let a = (k as f64 + 0.8 * rng.unit()) * tau / n as f64;
                 let r = 0.5 + 0.5 * rng.unit();
                 [r * a.cos(), r * a.sin()]
             })
