@@ -86,7 +86,7 @@ pub fn rank(solutions: &[Option<&Solution>]) -> Vec<Ranked> {
     let mut i = 0;
     while i < good.len() {
         let top = good[i].quality;
-        let tol = EPS_QUALITY * top.abs().max(1.0);
+        let tol = EPS_QUALITY * top.abs();
         let mut j = i + 1;
         while j < good.len() && top - good[j].quality <= tol {
             j += 1;

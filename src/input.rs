@@ -469,7 +469,7 @@ fn build(
             };
             let mut problem = PolygonProblem {
                 polygon,
-                lambda: lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)),
+                lambda: lambda.map(|l| l.0).unwrap_or_default(),
                 center,
                 fingers: specs,
                 fourth_edge: 0,
@@ -559,7 +559,7 @@ fn build_grasp(
             // λ and the centre exactly as `problem::prepare` resolves them.
             let (lambda, center) = problem::lambda_and_center(
                 &polygon,
-                lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)),
+                lambda.map(|l| l.0).unwrap_or_default(),
                 center,
             )?;
             let mut out = Vec::with_capacity(specs.len());
@@ -653,7 +653,7 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
             .map_err(|e| Error::new("vertices", e.into()))?;
         let (lambda, center) = problem::lambda_and_center(
             &polygon,
-            raw.lambda.map(|l| l.0).unwrap_or(Lambda::Value(1.0)),
+            raw.lambda.map(|l| l.0).unwrap_or_default(),
             pair(raw.center),
         )?;
         let (margin, tol) = match &raw.synth {

@@ -4,10 +4,44 @@
 //! that a reader can see, and a test can pin, what "zero", "strictly inside" or "on the
 //! boundary" means.
 
-/// A quality at or below this value is *not* force closure: the origin must be strictly inside
-/// the wrench polytope, by more than this distance (wrench-space units, i.e. unit forces and
-/// torques divided by λ). Tested right at the boundary in `quality` and `range`.
+/// A quality at or below this fraction of the largest Q the grasp's scale allows is *not* force
+/// closure: the origin must be strictly inside the wrench polytope by more than
+/// [`force_closure_eps`]. Tested right at the boundary in `quality` and `range`.
 pub const EPS_FORCE_CLOSURE: f64 = 1e-12;
+
+/// The force-closure threshold on Q for wrenches whose largest |τ| is `torque_scale`:
+/// `max(EPS_FORCE_CLOSURE · min(1, torque_scale), EPS_Q_RESOLUTION)`.
+///
+/// Why relative to `min(1, T)`: every wrench `(cos α, sin α, τ)` has a unit force and
+/// `|τ| ≤ T`, so the polytope lies in the slab `|τ| ≤ T` inside the unit cylinder, and the
+/// inscribed ball has `Q ≤ min(1, T)` (Lemma 1 gives `Q ≤ Q_f ≤ 1`). The threshold is
+/// therefore the same fraction of the largest possible Q at every scale of the torques; with
+/// tiny torques (a part drawn in metres with λ = 1e9, say) a good grasp has Q ~ T, and an
+/// absolute threshold would call it "no force closure". It is also the scale of the rounding
+/// error of D (eq. (3)): the numerator's terms are O(T), the denominator O(max(1, T)).
+///
+/// The floor [`EPS_Q_RESOLUTION`] is absolute: the force components `cos α`, `sin α` are
+/// themselves rounded (by up to ε/2), and Q is 1-Lipschitz in the wrenches, so a Q of a few ε
+/// cannot be told from 0 in double precision whatever the torques.
+#[inline]
+pub fn force_closure_eps(torque_scale: f64) -> f64 {
+    let rel = if torque_scale.is_finite() {
+        EPS_FORCE_CLOSURE * torque_scale.min(1.0)
+    } else {
+        EPS_FORCE_CLOSURE
+    };
+    rel.max(EPS_Q_RESOLUTION)
+}
+
+/// The smallest Q that double precision resolves for unit forces: 64 ε ≈ 1.4e-14 (see
+/// [`force_closure_eps`]).
+pub const EPS_Q_RESOLUTION: f64 = 64.0 * f64::EPSILON;
+
+/// The largest |τ| of a set of torques (0 for none).
+#[inline]
+pub fn torque_scale(taus: impl IntoIterator<Item = f64>) -> f64 {
+    taus.into_iter().fold(0.0, |m, t| m.max(t.abs()))
+}
 
 /// Two quality values closer than this (relative to the larger, with an absolute floor of the
 /// same size) are treated as equal when deciding ties and plateaus.

@@ -43,11 +43,14 @@
 //! # Pre-processing
 //!
 //! * Non-finite coefficients or bounds, or `lo > hi`: no roots.
-//! * Leading coefficients with `|c_d| ≤ 1e-14 · max|c_i|` are dropped (the degree is lowered);
-//!   a polynomial that is then constant (including the zero polynomial) has no roots. Note that
-//!   this rule is not invariant under rescaling `x`: roots beyond about `1e14 × max|c_i/c_d|`
-//!   disappear with the dropped term, and the dropped term can move moderate roots slightly
-//!   when the coefficients span many orders of magnitude.
+//! * Negligible leading coefficients are dropped (the degree is lowered); a polynomial that is
+//!   then constant (including the zero polynomial) has no roots. On a finite interval with
+//!   `R = max(|lo|, |hi|)`, `c_d` is negligible when `|c_d| R^d ≤ 1e-14 · max_{i<d} |c_i| R^i`:
+//!   the term is then below a few rounding errors of `p` everywhere on the interval, and the
+//!   rule is invariant under rescaling `x` with the interval. On an infinite interval the rule
+//!   is `|c_d| ≤ 1e-14 · max|c_i|`, which is *not* invariant under rescaling `x` (roots beyond
+//!   about `1e14 × max|c_i/c_d|` disappear with the dropped term): callers solve in a variable
+//!   scaled to their problem (see `wrench::FaceDistance::crossings`).
 //! * Coefficients of extreme size (`max|c_i|` outside `[2^-300, 2^300]`) are multiplied by a
 //!   power of two (exactly) so that `max|c_i| ∈ [1, 2)`.
 //! * Exactly-zero low coefficients are factored out as the root `x = 0` (exact deflation).
@@ -146,8 +149,10 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// in the closed interval `[lo, hi]`, ascending, each double/near-double root reported once.
 ///
 /// * `lo` may be `-∞` and `hi` `+∞` (Fujiwara's bound is used then).
-/// * Leading coefficients with `|c[d]| ≤ 1e-14 · max|c|` lower the degree; the zero polynomial
-///   and constants have no roots. A polynomial whose degree is still above 4 after that has no
+/// * Negligible leading coefficients lower the degree: on a finite interval, a term below
+///   `1e-14` of the largest lower term everywhere on it (relative to `max(|lo|, |hi|)`); on an
+///   infinite one, `|c[d]| ≤ 1e-14 · max|c|`. The zero polynomial and constants have no
+///   roots. A polynomial whose degree is still above 4 after that has no
 ///   roots reported (outside the contract).
 /// * A critical point where `|p(x)| ≤ 1e-10 · Σ|c_i||x|^i` (a double root or tangency) counts
 ///   as a root. Near-roots may be over-reported; every real root in `[lo, hi]` is reported.
@@ -192,10 +197,19 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
     if m == 0.0 {
         return res;
     }
-    // Degree after dropping negligible leading coefficients.
+    // Degree after dropping negligible leading coefficients: on a finite interval, negligible
+    // means that the term is negligible everywhere on it (relative to R = max(|lo|, |hi|));
+    // on an infinite one, relative to the largest coefficient.
     let mut d = c.len() - 1;
-    while d > 0 && c[d].abs() <= NEGLIGIBLE_LEADING * m {
-        d -= 1;
+    let r = lo.abs().max(hi.abs());
+    if r.is_finite() && r > 0.0 {
+        while d > 0 && negligible_on(c, d, r) {
+            d -= 1;
+        }
+    } else {
+        while d > 0 && c[d].abs() <= NEGLIGIBLE_LEADING * m {
+            d -= 1;
+        }
     }
     if d == 0 || d > 4 {
         return res;
@@ -377,6 +391,30 @@ impl Cands {
         }
         self.push(x);
     }
+}
+
+/// Whether the term `c[d] x^d` is negligible on `|x| ≤ r`: `|c_d| r^d ≤ NEGLIGIBLE_LEADING ·
+/// max_{i<d} |c_i| r^i`. Then for every `|x| ≤ r` the term is at most `NEGLIGIBLE_LEADING` times
+/// the largest lower term at `x` (because `(|x|/r)^d ≤ (|x|/r)^i` for `i < d`), i.e. a few
+/// times the rounding error of evaluating `p` there: dropping it cannot move a root that the
+/// rounded polynomial resolves. Computed as ratios, so that `r^d` cannot overflow.
+fn negligible_on(c: &[f64], d: usize, r: f64) -> bool {
+    let lead = c[d].abs();
+    if lead == 0.0 {
+        return true;
+    }
+    // max_{i<d} |c_i| r^(i-d) ≥ lead / NEGLIGIBLE_LEADING ?
+    let mut pw = 1.0 / r; // r^(i-d) for i = d-1, d-2, ...
+    for i in (0..d).rev() {
+        if c[i].abs() * pw * NEGLIGIBLE_LEADING >= lead {
+            return true;
+        }
+        pw /= r;
+        if pw == 0.0 || !pw.is_finite() {
+            break;
+        }
+    }
+    false
 }
 
 #[inline]

@@ -12,12 +12,18 @@ use crate::range::Interval;
 use crate::solver::FourthFinger;
 use crate::wrench::Wrench;
 
-/// λ of the wrench metric.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// λ of the wrench metric (paper §II-A: a length that makes torques commensurable with
+/// forces, "considered to be the radius of gyration"; the paper takes λ = 1 for simplicity).
+///
+/// The default is [`Lambda::Gyration`]: it is a length of the part itself, so the answer does
+/// not depend on the unit the part was drawn in (with λ = 1, redrawing a part in millimetres
+/// instead of metres multiplies every torque by 1000 and changes the optimal grasp).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Lambda {
     /// A given length > 0 (the paper uses 1).
     Value(f64),
-    /// The polygon's radius of gyration about its centroid.
+    /// The polygon's radius of gyration about its centroid (the default).
+    #[default]
     Gyration,
 }
 

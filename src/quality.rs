@@ -15,7 +15,7 @@
 //! Cost: O(n⁴) for n wrenches (4 triples × 2 signs × 4 dot products for a four-finger grasp).
 
 use crate::force::ForceSpace;
-use crate::math::{EPS_FORCE_CLOSURE, cross3, dot3, norm3, sub3};
+use crate::math::{cross3, dot3, force_closure_eps, norm3, sub3, torque_scale};
 use crate::wrench::Wrench;
 
 /// Q and where it is attained.
@@ -23,7 +23,8 @@ use crate::wrench::Wrench;
 pub struct QualityReport {
     /// The Ferrari–Canny Q (0 without force closure).
     pub quality: f64,
-    /// `quality > EPS_FORCE_CLOSURE`: the origin is strictly inside the wrench polytope.
+    /// `quality > force_closure_eps(max |τ_i|)`: the origin is strictly inside the wrench
+    /// polytope (see [`crate::math::force_closure_eps`]).
     pub force_closure: bool,
     /// The wrenches (0-based, ascending) on the face nearest the origin, or on a face that
     /// separates the origin when there is no force closure; empty when the set is degenerate
@@ -49,17 +50,20 @@ pub fn quality(wrenches: &[Wrench]) -> QualityReport {
             q_f,
         };
     };
-    let tol = 1e-9 * (1.0 + h.abs());
+    // On the face: support value h up to 1e-9 relative, or the rounding of u·p (|p| ≥ 1).
+    let size = pts.iter().map(|p| norm3(*p)).fold(1.0, f64::max);
+    let tol = 1e-9 * h.abs() + 64.0 * f64::EPSILON * size;
     let face = pts
         .iter()
         .enumerate()
         .filter(|(_, p)| dot3(u, **p) >= h - tol)
         .map(|(i, _)| i)
         .collect();
-    let quality = if h > EPS_FORCE_CLOSURE { h } else { 0.0 };
+    let eps = force_closure_eps(torque_scale(wrenches.iter().map(|w| w.tau)));
+    let quality = if h > eps { h } else { 0.0 };
     QualityReport {
         quality,
-        force_closure: h > EPS_FORCE_CLOSURE,
+        force_closure: h > eps,
         face,
         normal: Some(u),
         q_f,
@@ -70,7 +74,7 @@ pub fn quality(wrenches: &[Wrench]) -> QualityReport {
 pub fn quality_value(wrenches: &[Wrench]) -> f64 {
     let pts: Vec<[f64; 3]> = wrenches.iter().map(|w| w.vector()).collect();
     let (h, n) = min_support(&pts);
-    if n.is_some() && h > EPS_FORCE_CLOSURE {
+    if n.is_some() && h > force_closure_eps(torque_scale(wrenches.iter().map(|w| w.tau))) {
         h
     } else {
         0.0

@@ -139,8 +139,9 @@ pub fn force_closure_range_of_forces(
 ) -> Result<ForceClosureRange, EmptyRange> {
     let v3 = |i: usize| [f[i][0], f[i][1], w[i].tau];
     let beta4 = -crate::math::det3(v3(0), v3(1), v3(2));
-    // Scale of the terms of β4, for a relative zero test.
-    let scale4 = w.iter().map(|x| 1.0 + x.tau.abs()).product::<f64>();
+    // Scale of the terms of β4 = −det(w1, w2, w3) (each term is a torque times a product of
+    // unit-force components), for a relative zero test: the same at every scale of the torques.
+    let scale4: f64 = w.iter().map(|x| x.tau.abs()).sum();
     if beta4.abs() <= EPS_COEFF * scale4 {
         return Err(EmptyRange::FixedCoplanar);
     }
@@ -166,10 +167,12 @@ pub fn force_closure_range_of_forces(
         let v = s * cross2(f[ia], f[ib]);
         let su = sign * u;
         let sv = sign * v;
-        let scale = (1.0 + a.tau.abs()) * (1.0 + b.tau.abs());
-        if v.abs() <= EPS_COEFF * scale {
+        // v = ±sin(α_b − α_a) is made of unit forces (scale 1); u of torques times unit
+        // forces (scale |τ_a| + |τ_b|).
+        let scale_u = a.tau.abs() + b.tau.abs();
+        if v.abs() <= EPS_COEFF {
             // β_p does not depend on τ4 (the two other fixed forces are parallel).
-            if su <= EPS_COEFF * scale {
+            if su <= EPS_COEFF * scale_u {
                 return Err(EmptyRange::NoTorque);
             }
             continue;

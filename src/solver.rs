@@ -24,9 +24,8 @@
 
 use crate::cases::{Classification, PaperOutcome, classify, paper_procedure};
 use crate::force::{ForceSpace, chord_distance, same_direction};
-use crate::math::{EPS_FORCE_CLOSURE, EPS_QUALITY};
+use crate::math::{EPS_QUALITY, force_closure_eps, torque_scale};
 use crate::poly::Roots;
-use crate::poly::real_roots_in;
 use crate::range::{EmptyRange, ForceClosureRange, Interval, force_closure_range_of_forces};
 use crate::wrench::{FaceDistance, Wrench, origin_plane_distance};
 
@@ -265,7 +264,9 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
     let q = opt.quality;
     let eval_all = |t: f64| [faces[0].eval(t), faces[1].eval(t), faces[2].eval(t), d0];
     sol.distances = Some(eval_all(opt.tau));
-    if q > EPS_FORCE_CLOSURE {
+    // The same threshold as `quality::quality` applies to the four wrenches of the answer.
+    let scale = torque_scale(fixed.iter().map(|w| w.tau).chain([opt.tau]));
+    if q > force_closure_eps(scale) {
         sol.force_closure = true;
         sol.tau = Some(opt.tau);
         sol.quality = q;
@@ -390,7 +391,10 @@ fn optimise(
             candidates: cands,
         };
     }
-    let tol = EPS_QUALITY * c.abs().max(1.0);
+    // Ties with the constant: relative to it, above the rounding floor of D (which is
+    // `force_closure_eps` of the torques, see there).
+    let scale = torque_scale(fixed.iter().map(|w| w.tau).chain([f.min, f.max]));
+    let tol = EPS_QUALITY * c.abs() + force_closure_eps(scale);
     let mut plateau = None;
     let quality;
     if best_h > c + tol {
@@ -398,7 +402,7 @@ fn optimise(
         quality = c.max(0.0);
         let (mut lo, mut hi) = (f.min, f.max);
         for &p in varying {
-            for t in real_roots_in(&faces[p].level_poly(c), f.min, f.max).iter() {
+            for t in faces[p].level_crossings(c, f.min, f.max).iter() {
                 cands.push(Candidate {
                     source: Source::Level(p),
                     tau: t,

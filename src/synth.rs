@@ -527,7 +527,8 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
         _ => None,
     };
     SynthResult {
-        force_closure: quality > crate::math::EPS_FORCE_CLOSURE,
+        // quality_value is 0 unless the grasp is force closure (its threshold is relative).
+        force_closure: quality > 0.0,
         quality,
         contacts: contacts_sorted,
         upper_bound,

@@ -217,34 +217,65 @@ impl FaceDistance {
         ]
     }
 
+    /// The torque scale of this face: the size of the fixed fingers' torques as they enter
+    /// k1, k3, k5, relative to the force terms k2, k4, k6, k7 (which are O(1): unit forces).
+    /// A power of two (so that dividing by it is exact), 1 when the face has no torque terms.
+    pub fn torque_scale(&self) -> f64 {
+        let k = &self.k;
+        let t = k[0].abs().max(k[2].abs()).max(k[4].abs());
+        let f = k[1].abs().max(k[3].abs()).max(k[5].abs()).max(k[6].abs());
+        pow2_near(if f > 0.0 { t / f } else { t })
+    }
+
+    /// The same distance as a function of `s = τ / t`: `D̃(s) = D(t s)`, exactly when `t` is a
+    /// power of two. Dividing numerator and denominator of eq. (3) by `t` divides k1, k3, k5
+    /// and k7 by `t` and leaves k2, k4, k6 as they are.
+    pub fn scaled(&self, t: f64) -> FaceDistance {
+        let k = &self.k;
+        FaceDistance {
+            k: [k[0] / t, k[1], k[2] / t, k[3], k[4] / t, k[5], k[6] / t],
+        }
+    }
+
     /// Every τ in `[lo, hi]` where `D_self(τ) = D_other(τ) > 0`: the real roots of
     /// [`Self::crossing_poly`] (spurious ones, where the numerators have opposite signs, are
     /// dropped), each refined on the un-squared difference `D_self − D_other`, which is better
     /// conditioned than the squared quartic when Q is small.
+    ///
+    /// # Scale
+    /// The quartic is solved in the variable `s = τ / T`, with `T` (a power of two) the larger
+    /// of the two faces' [`Self::torque_scale`] and the finite ends of `[lo, hi]`. In τ its
+    /// coefficients grow like `T^(4−i)` (c0 ~ T⁴, c4 ~ 1), so at torques in the thousands
+    /// the leading one looks negligible next to c0 although the roots lie at |τ| ~ T; in `s`
+    /// they are balanced, and the answer is the same at every scale of the torques.
     pub fn crossings(&self, other: &FaceDistance, lo: f64, hi: f64) -> Roots {
-        let p = self.crossing_poly(other);
+        let t = crossing_scale(self, other, lo, hi);
+        let (a, b) = (self.scaled(t), other.scaled(t));
+        let p = a.crossing_poly(&b);
         let mut out = Roots::default();
-        for t in real_roots_in(&p, lo, hi).iter() {
-            let t = self.polish_crossing(other, t, lo, hi);
-            let (a, b) = (self.eval(t), other.eval(t));
-            if a >= 0.0 && b >= 0.0 {
-                out.push(t);
+        for s in real_roots_in(&p, lo / t, hi / t).iter() {
+            let x = (s * t).clamp(lo, hi);
+            let x = self.polish_crossing(other, x, lo, hi, t);
+            let (da, db) = (self.eval(x), other.eval(x));
+            if da >= 0.0 && db >= 0.0 {
+                out.push(x);
             }
         }
         out
     }
 
     /// A few secant steps on `D_self − D_other` from `t`, kept only while they reduce the
-    /// difference and stay in `[lo, hi]`.
-    fn polish_crossing(&self, other: &FaceDistance, t: f64, lo: f64, hi: f64) -> f64 {
+    /// difference and stay in `[lo, hi]`; `scale` is the torque scale of the problem (the first
+    /// step is `1e-7 (|t| + scale)`, relative to it).
+    fn polish_crossing(&self, other: &FaceDistance, t: f64, lo: f64, hi: f64, scale: f64) -> f64 {
         let d = |x: f64| self.eval(x) - other.eval(x);
         let d0 = d(t);
-        // Already at the rounding level of D (values of order 1): nothing to gain.
-        if d0.abs() <= 4.0 * f64::EPSILON * (1.0 + self.eval(t).abs()) {
+        // Already at the rounding level of D: nothing to gain.
+        if d0.abs() <= 4.0 * f64::EPSILON * self.eval(t).abs() {
             return t;
         }
         let (mut x0, mut d0) = (t, d0);
-        let mut x1 = t + 1e-7 * (1.0 + t.abs());
+        let mut x1 = t + 1e-7 * (scale + t.abs());
         let mut d1 = d(x1);
         let (mut best, mut best_d) = (t, d0.abs());
         for _ in 0..4 {
@@ -267,6 +298,18 @@ impl FaceDistance {
         best
     }
 
+    /// Every τ in `[lo, hi]` where `D(τ) = d` (a constant: the fixed face, or a plateau's
+    /// level), solved in `s = τ / T` as [`Self::crossings`] is.
+    pub fn level_crossings(&self, d: f64, lo: f64, hi: f64) -> Roots {
+        let t = pow2_near(self.torque_scale().max(finite_abs(lo)).max(finite_abs(hi)));
+        let p = self.scaled(t).level_poly(d);
+        let mut out = Roots::default();
+        for s in real_roots_in(&p, lo / t, hi / t).iter() {
+            out.push((s * t).clamp(lo, hi));
+        }
+        out
+    }
+
     /// Coefficients of the quadratic whose roots contain every τ with `D(τ) = d` for a constant
     /// `d` (used for the fixed face and for plateaus): `n² − d² q = 0`.
     pub fn level_poly(&self, d: f64) -> [f64; 3] {
@@ -275,6 +318,32 @@ impl FaceDistance {
         let d2 = d * d;
         [n[0] - d2 * q[0], n[1] - d2 * q[1], n[2] - d2 * q[2]]
     }
+}
+
+/// The power of two nearest `x` (from below within a factor 2), 1 for 0, non-finite or
+/// subnormal-range values.
+fn pow2_near(x: f64) -> f64 {
+    if !(x.is_finite() && x >= f64::MIN_POSITIVE) {
+        return 1.0;
+    }
+    let e = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    2f64.powi(e.clamp(-1000, 1000))
+}
+
+/// |x| when finite, else 0.
+fn finite_abs(x: f64) -> f64 {
+    if x.is_finite() { x.abs() } else { 0.0 }
+}
+
+/// The torque scale in which two faces' crossing quartic is solved: see
+/// [`FaceDistance::crossings`].
+fn crossing_scale(a: &FaceDistance, b: &FaceDistance, lo: f64, hi: f64) -> f64 {
+    pow2_near(
+        a.torque_scale()
+            .max(b.torque_scale())
+            .max(finite_abs(lo))
+            .max(finite_abs(hi)),
+    )
 }
 
 /// `(a + b x)²` as ascending coefficients.

@@ -88,7 +88,7 @@ pub fn load(path: &Path) -> Result<Option<Loaded>, String> {
             .collect::<Result<Vec<_>, _>>()?;
         let polygon = Polygon::new(vertices).map_err(|e| e.to_string())?;
         let lambda = match &v["lambda"] {
-            Value::Null => Lambda::Value(1.0),
+            Value::Null => Lambda::default(),
             Value::String(s) if s == "gyration" => Lambda::Gyration,
             l => Lambda::Value(num(l, "lambda")?),
         };

@@ -1570,11 +1570,19 @@ fn gyration_lambda_is_reported() {
 
 #[test]
 fn margin_shrinks_the_usable_edge() {
-    let a = json(&solve_text("m0.toml", &square("", &[F0, F1, F2], "edge = 3"), &[]).stdout);
+    // With λ = 1 a margin of 0.1 shrinks the torque range by 0.1 at each end.
+    let a = json(
+        &solve_text(
+            "m0.toml",
+            &square("lambda = 1.0", &[F0, F1, F2], "edge = 3"),
+            &[],
+        )
+        .stdout,
+    );
     let b = json(
         &solve_text(
             "m1.toml",
-            &square("", &[F0, F1, F2], "edge = 3\nmargin = 0.1"),
+            &square("lambda = 1.0", &[F0, F1, F2], "edge = 3\nmargin = 0.1"),
             &[],
         )
         .stdout,
@@ -2532,7 +2540,8 @@ fn quality_text(name: &str, text: &str, extra: &[&str]) -> Run {
 
 /// A grasp on the unit square (no `[fourth]`).
 fn square_grasp(fingers: &[&str]) -> String {
-    let mut s = format!("name = \"grasp\"\nvertices = {SQUARE}\n");
+    // λ = 1 explicitly (the default is the radius of gyration): the hand calculations use it.
+    let mut s = format!("name = \"grasp\"\nvertices = {SQUARE}\nlambda = 1.0\n");
     for fi in fingers {
         s.push_str(&format!("\n[[fingers]]\n{fi}\n"));
     }
@@ -3102,7 +3111,7 @@ fn synth_lines_stream_with_a_bad_line() {
     let f = dir.path().join("p.jsonl");
     std::fs::write(
         &f,
-        "{\"vertices\": [[0,0],[1,0],[1,1],[0,1]]}\n\
+        "{\"vertices\": [[0,0],[1,0],[1,1],[0,1]], \"lambda\": 1}\n\
          {\"vertices\": [[0,0],[1,0]]}\n\
          \n\
          {\"name\": \"tri\", \"vertices\": [[0,0],[4,0],[1,3]], \"synth\": {\"margin\": 0.1}}\n",

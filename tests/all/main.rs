@@ -2,11 +2,13 @@
 
 mod cli;
 mod cross_check;
+mod dd;
 mod invariance;
 mod oracle;
 mod paper;
 mod plot;
 mod rng;
+mod scale;
 mod synth;
 mod synth_cross;
 mod synth_oracle;
