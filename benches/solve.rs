@@ -4,10 +4,11 @@
 //! `cargo bench --bench solve` (figures and machine in docs/performance.md).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use grasp4::quality::quality_value;
-use grasp4::range::Interval;
-use grasp4::solver::{FourthFinger, solve, solve_optimum};
-use grasp4::wrench::Wrench;
+use grasp4::interval::Interval;
+use grasp4::method::quality::quality_value;
+use grasp4::method::solver::{solve, solve_optimum};
+use grasp4::method::wrench::Wrench;
+use grasp4::problem::FourthFinger;
 use std::hint::black_box;
 
 #[path = "../tests/all/oracle.rs"]

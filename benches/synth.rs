@@ -20,7 +20,7 @@ fn bench(c: &mut Criterion) {
             let mut k = 0;
             b.iter(|| {
                 k = (k + 1) % set.len();
-                black_box(synthesize(black_box(&set[k]), &SynthOptions::default()))
+                black_box(synthesize(black_box(&set[k]), &SynthOptions::default()).unwrap())
             })
         });
     }

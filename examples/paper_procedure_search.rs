@@ -3,9 +3,10 @@
 //!
 //! `cargo run --release --example paper_procedure_search` (figures in docs/method.md).
 
-use grasp4::range::Interval;
-use grasp4::solver::{FourthFinger, solve};
-use grasp4::wrench::Wrench;
+use grasp4::interval::Interval;
+use grasp4::method::solver::solve;
+use grasp4::method::wrench::Wrench;
+use grasp4::problem::FourthFinger;
 
 fn main() {
     let mut s = 77u64;

@@ -41,7 +41,7 @@ fn main() {
         for _ in 0..per {
             let p = star(&mut rng, n);
             let t = Instant::now();
-            let r = synthesize(&p, &SynthOptions::default());
+            let r = synthesize(&p, &SynthOptions::default()).expect("a valid synthesis problem");
             times.push(t.elapsed().as_secs_f64() * 1e3);
             examined.push(r.edge_sets.examined as f64);
             boxes.push(r.boxes as f64);

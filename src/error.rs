@@ -2,14 +2,13 @@
 //! `fingers[1].edge`). The command line adds the file name and, where the parser knows them, the
 //! line and column.
 //!
-//! "No force-closure position" is *not* an error: it is a [`crate::solver::Solution`] with
+//! "No force-closure position" is *not* an error: it is a [`crate::method::solver::Solution`] with
 //! `force_closure == false`.
 
-use crate::polygon::{LocateError, PolygonError};
+use crate::geometry::polygon::{LocateError, PolygonError};
 
 /// An invalid problem, with the field it concerns.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field}: {kind}")]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Error {
     /// The input field, e.g. `vertices`, `fingers[2].at`, `fourth.margin`.
     pub field: String,
@@ -28,19 +27,15 @@ impl Error {
 }
 
 /// What is wrong.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum ErrorKind {
     /// The polygon is not a valid simple polygon.
-    #[error(transparent)]
-    Polygon(#[from] PolygonError),
+    Polygon(PolygonError),
     /// A `point` contact is not on the boundary (or not on the given edge).
-    #[error(transparent)]
-    Locate(#[from] LocateError),
+    Locate(LocateError),
     /// Not exactly three fixed fingers.
-    #[error("expected exactly 3 fingers, found {0}")]
     FingerCount(usize),
     /// An edge index beyond the polygon.
-    #[error("edge {edge} does not exist (the polygon has {edges} edges, numbered 0 to {last})", last = edges.saturating_sub(1))]
     EdgeOutOfRange {
         /// The index given.
         edge: usize,
@@ -48,21 +43,14 @@ pub enum ErrorKind {
         edges: usize,
     },
     /// `at` outside [0, 1].
-    #[error("expected a fraction in [0, 1], got {0}")]
     AtOutOfRange(f64),
     /// NaN or ±∞.
-    #[error("expected a finite number, got {0}")]
     NonFinite(f64),
     /// A value that must be > 0.
-    #[error("expected a number > 0, got {0}")]
     NotPositive(f64),
     /// A value that must be ≥ 0.
-    #[error("expected a number >= 0, got {0}")]
     Negative(f64),
     /// The security margin leaves nothing of the edge.
-    #[error(
-        "margin {margin} leaves nothing of edge {edge} (length {length}; need 2 x margin <= length)"
-    )]
     MarginTooLarge {
         /// The margin.
         margin: f64,
@@ -72,7 +60,6 @@ pub enum ErrorKind {
         length: f64,
     },
     /// `[min, max]` with `min > max`.
-    #[error("reversed range [{min}, {max}]: expected min <= max")]
     Reversed {
         /// First value.
         min: f64,
@@ -80,6 +67,63 @@ pub enum ErrorKind {
         max: f64,
     },
     /// Anything else, described.
-    #[error("{0}")]
     Invalid(String),
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.field, self.kind)
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.kind)
+    }
+}
+
+impl std::fmt::Display for ErrorKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ErrorKind::Polygon(e) => e.fmt(f),
+            ErrorKind::Locate(e) => e.fmt(f),
+            ErrorKind::FingerCount(n) => write!(f, "expected exactly 3 fingers, found {n}"),
+            ErrorKind::EdgeOutOfRange { edge, edges } => write!(
+                f,
+                "edge {edge} does not exist (the polygon has {edges} edges, numbered 0 to {})",
+                edges.saturating_sub(1)
+            ),
+            ErrorKind::AtOutOfRange(x) => write!(f, "expected a fraction in [0, 1], got {x}"),
+            ErrorKind::NonFinite(x) => write!(f, "expected a finite number, got {x}"),
+            ErrorKind::NotPositive(x) => write!(f, "expected a number > 0, got {x}"),
+            ErrorKind::Negative(x) => write!(f, "expected a number >= 0, got {x}"),
+            ErrorKind::MarginTooLarge {
+                margin,
+                edge,
+                length,
+            } => write!(
+                f,
+                "margin {margin} leaves nothing of edge {edge} (length {length}; need 2 x margin \
+                 <= length)"
+            ),
+            ErrorKind::Reversed { min, max } => {
+                write!(f, "reversed range [{min}, {max}]: expected min <= max")
+            }
+            ErrorKind::Invalid(s) => f.write_str(s),
+        }
+    }
+}
+
+impl std::error::Error for ErrorKind {}
+
+impl From<PolygonError> for ErrorKind {
+    fn from(e: PolygonError) -> Self {
+        ErrorKind::Polygon(e)
+    }
+}
+
+impl From<LocateError> for ErrorKind {
+    fn from(e: LocateError) -> Self {
+        ErrorKind::Locate(e)
+    }
 }

@@ -4,35 +4,79 @@
 //! (the "paper"): given three fingers on a polygon and the edge for the fourth, the position of
 //! the fourth finger that maximises the Ferrari–Canny quality Q is found analytically.
 //!
-//! The crate is the pure core: no file access, no printing. Modules follow the paper:
+//! The crate is the pure core: no file access, no printing. With `default-features = false` it
+//! depends on `robust` alone; the command line (`cli`) and the PNG renderer (`png`) are features
+//! that the default build turns on.
+//!
+//! # Quick start
+//!
+//! A polygon, three fingers and the edge for the fourth in; the optimal fourth contact out:
+//!
+//! ```
+//! use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, prepare, solve};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! // A 2 × 1 plate (either orientation; edge i runs from vertex i to vertex i + 1).
+//! let plate = Polygon::new(vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]])?;
+//! let problem = PolygonProblem {
+//!     polygon: plate.clone(),
+//!     lambda: Lambda::default(), // the radius of gyration: the same answer in every unit
+//!     center: None,              // the area centroid
+//!     fingers: vec![
+//!         ContactSpec::At { edge: 0, at: 0.3 }, // 30 % along the bottom edge
+//!         ContactSpec::At { edge: 1, at: 0.6 },
+//!         ContactSpec::At { edge: 2, at: 0.5 },
+//!     ],
+//!     fourth_edge: 3, // the left side
+//!     margin: 0.0,
+//! };
+//! let prepared = prepare(&problem)?; // validated, in wrench space (§III)
+//! let solution = solve(&prepared.problem);
+//! assert!(solution.force_closure);
+//! let contact = prepared.fourth_contact(&plate, solution.tau.unwrap());
+//! assert_eq!(contact.edge, 3);
+//! println!("fourth finger at {:?}, Q = {:.4}", contact.point, solution.quality);
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! # Modules
 //!
 //! | module | paper | what |
 //! |---|---|---|
-//! | [`polygon`] | III-C, Fig. 3 | simple polygons, normals, centroid, radius of gyration |
-//! | [`wrench`] | II-A, eqs. (1)–(11) | wrenches, the face distance D(τ) and its k1…k7, L, M |
-//! | [`force`] | II-B, eq. (12), Lemma 1, Def. 1 | force polygon P_f, Q_f, internal bounds C_ij |
-//! | [`range`] | III-A, eqs. (13)–(19), Prop. 2 | the force-closure range R_fc |
-//! | [`cases`] | III-B, III-D, Prop. 3 | the four cases and the paper's efficient procedure |
-//! | [`solver`] | III-B, III-C | the true global optimum of the fourth finger |
-//! | [`quality`] | eq. (2) | the Ferrari–Canny Q of any set of frictionless wrenches |
-//! | [`problem`] | III-C | from a polygon and contacts to the wrench-space problem |
-//! | [`any_edge`] | III (re-grasping) | the fourth finger on every edge, ranked |
+//! | [`geometry::polygon`] | III-C, Fig. 3 | simple polygons, normals, centroid, radius of gyration |
+//! | [`problem`] | III-C | from a polygon and contacts to the wrench-space problem ([`FourthFinger`]) |
+//! | [`method::wrench`] | II-A, eqs. (1)–(11) | wrenches, the face distance D(τ) and its k1…k7, L, M |
+//! | [`method::force`] | II-B, eq. (12), Lemma 1, Def. 1 | force polygon P_f, Q_f, internal bounds C_ij |
+//! | [`method::range`] | III-A, eqs. (13)–(19), Prop. 2 | the force-closure range R_fc |
+//! | [`method::cases`] | III-B, III-D, Prop. 3 | the four cases and the paper's efficient procedure |
+//! | [`method::solver`] | III-B, III-C | the true global optimum of the fourth finger |
+//! | [`method::quality`] | eq. (2) | the Ferrari–Canny Q of any set of frictionless wrenches |
+//! | [`method::any_edge`] | III (re-grasping) | the fourth finger on every edge, ranked |
 //! | [`synth`] | V (beyond the paper) | the best place for all four fingers, certified |
-//! | [`svg`] | Figs. 4, 5 | pictures of the grasp and of the distances D_p(τ4) |
-//! | [`poly`] | — | real roots of polynomials up to degree 4 |
+//! | [`plot`] | Figs. 4, 5 | pictures of the grasp and of the distances D_p(τ4) |
+//! | [`roots`] | — | real roots of polynomials up to degree 4 |
+//! | [`interval`] | — | closed, possibly unbounded intervals |
 //! | [`math`] | — | named tolerances |
+//! | [`error`] | — | the library's error type |
 
-pub mod any_edge;
-pub mod cases;
 pub mod error;
-pub mod force;
+pub mod geometry;
+pub mod interval;
 pub mod math;
-pub mod poly;
-pub mod polygon;
+pub mod method;
+pub mod plot;
 pub mod problem;
-pub mod quality;
-pub mod range;
-pub mod solver;
-pub mod svg;
+pub mod roots;
 pub mod synth;
-pub mod wrench;
+
+pub use error::{Error, ErrorKind};
+pub use geometry::polygon::Polygon;
+pub use interval::Interval;
+pub use method::any_edge::{AnyEdge, prepare_edges, solve_edges};
+pub use method::quality::{QualityReport, quality};
+pub use method::solver::{Solution, solve, solve_optimum};
+pub use method::wrench::Wrench;
+pub use plot::{PlotInput, render};
+pub use problem::{ContactSpec, FourthFinger, Lambda, PolygonProblem, Prepared, prepare};
+pub use synth::{SynthOptions, SynthProblem, SynthResult, synthesize};

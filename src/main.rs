@@ -1,10 +1,6 @@
 //! The `grasp4` command line: a thin shell over the library (parse, call, format).
 
-mod batch;
 mod cli;
-mod input;
-mod output;
-mod synth_out;
 
 use std::process::ExitCode;
 

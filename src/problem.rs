@@ -7,10 +7,21 @@
 //! τ directly, and the range of the fourth edge (this is how the paper's tables are given).
 
 use crate::error::{Error, ErrorKind};
-use crate::polygon::{Polygon, torque};
-use crate::range::Interval;
-use crate::solver::FourthFinger;
-use crate::wrench::Wrench;
+use crate::geometry::polygon::{Polygon, torque};
+use crate::interval::Interval;
+use crate::method::wrench::Wrench;
+
+/// The problem of §III in wrench space: three fixed wrenches, the direction of the fourth force
+/// and the torque range of the fourth edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FourthFinger {
+    /// w1, w2, w3.
+    pub fixed: [Wrench; 3],
+    /// α4, the direction of the fourth (inward) force.
+    pub alpha: f64,
+    /// R_edge: the torques τ4 the fourth edge can produce (after any security margin).
+    pub edge_range: Interval,
+}
 
 /// λ of the wrench metric (paper §II-A: a length that makes torques commensurable with
 /// forces, "considered to be the radius of gyration"; the paper takes λ = 1 for simplicity).

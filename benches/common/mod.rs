@@ -2,7 +2,7 @@
 
 #![allow(dead_code)]
 
-use grasp4::polygon::Polygon;
+use grasp4::geometry::polygon::Polygon;
 use grasp4::synth::SynthProblem;
 
 /// SplitMix64: reproducible from its seed.

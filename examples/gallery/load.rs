@@ -4,10 +4,11 @@
 
 use std::path::Path;
 
-use grasp4::polygon::Polygon;
+use grasp4::geometry::polygon::Polygon;
+use grasp4::method::solver::Solution;
+use grasp4::plot::{PlotInput, PolygonPlot};
+use grasp4::problem::FourthFinger;
 use grasp4::problem::{ContactSpec, Lambda, PolygonProblem, Prepared, prepare, wrench_problem};
-use grasp4::solver::{FourthFinger, Solution};
-use grasp4::svg::{PlotInput, PolygonPlot};
 use serde_json::Value;
 
 /// A loaded problem file.
@@ -21,7 +22,7 @@ pub struct Loaded {
 }
 
 impl Loaded {
-    /// What [`grasp4::svg::render`] needs, for this problem and its solution.
+    /// What [`grasp4::plot::render`] needs, for this problem and its solution.
     pub fn plot_input<'a>(&'a self, solution: &'a Solution) -> PlotInput<'a> {
         PlotInput {
             title: &self.name,

@@ -1,4 +1,4 @@
-//! Regenerates the gallery of docs/gallery.md: one SVG (`grasp4::svg::render`, after the
+//! Regenerates the gallery of docs/gallery.md: one SVG (`grasp4::plot::render`, after the
 //! paper's Figs. 4 and 5) per shipped problem in polygons/, written to docs/gallery/<stem>.svg.
 //!
 //! ```sh
@@ -22,8 +22,8 @@ fn main() {
             }
             Err(e) => panic!("{}: {e}", path.display()),
         };
-        let solution = grasp4::solver::solve(&loaded.problem);
-        let svg = grasp4::svg::render(&loaded.plot_input(&solution));
+        let solution = grasp4::method::solver::solve(&loaded.problem);
+        let svg = grasp4::plot::render(&loaded.plot_input(&solution));
         let stem = path
             .file_stem()
             .and_then(|s| s.to_str())

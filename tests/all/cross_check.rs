@@ -9,11 +9,12 @@
 use crate::dd;
 use crate::oracle;
 use crate::rng::Rng;
-use grasp4::polygon::Polygon;
+use grasp4::geometry::polygon::Polygon;
+use grasp4::interval::Interval;
+use grasp4::method::solver::solve;
+use grasp4::method::wrench::Wrench;
+use grasp4::problem::FourthFinger;
 use grasp4::problem::{ContactSpec, Lambda, PolygonProblem, prepare};
-use grasp4::range::Interval;
-use grasp4::solver::{FourthFinger, solve};
-use grasp4::wrench::Wrench;
 use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
 

@@ -1,15 +1,15 @@
-//! `grasp4::quality::quality` against the brute-force hull enumerations of the oracles on random
+//! `grasp4::method::quality::quality` against the brute-force hull enumerations of the oracles on random
 //! grasps (any number of fingers, degenerate sets included), and invariances of the polygon-mode
 //! solve: rigid motions and uniform scaling of the object (λ scaled with it) and relabelling the
 //! fixed fingers leave τ4's contact point and Q unchanged.
 
 use crate::rng::Rng;
 use crate::{oracle, synth_oracle};
-use grasp4::polygon::Polygon;
+use grasp4::geometry::polygon::Polygon;
+use grasp4::method::quality::quality;
+use grasp4::method::solver::solve;
+use grasp4::method::wrench::Wrench;
 use grasp4::problem::{ContactSpec, Lambda, PolygonProblem, prepare};
-use grasp4::quality::quality;
-use grasp4::solver::solve;
-use grasp4::wrench::Wrench;
 use std::f64::consts::TAU;
 
 /// Random sets of 1–8 wrenches: generic, repeated contacts, coplanar (equal torques on a plane

@@ -3,10 +3,11 @@
 
 #![allow(clippy::approx_constant)] // the paper's inputs are rounded (1.5708 for π/2)
 
-use grasp4::cases::Case;
-use grasp4::range::Interval;
-use grasp4::solver::{FourthFinger, solve};
-use grasp4::wrench::Wrench;
+use grasp4::interval::Interval;
+use grasp4::method::cases::Case;
+use grasp4::method::solver::solve;
+use grasp4::method::wrench::Wrench;
+use grasp4::problem::FourthFinger;
 
 const TOL: f64 = 2e-4;
 
@@ -74,7 +75,7 @@ fn paper_example_case3() {
     let max3 = paper
         .candidates
         .iter()
-        .find(|c| matches!(c.step, grasp4::cases::Step::Max(2)))
+        .find(|c| matches!(c.step, grasp4::method::cases::Step::Max(2)))
         .expect("step 4 candidate");
     near(max3.tau, 1.1537, "tau4'''' (max of D3)");
     assert!(!max3.in_range);

@@ -1,4 +1,4 @@
-//! The SVG pictures of `grasp4::svg` (after the paper's Figs. 4 and 5): every generated document
+//! The SVG pictures of `grasp4::plot` (after the paper's Figs. 4 and 5): every generated document
 //! is parsed with a real XML parser, its elements are checked against the solution through the
 //! axis transforms the panels carry, one picture is rasterised with resvg, and the gallery in
 //! docs/ is checked to be up to date.
@@ -8,9 +8,10 @@ mod load;
 
 use std::path::{Path, PathBuf};
 
+use grasp4::method::solver::{Solution, solve};
+use grasp4::plot::{PlotInput, curve_axes, object_transform, render};
+use grasp4::problem::FourthFinger;
 use grasp4::problem::wrench_problem;
-use grasp4::solver::{FourthFinger, Solution, solve};
-use grasp4::svg::{PlotInput, curve_axes, object_transform, render};
 use roxmltree::{Document, Node};
 
 fn root() -> &'static Path {

@@ -6,11 +6,12 @@
 
 use crate::dd;
 use crate::rng::Rng;
-use grasp4::polygon::Polygon;
+use grasp4::geometry::polygon::Polygon;
+use grasp4::interval::Interval;
+use grasp4::method::solver::solve;
+use grasp4::method::wrench::Wrench;
+use grasp4::problem::FourthFinger;
 use grasp4::problem::{ContactSpec, Lambda, PolygonProblem, prepare};
-use grasp4::range::Interval;
-use grasp4::solver::{FourthFinger, solve};
-use grasp4::wrench::Wrench;
 use serde_json::Value;
 use std::f64::consts::TAU;
 use std::path::Path;
@@ -131,7 +132,7 @@ fn quartic_with_roots_in_the_thousands_keeps_its_degree() {
         }
         c = n;
     }
-    let got = grasp4::poly::real_roots_in(&c, 5000.0, 17000.0);
+    let got = grasp4::roots::real_roots_in(&c, 5000.0, 17000.0);
     assert_eq!(got.len(), 2, "{got:?} for {c:?}");
     assert!((got.as_slice()[0] - 10797.0).abs() < 1e-8);
     assert!((got.as_slice()[1] - 14000.0).abs() < 1e-8);

@@ -2,11 +2,11 @@
 //! (The cross-check against the independent brute force is in `synth_cross`.)
 
 use crate::rng::Rng;
-use grasp4::polygon::Polygon;
-use grasp4::quality::quality_value;
-use grasp4::range::Interval;
+use grasp4::geometry::polygon::Polygon;
+use grasp4::interval::Interval;
+use grasp4::method::quality::quality_value;
+use grasp4::method::wrench::Wrench;
 use grasp4::synth::{SynthOptions, SynthProblem, box_min_quality, box_upper_bound, synthesize};
-use grasp4::wrench::Wrench;
 use std::f64::consts::TAU;
 
 fn random_box(rng: &mut Rng) -> ([f64; 4], [Interval; 4]) {
@@ -127,7 +127,8 @@ fn square_optimum_is_known() {
             0.0,
         ),
         &SynthOptions::default(),
-    );
+    )
+    .expect("a valid synthesis problem");
     assert!(r.certified && r.force_closure);
     assert!(
         (r.quality - 1.0 / 8f64.sqrt()).abs() < 1e-9,
@@ -152,7 +153,8 @@ fn invariant_under_relabelling_reversal_translation() {
     let mut rng = Rng::new(33);
     for n in [3, 4, 5, 6, 7] {
         let v = star(&mut rng, n);
-        let base = synthesize(&problem(v.clone(), 1.0, 0.0), &SynthOptions::default());
+        let base = synthesize(&problem(v.clone(), 1.0, 0.0), &SynthOptions::default())
+            .expect("a valid synthesis problem");
         assert!(base.certified);
         let mut rot = v.clone();
         rot.rotate_left(2 % n);
@@ -160,7 +162,8 @@ fn invariant_under_relabelling_reversal_translation() {
         rev.reverse();
         let far: Vec<[f64; 2]> = v.iter().map(|p| [p[0] + 1e4, p[1] - 3e4]).collect();
         for (what, w) in [("rotated", rot), ("reversed", rev), ("translated", far)] {
-            let r = synthesize(&problem(w, 1.0, 0.0), &SynthOptions::default());
+            let r = synthesize(&problem(w, 1.0, 0.0), &SynthOptions::default())
+                .expect("a valid synthesis problem");
             assert!(r.certified);
             assert!(
                 (r.quality - base.quality).abs() <= 1e-9,
@@ -182,7 +185,7 @@ fn upper_bound_never_beaten_by_samples_and_margin_respected() {
         let v = star(&mut rng, n);
         let margin = if k % 2 == 0 { 0.0 } else { 0.05 };
         let p = problem(v, 1.0, margin);
-        let r = synthesize(&p, &SynthOptions::default());
+        let r = synthesize(&p, &SynthOptions::default()).expect("a valid synthesis problem");
         assert!(r.certified);
         for c in &r.contacts {
             let len = p.polygon.edge_length(c.edge);
@@ -201,7 +204,7 @@ fn upper_bound_never_beaten_by_samples_and_margin_respected() {
                     let nrm = p.polygon.inward_normal(e);
                     Wrench::new(
                         p.polygon.normal_angle(e),
-                        grasp4::polygon::torque(pt, nrm, p.center, p.lambda),
+                        grasp4::geometry::polygon::torque(pt, nrm, p.center, p.lambda),
                     )
                 })
                 .collect();
@@ -225,7 +228,8 @@ fn regions_hold_their_guarantee() {
                 regions: Some(f),
                 ..SynthOptions::default()
             },
-        );
+        )
+        .expect("a valid synthesis problem");
         let reg = r.regions.as_ref().expect("regions");
         assert!(reg.min_quality >= f * r.quality - 1e-12);
         let mut seen_min = f64::INFINITY;
@@ -239,7 +243,7 @@ fn regions_hold_their_guarantee() {
                     let nrm = p.polygon.inward_normal(s.edge);
                     Wrench::new(
                         p.polygon.normal_angle(s.edge),
-                        grasp4::polygon::torque(pt, nrm, p.center, p.lambda),
+                        grasp4::geometry::polygon::torque(pt, nrm, p.center, p.lambda),
                     )
                 })
                 .collect();
@@ -267,8 +271,9 @@ fn regions_hold_their_guarantee() {
 /// synthesis uses it only for incumbents and proves the optimum by bounds.
 #[test]
 fn coordinate_ascent_alone_stalls_below_the_optimum() {
+    use grasp4::method::solver::solve_optimum;
+    use grasp4::problem::FourthFinger;
     use grasp4::problem::edge_torque;
-    use grasp4::solver::{FourthFinger, solve_optimum};
     let sq = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap();
     let c = sq.centroid();
     let maps: Vec<_> = (0..4)
@@ -323,6 +328,79 @@ fn coordinate_ascent_alone_stalls_below_the_optimum() {
             0.0,
         ),
         &SynthOptions::default(),
-    );
+    )
+    .expect("a valid synthesis problem");
     assert!((r.quality - best).abs() < 1e-9);
+}
+
+/// The library validates what the command line used to check alone: λ = NaN used to return
+/// `force_closure = false, certified = true`, and λ = −1 a "certified" Q = 0.354.
+#[test]
+fn synthesize_rejects_invalid_problems() {
+    let sq = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let field = |p: SynthProblem, o: SynthOptions| synthesize(&p, &o).unwrap_err().field;
+    let d = SynthOptions::default;
+    assert_eq!(field(problem(sq.clone(), f64::NAN, 0.0), d()), "lambda");
+    assert_eq!(field(problem(sq.clone(), -1.0, 0.0), d()), "lambda");
+    assert_eq!(field(problem(sq.clone(), 0.0, 0.0), d()), "lambda");
+    assert_eq!(field(problem(sq.clone(), 1e-320, 0.0), d()), "lambda");
+    assert_eq!(field(problem(sq.clone(), 1.0, -0.1), d()), "margin");
+    assert_eq!(
+        field(problem(sq.clone(), 1.0, f64::INFINITY), d()),
+        "margin"
+    );
+    assert_eq!(field(problem(sq.clone(), 1.0, 0.6), d()), "margin");
+    let mut p = problem(sq.clone(), 1.0, 0.0);
+    p.center = [f64::NAN, 0.5];
+    assert_eq!(field(p, d()), "center");
+    for tol in [0.0, -1e-9, f64::NAN] {
+        let o = SynthOptions { tol, ..d() };
+        assert_eq!(field(problem(sq.clone(), 1.0, 0.0), o), "tol");
+    }
+    for f in [0.0, 1.5, f64::NAN] {
+        let o = SynthOptions {
+            regions: Some(f),
+            ..d()
+        };
+        assert_eq!(field(problem(sq.clone(), 1.0, 0.0), o), "regions");
+    }
+    // More usable edges than the enumeration is meant for.
+    let many: Vec<[f64; 2]> = (0..97)
+        .map(|i| {
+            let a = TAU * i as f64 / 97.0;
+            [a.cos(), a.sin()]
+        })
+        .collect();
+    assert_eq!(field(problem(many, 1.0, 0.0), d()), "polygon");
+}
+
+/// A relaxation LP that stops at its pivot limit never prunes its box: with a limit of 0 pivots
+/// (no LP converges) the search only refines more, and the certified optimum is the same.
+#[test]
+fn unconverged_relaxation_lps_never_prune() {
+    let mut rng = Rng::new(0x1A1A);
+    for _ in 0..6 {
+        let n = 3 + rng.below(3);
+        let p = problem(star(&mut rng, n), 1.0, 0.0);
+        let base = synthesize(&p, &SynthOptions::default()).unwrap();
+        let capped = synthesize(
+            &p,
+            &SynthOptions {
+                lp_max_pivots: 0,
+                ..SynthOptions::default()
+            },
+        )
+        .unwrap();
+        assert!(capped.lp_not_converged > 0 || capped.boxes <= 1);
+        assert!(capped.certified, "{capped:?}");
+        assert!(
+            (capped.quality - base.quality).abs() <= 2e-9,
+            "{} vs {}",
+            capped.quality,
+            base.quality
+        );
+        assert!(capped.upper_bound >= base.quality - 1e-9);
+        assert!(capped.boxes >= base.boxes);
+        assert_eq!(base.lp_not_converged, 0);
+    }
 }

@@ -3,7 +3,7 @@
 //! random simple polygons: convex and not, 3–10 edges, λ = 1 and "gyration", margins.
 
 use crate::synth_oracle as oracle;
-use grasp4::polygon::Polygon;
+use grasp4::geometry::polygon::Polygon;
 use grasp4::synth::{SynthOptions, SynthProblem, synthesize};
 
 #[test]
@@ -31,7 +31,7 @@ fn synth_never_beaten_by_brute_force() {
             center,
             margin,
         };
-        let r = synthesize(&p, &SynthOptions::default());
+        let r = synthesize(&p, &SynthOptions::default()).expect("a valid synthesis problem");
         assert!(r.certified, "seed {seed}: not certified");
         let ol = if gyration {
             oracle::Lambda::Gyration

@@ -4,11 +4,16 @@
 //! 1 = some valid input has no force closure; 2 = bad input or usage (the worst code of a batch
 //! wins).
 
-use crate::batch::{self, Good, Outcome, Settings, Task};
-use crate::input::{self, EdgeSel, InputFormat, LoadOptions};
-use crate::output::{self, Format, Precision};
+pub mod batch;
+pub mod input;
+pub mod output;
+pub mod synth_out;
+
 use anyhow::Result;
+use batch::{Good, Outcome, Settings, Task};
 use clap::{Parser, Subcommand};
+use input::{EdgeSel, InputFormat, LoadOptions};
+use output::{Format, Precision};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -361,14 +366,25 @@ impl Task for SynthTask {
         let first_line = line.unwrap_or(1) as usize;
         let loaded = input::load_synth_at(text, format, first_line)?;
         let opts = grasp4::synth::SynthOptions {
-            tol: self.tol.or(loaded.tol).unwrap_or(1e-9),
+            tol: self
+                .tol
+                .or(loaded.tol)
+                .unwrap_or(grasp4::synth::SynthOptions::default().tol),
             top: self.top,
             regions: self.regions,
             ..Default::default()
         };
         let start = std::time::Instant::now();
-        let result = grasp4::synth::synthesize(&loaded.problem, &opts);
-        let report = crate::synth_out::SynthReport {
+        let result = grasp4::synth::synthesize(&loaded.problem, &opts).map_err(|e| {
+            // Only the flags can be wrong here (the file was validated on loading).
+            let field = match e.field.as_str() {
+                "tol" => "--tol",
+                "regions" => "--regions",
+                other => other,
+            };
+            anyhow::anyhow!("invalid problem: {}: {}", field, e.kind)
+        })?;
+        let report = crate::cli::synth_out::SynthReport {
             file,
             loaded: &loaded,
             result,
@@ -385,7 +401,7 @@ impl Task for SynthTask {
 
 /// The SVG of one loaded `solve` problem (single fourth edge; with `"any"`, the winning edge).
 fn render_plot(file: &str, loaded: &input::Loaded) -> Result<String> {
-    use grasp4::svg::{PlotInput, PolygonPlot, render};
+    use grasp4::plot::{PlotInput, PolygonPlot, render};
     let title = loaded.name.clone().unwrap_or_else(|| {
         std::path::Path::new(file)
             .file_stem()
@@ -394,7 +410,7 @@ fn render_plot(file: &str, loaded: &input::Loaded) -> Result<String> {
             .to_string()
     });
     let draw = |problem: &grasp4::problem::PolygonProblem, prep: &grasp4::problem::Prepared| {
-        let solution = grasp4::solver::solve(&prep.problem);
+        let solution = grasp4::method::solver::solve(&prep.problem);
         render(&PlotInput {
             title: &title,
             problem: &prep.problem,
@@ -409,7 +425,7 @@ fn render_plot(file: &str, loaded: &input::Loaded) -> Result<String> {
     };
     Ok(match &loaded.kind {
         input::Kind::Wrench(p) => {
-            let solution = grasp4::solver::solve(p);
+            let solution = grasp4::method::solver::solve(p);
             render(&PlotInput {
                 title: &title,
                 problem: p,
@@ -423,7 +439,7 @@ fn render_plot(file: &str, loaded: &input::Loaded) -> Result<String> {
             let best = edges
                 .iter()
                 .flatten()
-                .map(|p| (p, grasp4::solver::solve(&p.problem).quality))
+                .map(|p| (p, grasp4::method::solver::solve(&p.problem).quality))
                 .fold(
                     None::<(&grasp4::problem::Prepared, f64)>,
                     |acc, (p, q)| match acc {
@@ -494,7 +510,14 @@ fn write_bytes(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     }
 }
 
+/// Without the `png` feature there is no rasteriser: say so.
+#[cfg(not(feature = "png"))]
+fn rasterise(_svg: &str) -> Result<Vec<u8>> {
+    anyhow::bail!("this grasp4 was built without the `png` feature: write an .svg instead")
+}
+
 /// The SVG rasterised by resvg at twice its size (2000 px wide), white background, as PNG.
+#[cfg(feature = "png")]
 fn rasterise(svg: &str) -> Result<Vec<u8>> {
     use resvg::{tiny_skia, usvg};
     let mut opt = usvg::Options::default();
@@ -554,14 +577,14 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
         write_svg(&args.output, &svg)?;
     }
     let fc = match &loaded.kind {
-        input::Kind::Wrench(p) => grasp4::solver::solve(p).force_closure,
+        input::Kind::Wrench(p) => grasp4::method::solver::solve(p).force_closure,
         input::Kind::Polygon { prepared, .. } => {
-            grasp4::solver::solve(&prepared.problem).force_closure
+            grasp4::method::solver::solve(&prepared.problem).force_closure
         }
         input::Kind::AnyEdge { edges, .. } => edges
             .iter()
             .flatten()
-            .any(|p| grasp4::solver::solve(&p.problem).force_closure),
+            .any(|p| grasp4::method::solver::solve(&p.problem).force_closure),
     };
     Ok(ExitCode::from(if fc { 0 } else { 1 }))
 }

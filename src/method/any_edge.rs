@@ -6,8 +6,8 @@
 
 use crate::error::{Error, ErrorKind};
 use crate::math::EPS_QUALITY;
+use crate::method::solver::{Solution, solve};
 use crate::problem::{PolygonProblem, Prepared, prepare};
-use crate::solver::{Solution, solve};
 
 /// Every edge resolved into wrench space: `None` for an edge too short for the margin.
 ///
@@ -131,7 +131,7 @@ pub fn solve_edges(edges: &[Option<Prepared>]) -> AnyEdge {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::polygon::Polygon;
+    use crate::geometry::polygon::Polygon;
     use crate::problem::{ContactSpec, Lambda};
 
     fn square(margin: f64) -> PolygonProblem {

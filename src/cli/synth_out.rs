@@ -1,8 +1,8 @@
 //! Output of `grasp4 synth`: the JSON record (deterministic: no timings unless `--timings`)
 //! and a text report.
 
-use crate::input::LoadedSynth;
-use crate::output::{Num, Precision};
+use crate::cli::input::LoadedSynth;
+use crate::cli::output::{Num, Precision};
 use grasp4::synth::SynthResult;
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -36,22 +36,19 @@ use crate::math::{EPS_ON_BOUNDARY, cross2, sub2, wrap_angle};
 pub const EPS_ZERO_AREA: f64 = 1e-12;
 
 /// Why a vertex list is not a valid simple polygon.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum PolygonError {
     /// Fewer than three vertices were given.
-    #[error("polygon needs at least 3 vertices, found {found}")]
     TooFewVertices {
         /// The number of vertices given.
         found: usize,
     },
     /// A coordinate is NaN or infinite.
-    #[error("vertex {vertex} has a non-finite coordinate")]
     NonFinite {
         /// Index of the offending vertex.
         vertex: usize,
     },
     /// `vertices[vertex] == vertices[(vertex + 1) % n]`: edge `vertex` has zero length.
-    #[error("vertex {vertex} coincides with the next vertex (zero-length edge {vertex})")]
     DuplicateVertex {
         /// Index of the first of the two coincident consecutive vertices (= the edge index).
         vertex: usize,
@@ -59,7 +56,6 @@ pub enum PolygonError {
     /// Two edges cross, touch or overlap other than adjacent edges at their shared vertex
     /// (this includes a vertex repeated non-consecutively, and adjacent edges folding back onto
     /// each other). `edge_a < edge_b`.
-    #[error("polygon is self-intersecting: edges {edge_a} and {edge_b} intersect")]
     SelfIntersecting {
         /// The lower edge index of the first offending pair found.
         edge_a: usize,
@@ -67,13 +63,9 @@ pub enum PolygonError {
         edge_b: usize,
     },
     /// The signed area is negligible (see [`EPS_ZERO_AREA`]), e.g. all vertices collinear.
-    #[error("polygon has zero area")]
     ZeroArea,
     /// The polygon's size (bounding-box diagonal) is outside [`MIN_SCALE`, `MAX_SCALE`]: its
     /// area or second moment would overflow or underflow in double precision.
-    #[error(
-        "polygon size {scale:e} is outside the supported range 1e-100 to 1e100 (change the units)"
-    )]
     OutOfScale {
         /// The bounding-box diagonal.
         scale: f64,
@@ -87,16 +79,14 @@ pub const MIN_SCALE: f64 = 1e-100;
 pub const MAX_SCALE: f64 = 1e100;
 
 /// Why a point could not be placed on the polygon boundary by [`Polygon::locate`].
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum LocateError {
     /// No edge is within the boundary tolerance of the point.
-    #[error("point is not on the polygon boundary (nearest edge is {distance} away)")]
     OffBoundary {
         /// Distance to the nearest edge (infinite for a non-finite point).
         distance: f64,
     },
     /// The requested edge is not within the boundary tolerance of the point.
-    #[error("point is not on edge {edge} ({distance} away)")]
     NotOnEdge {
         /// The requested edge.
         edge: usize,
@@ -104,11 +94,6 @@ pub enum LocateError {
         distance: f64,
     },
     /// No edge was given and the point is (within tolerance) a vertex, shared by two edges.
-    #[error(
-        "point is vertex {vertex}, shared by edges {} and {}: give `edge` to choose",
-        edges[0],
-        edges[1]
-    )]
     AtVertex {
         /// The vertex index.
         vertex: usize,
@@ -116,7 +101,6 @@ pub enum LocateError {
         edges: [usize; 2],
     },
     /// The requested edge index is not below the number of edges.
-    #[error("edge {edge} is out of range (the polygon has {edges} edges)")]
     EdgeOutOfRange {
         /// The requested edge.
         edge: usize,
@@ -124,6 +108,60 @@ pub enum LocateError {
         edges: usize,
     },
 }
+
+impl std::fmt::Display for PolygonError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PolygonError::TooFewVertices { found } => {
+                write!(f, "polygon needs at least 3 vertices, found {found}")
+            }
+            PolygonError::NonFinite { vertex } => {
+                write!(f, "vertex {vertex} has a non-finite coordinate")
+            }
+            PolygonError::DuplicateVertex { vertex } => write!(
+                f,
+                "vertex {vertex} coincides with the next vertex (zero-length edge {vertex})"
+            ),
+            PolygonError::SelfIntersecting { edge_a, edge_b } => write!(
+                f,
+                "polygon is self-intersecting: edges {edge_a} and {edge_b} intersect"
+            ),
+            PolygonError::ZeroArea => f.write_str("polygon has zero area"),
+            PolygonError::OutOfScale { scale } => write!(
+                f,
+                "polygon size {scale:e} is outside the supported range 1e-100 to 1e100 (change \
+                 the units)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PolygonError {}
+
+impl std::fmt::Display for LocateError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LocateError::OffBoundary { distance } => write!(
+                f,
+                "point is not on the polygon boundary (nearest edge is {distance} away)"
+            ),
+            LocateError::NotOnEdge { edge, distance } => {
+                write!(f, "point is not on edge {edge} ({distance} away)")
+            }
+            LocateError::AtVertex { vertex, edges } => write!(
+                f,
+                "point is vertex {vertex}, shared by edges {} and {}: give `edge` to choose",
+                edges[0], edges[1]
+            ),
+            LocateError::EdgeOutOfRange { edge, edges } => write!(
+                f,
+                "edge {edge} is out of range (the polygon has {edges} edges)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LocateError {}
 
 /// A validated simple polygon with non-zero area, in either orientation.
 ///

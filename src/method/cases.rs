@@ -12,15 +12,16 @@
 //! | 4 | infinite | C_ij < Q_f | D_k = D_i, D_k = D_j, ∂D_k/∂τ4 = 0 (eqs. (24)–(26)), else ±∞ |
 //!
 //! [`paper_procedure`] follows §III-D step by step (with §III-C's clamping to the edge) and is
-//! kept *separate* from the crate's solver: the solver (`crate::solver`) returns the true global
+//! kept *separate* from the crate's solver: the solver (`crate::method::solver`) returns the true global
 //! optimum from a complete candidate set, and uses this procedure only to report what the
 //! paper's rules alone would give. Where the two differ, the instance is a finding, recorded in
 //! `docs/method.md`.
 
-use crate::force::ForceSpace;
-use crate::poly::Roots;
-use crate::range::{ForceClosureRange, Interval, RangeType};
-use crate::wrench::FaceDistance;
+use crate::interval::Interval;
+use crate::method::force::ForceSpace;
+use crate::method::range::{ForceClosureRange, RangeType};
+use crate::method::wrench::FaceDistance;
+use crate::roots::Roots;
 
 /// The case of Proposition 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -9,8 +9,8 @@
 //! chunk k − 1 and reads chunk k + 1; at most three chunks are in memory, whatever the length of
 //! the input.
 
-use crate::input::InputFormat;
-use crate::output::{self, Format};
+use crate::cli::input::InputFormat;
+use crate::cli::output::{self, Format};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;

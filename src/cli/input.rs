@@ -5,12 +5,12 @@
 //! the line and column; semantic errors name the field (`fingers[1].at`).
 
 use anyhow::{Result, anyhow, bail};
-use grasp4::any_edge;
 use grasp4::error::{Error, ErrorKind};
-use grasp4::polygon::Polygon;
+use grasp4::geometry::polygon::Polygon;
+use grasp4::method::any_edge;
+use grasp4::method::wrench::Wrench;
+use grasp4::problem::FourthFinger;
 use grasp4::problem::{self, Contact, ContactSpec, Lambda, PolygonProblem, Prepared};
-use grasp4::solver::FourthFinger;
-use grasp4::wrench::Wrench;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, IgnoredAny, Visitor};
 use std::fmt;
@@ -660,54 +660,30 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
             Some(s) => (s.margin, s.tol),
             None => (None, None),
         };
-        let margin = finite("synth.margin", margin.unwrap_or(0.0))?;
-        if margin < 0.0 {
-            return Err(Error::new("synth.margin", ErrorKind::Negative(margin)));
-        }
-        if let Some(t) = tol {
-            finite("synth.tol", t)?;
-            if t <= 0.0 {
-                return Err(Error::new("synth.tol", ErrorKind::NotPositive(t)));
-            }
-        }
-        let usable = (0..polygon.len())
-            .filter(|&e| polygon.edge_length(e) >= 2.0 * margin)
-            .count();
-        if usable > grasp4::synth::MAX_EDGES {
-            return Err(invalid(
-                "vertices",
-                &format!(
-                    "{usable} usable edges: `grasp4 synth` enumerates the C(n+3, 4) edge multisets and \
-                     handles up to {} usable edges (simplify the polygon or raise synth.margin)",
-                    grasp4::synth::MAX_EDGES
-                ),
-            ));
-        }
-        if usable == 0 {
-            return Err(invalid(
-                "synth.margin",
-                &format!(
-                    "margin {margin} leaves nothing of any edge (every edge is shorter than 2 x margin)"
-                ),
-            ));
-        }
-        let scale = polygon.diameter_scale() / lambda;
-        if !scale.is_finite() {
-            return Err(invalid(
-                "lambda",
-                &format!(
-                    "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too small for this object"
-                ),
-            ));
-        }
+        let margin = margin.unwrap_or(0.0);
+        let problem = grasp4::synth::SynthProblem {
+            polygon,
+            lambda,
+            center,
+            margin,
+        };
+        // The library validates; its fields are named in its own terms, mapped to the file's.
+        let opts = grasp4::synth::SynthOptions {
+            tol: tol.unwrap_or(grasp4::synth::SynthOptions::default().tol),
+            ..Default::default()
+        };
+        problem.validate(&opts).map_err(|e| {
+            let field = match e.field.as_str() {
+                "margin" => "synth.margin",
+                "tol" => "synth.tol",
+                "polygon" => "vertices",
+                other => other,
+            };
+            Error::new(field, e.kind)
+        })?;
         Ok(LoadedSynth {
             name: raw.name.clone(),
-            problem: grasp4::synth::SynthProblem {
-                polygon,
-                lambda,
-                center,
-                margin,
-            },
+            problem,
             tol,
         })
     };

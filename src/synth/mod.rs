@@ -20,19 +20,21 @@
 //!    nor the next unopened multiset can beat the best grasp by more than `tol`: then
 //!    `upper_bound − quality ≤ tol` is proven (in floating-point arithmetic).
 //! 4. **Incumbents.** Each box's centre is evaluated, and each multiset's first box is improved
-//!    by coordinate ascent with the paper's one-finger analytic solver ([`crate::solver::solve_optimum`]);
+//!    by coordinate ascent with the paper's one-finger analytic solver ([`crate::method::solver::solve_optimum`]);
 //!    coordinate ascent alone stalls at kinks, which is why it is only a source of incumbents.
 //! 5. **Regions.** Over a box, the *smallest* Q is attained at one of two corners: all fingers at
 //!    their lower torque, or all at their upper torque ([`box_min_quality`]; proof in
 //!    `docs/synthesis.md`). This makes independent contact regions exactly checkable.
 
-use crate::force::ForceSpace;
-use crate::polygon::Polygon;
+use crate::error::{Error, ErrorKind};
+use crate::geometry::polygon::Polygon;
+use crate::interval::Interval;
+use crate::method::force::ForceSpace;
+use crate::method::quality::quality_value;
+use crate::method::solver::solve_optimum;
+use crate::method::wrench::Wrench;
+use crate::problem::FourthFinger;
 use crate::problem::{EdgeTorque, edge_torque};
-use crate::quality::quality_value;
-use crate::range::Interval;
-use crate::solver::{FourthFinger, solve_optimum};
-use crate::wrench::Wrench;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -69,6 +71,10 @@ pub struct SynthOptions {
     pub regions: Option<f64>,
     /// A safety cap on the number of boxes bounded; reaching it ends the search uncertified.
     pub max_boxes: usize,
+    /// The pivot limit of each relaxation LP ([`LP_MAX_PIVOTS`]); an LP that reaches it never
+    /// prunes its box (the box is refined instead), so a lower limit costs time, not
+    /// correctness.
+    pub lp_max_pivots: usize,
 }
 
 impl Default for SynthOptions {
@@ -78,6 +84,7 @@ impl Default for SynthOptions {
             top: 5,
             regions: None,
             max_boxes: 20_000_000,
+            lp_max_pivots: LP_MAX_PIVOTS,
         }
     }
 }
@@ -153,6 +160,9 @@ pub struct SynthResult {
     pub top: Vec<([usize; 4], f64)>,
     /// Independent contact regions, when asked for.
     pub regions: Option<Regions>,
+    /// How many relaxation LPs stopped at the pivot limit; their boxes were kept and refined,
+    /// never pruned, so the certificate does not depend on them.
+    pub lp_not_converged: usize,
 }
 
 /// A usable edge: its torque map and τ range.
@@ -228,6 +238,10 @@ struct Search<'a> {
     heap: BinaryHeap<BoxNode>,
     /// Insertion counter (ties in the heap go to the earlier box).
     seq: u64,
+    /// The relaxation LP's pivot limit.
+    lp_max_pivots: usize,
+    /// How many relaxation LPs stopped before optimality (their boxes were kept).
+    lp_not_converged: usize,
 }
 
 impl Search<'_> {
@@ -295,7 +309,13 @@ impl Search<'_> {
         let mut alive = false;
         for sigma in [1.0, -1.0] {
             let (g, h) = faces.relaxation(t, sigma, &c);
-            let (v, tau) = maxmin_affine(&g, &h, iv);
+            let (v, tau, status) = maxmin_affine(&g, &h, iv, self.lp_max_pivots);
+            if status == LpStatus::NotConverged {
+                // The value is only a lower bound on the LP's maximum: the box may not be
+                // pruned on it. It stays alive and is refined.
+                self.lp_not_converged += 1;
+                alive = true;
+            }
             if v >= -RELAX_EPS {
                 alive = true;
                 let q = self.q_at(&set, &tau);
@@ -344,8 +364,92 @@ impl Search<'_> {
     }
 }
 
+impl SynthProblem {
+    /// Checks the problem and the options as [`synthesize`] needs them.
+    ///
+    /// # Errors
+    /// An [`Error`] naming the field in the library's terms: `lambda` (not finite, ≤ 0, or so
+    /// small that the torques overflow), `center` (not finite), `margin` (not finite, < 0, or
+    /// leaving nothing of any edge), `polygon` (more than [`MAX_EDGES`] usable edges), `tol`
+    /// (not finite or ≤ 0), `regions` (not in (0, 1]).
+    pub fn validate(&self, opts: &SynthOptions) -> Result<(), Error> {
+        let polygon = &self.polygon;
+        let lambda = self.lambda;
+        if !lambda.is_finite() {
+            return Err(Error::new("lambda", ErrorKind::NonFinite(lambda)));
+        }
+        if lambda <= 0.0 {
+            return Err(Error::new("lambda", ErrorKind::NotPositive(lambda)));
+        }
+        for c in self.center {
+            if !c.is_finite() {
+                return Err(Error::new("center", ErrorKind::NonFinite(c)));
+            }
+        }
+        let margin = self.margin;
+        if !margin.is_finite() {
+            return Err(Error::new("margin", ErrorKind::NonFinite(margin)));
+        }
+        if margin < 0.0 {
+            return Err(Error::new("margin", ErrorKind::Negative(margin)));
+        }
+        if !opts.tol.is_finite() {
+            return Err(Error::new("tol", ErrorKind::NonFinite(opts.tol)));
+        }
+        if opts.tol <= 0.0 {
+            return Err(Error::new("tol", ErrorKind::NotPositive(opts.tol)));
+        }
+        if let Some(f) = opts.regions
+            && !(f > 0.0 && f <= 1.0)
+        {
+            return Err(Error::new(
+                "regions",
+                ErrorKind::Invalid(format!("expected a fraction in (0, 1], got {f}")),
+            ));
+        }
+        let usable = (0..polygon.len())
+            .filter(|&e| polygon.edge_length(e) >= 2.0 * margin)
+            .count();
+        if usable > MAX_EDGES {
+            return Err(Error::new(
+                "polygon",
+                ErrorKind::Invalid(format!(
+                    "{usable} usable edges: `grasp4 synth` enumerates the C(n+3, 4) edge \
+                     multisets and handles up to {MAX_EDGES} usable edges (simplify the polygon \
+                     or raise synth.margin)"
+                )),
+            ));
+        }
+        if usable == 0 {
+            return Err(Error::new(
+                "margin",
+                ErrorKind::Invalid(format!(
+                    "margin {margin} leaves nothing of any edge (every edge is shorter than 2 x \
+                     margin)"
+                )),
+            ));
+        }
+        let scale = polygon.diameter_scale() / lambda;
+        let offset = (self.center[0].abs() + self.center[1].abs()) / lambda;
+        if !scale.is_finite() || !offset.is_finite() {
+            return Err(Error::new(
+                "lambda",
+                ErrorKind::Invalid(format!(
+                    "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too small \
+                     for this object"
+                )),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// Finds the placement of four fingers with the largest Q, with a proven upper bound.
-pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
+///
+/// # Errors
+/// The problem or the options are invalid ([`SynthProblem::validate`]).
+pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthResult, Error> {
+    problem.validate(opts)?;
     let poly = &problem.polygon;
     let mut edges: Vec<UEdge> = Vec::new();
     let mut edge_ids: Vec<usize> = Vec::new();
@@ -390,6 +494,8 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
         dropped_bound: 0.0,
         heap: BinaryHeap::new(),
         seq: 0,
+        lp_max_pivots: opts.lp_max_pivots,
+        lp_not_converged: 0,
     };
     // Prune at half the tolerance, so that the proven gap stays within `tol` after rounding.
     let tol = 0.5 * opts.tol;
@@ -526,7 +632,7 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
         }
         _ => None,
     };
-    SynthResult {
+    Ok(SynthResult {
         // quality_value is 0 unless the grasp is force closure (its threshold is relative).
         force_closure: quality > 0.0,
         quality,
@@ -542,7 +648,8 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> SynthResult {
         boxes: search.boxes,
         top,
         regions,
-    }
+        lp_not_converged: search.lp_not_converged,
+    })
 }
 
 /// Grows independent regions around `tau` whose exact minimum Q (two corners) stays ≥ `floor`:
@@ -611,7 +718,7 @@ fn grow_regions(edges: &[UEdge], set: &[usize; 4], tau: &[f64; 4], floor: f64) -
 /// The four faces of a four-finger grasp as functions of the torques: for the face opposite
 /// finger d (through the other three, a < b < c), `det_F(τ) = Σ coef·τ` (linear) and the face
 /// normal `n_F = (w_b − w_a) × (w_c − w_a) = (nx·τ, ny·τ, nz)`, with the sign `(−1)^d` that
-/// turns `det_F` into the d-th component of the null vector β (see `crate::range`).
+/// turns `det_F` into the d-th component of the null vector β (see `crate::method::range`).
 #[derive(Debug, Clone, Copy)]
 struct Faces {
     det: [[f64; 4]; 4],
@@ -679,7 +786,27 @@ impl Faces {
 
 /// `max over τ in the box of min_F (g_F·τ + h_F)` and a maximiser, by a dense simplex (Bland's
 /// rule) on the 8 × 13 tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
-fn maxmin_affine(g: &[[f64; 4]; 4], h: &[f64; 4], bx: &[Interval; 4]) -> (f64, [f64; 4]) {
+/// How the small simplex of the linear relaxation (docs/synthesis.md, B3) ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LpStatus {
+    /// No improving column is left: the value is the maximum (up to rounding).
+    Optimal,
+    /// The pivot limit was reached, or no pivot row was found (which a bounded box cannot
+    /// produce, but rounding might): the value is a lower bound only, and must not be used to
+    /// prune.
+    NotConverged,
+}
+
+/// The default pivot limit of the relaxation LP (8 rows: an optimum is typically reached in
+/// fewer than 16 pivots).
+pub const LP_MAX_PIVOTS: usize = 64;
+
+fn maxmin_affine(
+    g: &[[f64; 4]; 4],
+    h: &[f64; 4],
+    bx: &[Interval; 4],
+    max_pivots: usize,
+) -> (f64, [f64; 4], LpStatus) {
     const R: usize = 8;
     const C: usize = 5 + 8; // x0..x3, s̃, 8 slacks
     let lo = bx.map(|i| i.min);
@@ -707,10 +834,15 @@ fn maxmin_affine(g: &[[f64; 4]; 4], h: &[f64; 4], bx: &[Interval; 4]) -> (f64, [
     obj[4] = -1.0;
     let mut basis: [usize; R] = std::array::from_fn(|r| 5 + r);
     let eps = 1e-14;
-    for _ in 0..64 {
+    let mut status = LpStatus::NotConverged;
+    for pivots in 0..=max_pivots {
         let Some(col) = (0..C).find(|&j| obj[j] < -eps) else {
+            status = LpStatus::Optimal;
             break;
         };
+        if pivots == max_pivots {
+            break; // an improving column is left, but no pivot may be made
+        }
         let mut row = None;
         let mut best = f64::INFINITY;
         for r in 0..R {
@@ -755,7 +887,7 @@ fn maxmin_affine(g: &[[f64; 4]; 4], h: &[f64; 4], bx: &[Interval; 4]) -> (f64, [
     let v = (0..4)
         .map(|f| h[f] + (0..4).map(|k| g[f][k] * tau[k]).sum::<f64>())
         .fold(f64::INFINITY, f64::min);
-    (v, tau)
+    (v, tau, status)
 }
 
 #[cfg(test)]
@@ -813,7 +945,8 @@ mod tests {
                 let a = lcg(&mut s) * 2.0 - 1.0;
                 Interval::new(a, a + lcg(&mut s))
             });
-            let (v, x) = maxmin_affine(&g, &h, &bx);
+            let (v, x, status) = maxmin_affine(&g, &h, &bx, LP_MAX_PIVOTS);
+            assert_eq!(status, LpStatus::Optimal);
             let val = |t: &[f64; 4]| {
                 (0..4)
                     .map(|f| h[f] + (0..4).map(|k| g[f][k] * t[k]).sum::<f64>())

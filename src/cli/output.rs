@@ -5,14 +5,15 @@
 //! written straight to the output buffer; `--precision` rounding happens as each number is
 //! written ([`Num`]), so no intermediate `serde_json::Value` tree is built.
 
-use crate::input::{Kind, Loaded, LoadedGrasp};
-use grasp4::any_edge::{self, Ranked};
-use grasp4::cases::Step;
+use crate::cli::input::{Kind, Loaded, LoadedGrasp};
+use grasp4::interval::Interval;
+use grasp4::method::any_edge::{self, Ranked};
+use grasp4::method::cases::Step;
+use grasp4::method::quality::{self, QualityReport};
+use grasp4::method::solver::{self, Candidate, Solution, Source};
+use grasp4::method::wrench::Wrench;
+use grasp4::problem::FourthFinger;
 use grasp4::problem::{Contact, PolygonProblem, Prepared};
-use grasp4::quality::{self, QualityReport};
-use grasp4::range::Interval;
-use grasp4::solver::{self, Candidate, FourthFinger, Solution, Source};
-use grasp4::wrench::Wrench;
 use serde::Serialize;
 use serde::ser::{SerializeSeq, SerializeStruct, Serializer};
 use std::fmt::{self, Write as _};
@@ -269,7 +270,7 @@ struct StepJson {
     in_r_fc: bool,
 }
 
-struct StepsJson<'r>(&'r [grasp4::cases::PaperCandidate], Precision);
+struct StepsJson<'r>(&'r [grasp4::method::cases::PaperCandidate], Precision);
 
 impl Serialize for StepsJson<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -651,7 +652,7 @@ impl<'a> Report<'a> {
             n += 1;
             // As `cases::classify` decides it (ties, within 1e-12, go to cases 1 and 2).
             let cmp = match c.case {
-                grasp4::cases::Case::One | grasp4::cases::Case::Two => ">=",
+                grasp4::method::cases::Case::One | grasp4::method::cases::Case::Two => ">=",
                 _ => "<",
             };
             let kind = if s.r_fc.map(|r| r.range.is_bounded()).unwrap_or(false) {

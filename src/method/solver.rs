@@ -22,24 +22,14 @@
 //! returns the τ4 in it that maximises the remaining, varying distances — the most robust
 //! position among the optimal ones.
 
-use crate::cases::{Classification, PaperOutcome, classify, paper_procedure};
-use crate::force::{ForceSpace, chord_distance, same_direction};
+use crate::interval::Interval;
 use crate::math::{EPS_QUALITY, force_closure_eps, torque_scale};
-use crate::poly::Roots;
-use crate::range::{EmptyRange, ForceClosureRange, Interval, force_closure_range_of_forces};
-use crate::wrench::{FaceDistance, Wrench, origin_plane_distance};
-
-/// The problem of §III in wrench space: three fixed wrenches, the direction of the fourth force
-/// and the torque range of the fourth edge.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FourthFinger {
-    /// w1, w2, w3.
-    pub fixed: [Wrench; 3],
-    /// α4, the direction of the fourth (inward) force.
-    pub alpha: f64,
-    /// R_edge: the torques τ4 the fourth edge can produce (after any security margin).
-    pub edge_range: Interval,
-}
+use crate::method::cases::{Classification, PaperOutcome, classify, paper_procedure};
+use crate::method::force::{ForceSpace, chord_distance, same_direction};
+use crate::method::range::{EmptyRange, ForceClosureRange, force_closure_range_of_forces};
+use crate::method::wrench::{FaceDistance, Wrench, origin_plane_distance};
+use crate::problem::FourthFinger;
+use crate::roots::Roots;
 
 /// Why no force-closure position exists on the fourth edge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -35,7 +35,7 @@
 //! side of the face (see [`FaceDistance::new`]).
 
 use crate::math::{cross3, det3, norm3, sub3};
-use crate::poly::{Roots, real_roots_in};
+use crate::roots::{Roots, real_roots_in};
 
 /// A frictionless contact in wrench space: a unit force of direction `alpha` (radians) with
 /// normalised torque `tau` (torque divided by λ).
@@ -451,12 +451,12 @@ mod tests {
         let d2 = FaceDistance::new(Wrench::new(1.0, 0.4), Wrench::new(2.0, -0.5), 4.1, -1.0);
         let p = d1.crossing_poly(&d2);
         for t in [-3.0, -1.0, 0.5, 2.0] {
-            let lhs = crate::poly::eval(&p, t);
+            let lhs = crate::roots::eval(&p, t);
             let direct = {
                 let n1 = d1.k[0] + d1.k[1] * t;
                 let n2 = d2.k[0] + d2.k[1] * t;
-                n1 * n1 * crate::poly::eval(&d2.norm_sq(), t)
-                    - n2 * n2 * crate::poly::eval(&d1.norm_sq(), t)
+                n1 * n1 * crate::roots::eval(&d2.norm_sq(), t)
+                    - n2 * n2 * crate::roots::eval(&d1.norm_sq(), t)
             };
             assert!((lhs - direct).abs() < 1e-9 * (1.0 + direct.abs()));
         }

@@ -8,7 +8,7 @@
 //! [`render`] draws the same two panels side by side:
 //!
 //! - the **curve panel** (Fig. 4a / 5a): D1, D2, D3 (the faces opposite fixed fingers 1–3, see
-//!   [`crate::solver::faces`]) and the fixed face D0 (w1 w2 w3, constant), their lower envelope
+//!   [`crate::method::solver::faces`]) and the fixed face D0 (w1 w2 w3, constant), their lower envelope
 //!   Q(τ4) = max(0, min(D1, D2, D3, D0)) drawn thick, R_fc as a band, R_edge and
 //!   R_edge ∩ R_fc as bars under the τ4 axis, and the optimum (τ4opt, Q) as a white circle;
 //! - the **object panel** (Fig. 4b / 5b) in polygon mode: the polygon, its vertices and edges,
@@ -27,11 +27,12 @@
 
 use std::fmt::Write as _;
 
-use crate::polygon::Polygon;
+use crate::geometry::polygon::Polygon;
+use crate::interval::Interval;
+use crate::method::solver::{Solution, faces};
+use crate::method::wrench::{FaceDistance, det_wrenches};
+use crate::problem::FourthFinger;
 use crate::problem::{Contact, EdgeTorque};
-use crate::range::Interval;
-use crate::solver::{FourthFinger, Solution, faces};
-use crate::wrench::{FaceDistance, det_wrenches};
 
 /// Width of the SVG viewBox (pixels).
 pub const WIDTH: f64 = 1000.0;
@@ -71,7 +72,7 @@ pub struct PlotInput<'a> {
     pub title: &'a str,
     /// The wrench-space problem that was solved.
     pub problem: &'a FourthFinger,
-    /// Its solution ([`crate::solver::solve`]).
+    /// Its solution ([`crate::method::solver::solve`]).
     pub solution: &'a Solution,
     /// The object, in polygon mode; `None` in wrench mode (the force-space panel is drawn).
     pub polygon: Option<PolygonPlot<'a>>,
@@ -170,7 +171,7 @@ fn round6(x: f64) -> f64 {
 }
 
 /// The orientation sign of the face distances: sign(β4) = sign(−det(w1, w2, w3)), as in
-/// [`crate::range::force_closure_range`] (1 when the fixed wrenches are coplanar with 0).
+/// [`crate::method::range::force_closure_range`] (1 when the fixed wrenches are coplanar with 0).
 fn face_sign(problem: &FourthFinger, solution: &Solution) -> f64 {
     if let Some(r) = solution.r_fc {
         return r.sign;
@@ -567,7 +568,7 @@ fn curve_panel(s: &mut Svg, input: &PlotInput) {
     );
     if let Some(cl) = sol.class {
         let kind = match sol.r_fc.map(|r| r.kind()) {
-            Some(crate::range::RangeType::Limited) => "limited",
+            Some(crate::method::range::RangeType::Limited) => "limited",
             _ => "infinite",
         };
         // Proposition 3: Cases 1 and 2 have C_ij ≥ Q_f, Cases 3 and 4 C_ij < Q_f.

@@ -139,7 +139,7 @@ impl Roots {
 /// Evaluate `c[0] + c[1] x + ... + c[n] x^n` (Horner). The empty slice is the zero polynomial.
 ///
 /// ```
-/// assert_eq!(grasp4::poly::eval(&[1.0, -3.0, 2.0], 2.0), 3.0);
+/// assert_eq!(grasp4::roots::eval(&[1.0, -3.0, 2.0], 2.0), 3.0);
 /// ```
 pub fn eval(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &ci| acc * x + ci)
@@ -164,7 +164,7 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// # Examples
 ///
 /// ```
-/// use grasp4::poly::real_roots_in;
+/// use grasp4::roots::real_roots_in;
 ///
 /// let close = |a: &[f64], b: &[f64]| {
 ///     a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-14 * y.abs())
@@ -346,7 +346,7 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
 /// Convenience: all real roots on the whole line; see [`real_roots_in`].
 ///
 /// ```
-/// let r = grasp4::poly::real_roots(&[4.0, 0.0, -5.0, 0.0, 1.0]); // x⁴ - 5x² + 4
+/// let r = grasp4::roots::real_roots(&[4.0, 0.0, -5.0, 0.0, 1.0]); // x⁴ - 5x² + 4
 /// assert_eq!(r.len(), 4);
 /// for (x, want) in r.iter().zip([-2.0, -1.0, 1.0, 2.0]) {
 ///     assert!((x - want).abs() < 1e-14);

@@ -14,9 +14,9 @@
 //!
 //! Cost: O(n⁴) for n wrenches (4 triples × 2 signs × 4 dot products for a four-finger grasp).
 
-use crate::force::ForceSpace;
 use crate::math::{cross3, dot3, force_closure_eps, norm3, sub3, torque_scale};
-use crate::wrench::Wrench;
+use crate::method::force::ForceSpace;
+use crate::method::wrench::Wrench;
 
 /// Q and where it is attained.
 #[derive(Debug, Clone, PartialEq)]

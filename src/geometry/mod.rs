@@ -1,0 +1,4 @@
+//! The object: validated simple polygons, their edges, inward normals, centroid and radius of
+//! gyration (paper §III-C, Fig. 3).
+
+pub mod polygon;
