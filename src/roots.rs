@@ -203,7 +203,11 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
     let mut d = c.len() - 1;
     let r = lo.abs().max(hi.abs());
     if r.is_finite() && r > 0.0 {
-        while d > 0 && negligible_on(c, d, r) {
+        // Fast accept: with ρ = min(1, R), |c_d| ρ^d > 1e-14 · max|c_i| implies
+        // |c_d| R^(d−i) > 1e-14 |c_i| for every i < d (R^(d−i) ≥ ρ^d), so c_d is kept.
+        let rho = r.min(1.0);
+        let rho_d = (0..d).fold(1.0, |p, _| p * rho);
+        while d > 0 && c[d].abs() * rho_d <= NEGLIGIBLE_LEADING * m && negligible_on(c, d, r) {
             d -= 1;
         }
     } else {
@@ -403,7 +407,18 @@ fn negligible_on(c: &[f64], d: usize, r: f64) -> bool {
     if lead == 0.0 {
         return true;
     }
-    // max_{i<d} |c_i| r^(i-d) ≥ lead / NEGLIGIBLE_LEADING ?
+    // |c_d| r^(d−i) ≤ NEGLIGIBLE_LEADING |c_i| for some i < d ? By multiplication while r^d
+    // cannot overflow or underflow (the common case), else by repeated division.
+    if (1e-60..=1e60).contains(&r) {
+        let mut p = lead; // |c_d| r^(d−i), for i = d−1, d−2, …
+        for i in (0..d).rev() {
+            p *= r;
+            if p <= NEGLIGIBLE_LEADING * c[i].abs() {
+                return true;
+            }
+        }
+        return false;
+    }
     let mut pw = 1.0 / r; // r^(i-d) for i = d-1, d-2, ...
     for i in (0..d).rev() {
         if c[i].abs() * pw * NEGLIGIBLE_LEADING >= lead {

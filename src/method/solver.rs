@@ -27,7 +27,7 @@ use crate::math::{EPS_QUALITY, force_closure_eps, torque_scale};
 use crate::method::cases::{Classification, PaperOutcome, classify, paper_procedure};
 use crate::method::force::{ForceSpace, chord_distance, same_direction};
 use crate::method::range::{EmptyRange, ForceClosureRange, force_closure_range_of_forces};
-use crate::method::wrench::{FaceDistance, Wrench, origin_plane_distance};
+use crate::method::wrench::{FaceDistance, Wrench, crossing_scale, origin_plane_distance};
 use crate::problem::FourthFinger;
 use crate::roots::Roots;
 
@@ -279,10 +279,15 @@ struct Crossings([Roots; 3]);
 
 impl Crossings {
     fn new(faces: &[FaceDistance; 3], range: Interval) -> Self {
+        // One torque scale for the problem, and each face scaled once (see
+        // `FaceDistance::crossings`).
+        let t = crossing_scale(&faces.map(|f| f.torque_scale()), range.min, range.max);
+        let s = faces.map(|f| f.scaled(t));
+        let (lo, hi) = (range.min, range.max);
         Crossings([
-            faces[0].crossings(&faces[1], range.min, range.max),
-            faces[0].crossings(&faces[2], range.min, range.max),
-            faces[1].crossings(&faces[2], range.min, range.max),
+            faces[0].crossings_in_scale(&faces[1], &s[0], &s[1], t, lo, hi),
+            faces[0].crossings_in_scale(&faces[2], &s[0], &s[2], t, lo, hi),
+            faces[1].crossings_in_scale(&faces[2], &s[1], &s[2], t, lo, hi),
         ])
     }
 

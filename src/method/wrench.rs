@@ -219,12 +219,18 @@ impl FaceDistance {
 
     /// The torque scale of this face: the size of the fixed fingers' torques as they enter
     /// k1, k3, k5, relative to the force terms k2, k4, k6, k7 (which are O(1): unit forces).
-    /// A power of two (so that dividing by it is exact), 1 when the face has no torque terms.
+    /// A power of two (so that dividing by it is exact), within a factor 4 of that ratio; 1
+    /// when the face has no force terms.
     pub fn torque_scale(&self) -> f64 {
         let k = &self.k;
         let t = k[0].abs().max(k[2].abs()).max(k[4].abs());
         let f = k[1].abs().max(k[3].abs()).max(k[5].abs()).max(k[6].abs());
-        pow2_near(if f > 0.0 { t / f } else { t })
+        // The ratio of the two powers of two, by exponent arithmetic (no division).
+        match (exponent(t), exponent(f)) {
+            (Some(et), Some(ef)) => pow2((et - ef).clamp(-1000, 1000)),
+            (Some(et), None) => pow2(et.clamp(-1000, 1000)),
+            _ => 1.0,
+        }
     }
 
     /// The same distance as a function of `s = τ / t`: `D̃(s) = D(t s)`, exactly when `t` is a
@@ -232,8 +238,9 @@ impl FaceDistance {
     /// and k7 by `t` and leaves k2, k4, k6 as they are.
     pub fn scaled(&self, t: f64) -> FaceDistance {
         let k = &self.k;
+        let r = 1.0 / t; // exact for a power of two
         FaceDistance {
-            k: [k[0] / t, k[1], k[2] / t, k[3], k[4] / t, k[5], k[6] / t],
+            k: [k[0] * r, k[1], k[2] * r, k[3], k[4] * r, k[5], k[6] * r],
         }
     }
 
@@ -249,11 +256,26 @@ impl FaceDistance {
     /// the leading one looks negligible next to c0 although the roots lie at |τ| ~ T; in `s`
     /// they are balanced, and the answer is the same at every scale of the torques.
     pub fn crossings(&self, other: &FaceDistance, lo: f64, hi: f64) -> Roots {
-        let t = crossing_scale(self, other, lo, hi);
-        let (a, b) = (self.scaled(t), other.scaled(t));
-        let p = a.crossing_poly(&b);
+        let t = crossing_scale(&[self.torque_scale(), other.torque_scale()], lo, hi);
+        self.crossings_in_scale(other, &self.scaled(t), &other.scaled(t), t, lo, hi)
+    }
+
+    /// [`Self::crossings`] with the scale `t` (a power of two, see [`crossing_scale`]) and the
+    /// two faces already scaled by it (`scaled_self = self.scaled(t)`, likewise for `other`):
+    /// for a caller that solves several pairs of the same faces.
+    pub fn crossings_in_scale(
+        &self,
+        other: &FaceDistance,
+        scaled_self: &FaceDistance,
+        scaled_other: &FaceDistance,
+        t: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Roots {
+        let p = scaled_self.crossing_poly(scaled_other);
+        let r = 1.0 / t;
         let mut out = Roots::default();
-        for s in real_roots_in(&p, lo / t, hi / t).iter() {
+        for s in real_roots_in(&p, lo * r, hi * r).iter() {
             let x = (s * t).clamp(lo, hi);
             let x = self.polish_crossing(other, x, lo, hi, t);
             let (da, db) = (self.eval(x), other.eval(x));
@@ -264,14 +286,35 @@ impl FaceDistance {
         out
     }
 
+    /// D(τ) and a bound on its rounding error: a few ulps of the numerator's terms
+    /// `|k1| + |k2 τ|` over the denominator, plus a few ulps of D.
+    #[inline]
+    fn eval_with_noise(&self, tau: f64) -> (f64, f64) {
+        let k = &self.k;
+        let num = k[0] + k[1] * tau;
+        let u = k[2] + k[3] * tau;
+        let v = k[4] + k[5] * tau;
+        let den = (u * u + v * v + k[6] * k[6]).sqrt();
+        if den > 0.0 && den.is_finite() {
+            let d = num / den;
+            let noise = 4.0 * f64::EPSILON * ((k[0].abs() + (k[1] * tau).abs()) / den + d.abs());
+            (d, noise)
+        } else {
+            (self.eval(tau), 0.0)
+        }
+    }
+
     /// A few secant steps on `D_self − D_other` from `t`, kept only while they reduce the
     /// difference and stay in `[lo, hi]`; `scale` is the torque scale of the problem (the first
-    /// step is `1e-7 (|t| + scale)`, relative to it).
+    /// step is `1e-7 (|t| + scale)`, relative to it). Nothing is done when the difference is
+    /// already within the rounding error of the two distances (relative to their terms, so the
+    /// same at every scale).
     fn polish_crossing(&self, other: &FaceDistance, t: f64, lo: f64, hi: f64, scale: f64) -> f64 {
         let d = |x: f64| self.eval(x) - other.eval(x);
-        let d0 = d(t);
-        // Already at the rounding level of D: nothing to gain.
-        if d0.abs() <= 4.0 * f64::EPSILON * self.eval(t).abs() {
+        let (ds, ns) = self.eval_with_noise(t);
+        let (dn, no) = other.eval_with_noise(t);
+        let d0 = ds - dn;
+        if d0.abs() <= ns + no {
             return t;
         }
         let (mut x0, mut d0) = (t, d0);
@@ -301,10 +344,11 @@ impl FaceDistance {
     /// Every τ in `[lo, hi]` where `D(τ) = d` (a constant: the fixed face, or a plateau's
     /// level), solved in `s = τ / T` as [`Self::crossings`] is.
     pub fn level_crossings(&self, d: f64, lo: f64, hi: f64) -> Roots {
-        let t = pow2_near(self.torque_scale().max(finite_abs(lo)).max(finite_abs(hi)));
+        let t = crossing_scale(&[self.torque_scale()], lo, hi);
         let p = self.scaled(t).level_poly(d);
+        let r = 1.0 / t;
         let mut out = Roots::default();
-        for s in real_roots_in(&p, lo / t, hi / t).iter() {
+        for s in real_roots_in(&p, lo * r, hi * r).iter() {
             out.push((s * t).clamp(lo, hi));
         }
         out
@@ -320,30 +364,35 @@ impl FaceDistance {
     }
 }
 
-/// The power of two nearest `x` (from below within a factor 2), 1 for 0, non-finite or
-/// subnormal-range values.
-fn pow2_near(x: f64) -> f64 {
-    if !(x.is_finite() && x >= f64::MIN_POSITIVE) {
-        return 1.0;
+/// The binary exponent of a positive normal `x` (`x ∈ [2^e, 2^(e+1))`), `None` for 0,
+/// subnormals, infinities and NaN.
+#[inline]
+fn exponent(x: f64) -> Option<i32> {
+    if x.is_finite() && x >= f64::MIN_POSITIVE {
+        Some(((x.to_bits() >> 52) & 0x7ff) as i32 - 1023)
+    } else {
+        None
     }
-    let e = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
-    2f64.powi(e.clamp(-1000, 1000))
 }
 
-/// |x| when finite, else 0.
-fn finite_abs(x: f64) -> f64 {
-    if x.is_finite() { x.abs() } else { 0.0 }
+/// `2^e` for `e` in the normal range.
+#[inline]
+fn pow2(e: i32) -> f64 {
+    f64::from_bits(((e + 1023) as u64) << 52)
 }
 
-/// The torque scale in which two faces' crossing quartic is solved: see
-/// [`FaceDistance::crossings`].
-fn crossing_scale(a: &FaceDistance, b: &FaceDistance, lo: f64, hi: f64) -> f64 {
-    pow2_near(
-        a.torque_scale()
-            .max(b.torque_scale())
-            .max(finite_abs(lo))
-            .max(finite_abs(hi)),
-    )
+/// The torque scale in which crossing quartics are solved (see [`FaceDistance::crossings`]):
+/// the power of two at or below the largest of the faces' torque scales and the finite ends of
+/// `[lo, hi]`; 1 when all are 0.
+pub fn crossing_scale(face_scales: &[f64], lo: f64, hi: f64) -> f64 {
+    let finite_abs = |x: f64| if x.is_finite() { x.abs() } else { 0.0 };
+    let m = face_scales
+        .iter()
+        .fold(finite_abs(lo).max(finite_abs(hi)), |m, &x| m.max(x));
+    match exponent(m) {
+        Some(e) => pow2(e.clamp(-1000, 1000)),
+        None => 1.0,
+    }
 }
 
 /// `(a + b x)²` as ascending coefficients.
