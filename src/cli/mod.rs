@@ -152,10 +152,11 @@ pub fn run() -> Result<ExitCode> {
                 opts: LoadOptions {
                     fourth_edge: args.fourth_edge,
                 },
+                plot: args.plot.clone(),
             };
             match &args.plot {
                 None => run_task(&task, &args.common),
-                Some(out) => solve_and_plot(&task, &args.common, out),
+                Some(_) => solve_and_plot(&task, &args.common),
             }
         }
         Command::Quality(args) => {
@@ -243,6 +244,8 @@ fn good(force_closure: bool, case: Option<u8>) -> Good {
 struct SolveTask {
     emit: Emit,
     opts: LoadOptions,
+    /// `--plot OUT`: the picture of the solution, drawn from the same solve as the record.
+    plot: Option<PathBuf>,
 }
 
 impl Task for SolveTask {
@@ -264,7 +267,11 @@ impl Task for SolveTask {
     ) -> Result<Good> {
         let first_line = line.unwrap_or(1) as usize;
         let loaded = input::load_at(text, format, first_line, self.opts)?;
-        let report = output::Report::new(file, &loaded);
+        let solved = output::Solved::new(&loaded);
+        if let Some(out) = &self.plot {
+            write_svg(out, &render_plot(file, &solved))?;
+        }
+        let report = output::Report::new(file, &solved);
         self.emit.write(
             out,
             |p, o| report.write_json(line, p, o),
@@ -399,9 +406,11 @@ impl Task for SynthTask {
     }
 }
 
-/// The SVG of one loaded `solve` problem (single fourth edge; with `"any"`, the winning edge).
-fn render_plot(file: &str, loaded: &input::Loaded) -> Result<String> {
+/// The SVG of one solved `solve` problem (single fourth edge; with `"any"`, the winning edge).
+/// It draws the solution it is given: rendering never solves.
+fn render_plot(file: &str, solved: &output::Solved) -> String {
     use grasp4::plot::{PlotInput, PolygonPlot, render};
+    let loaded = solved.loaded;
     let title = loaded.name.clone().unwrap_or_else(|| {
         std::path::Path::new(file)
             .file_stem()
@@ -409,54 +418,31 @@ fn render_plot(file: &str, loaded: &input::Loaded) -> Result<String> {
             .unwrap_or(file)
             .to_string()
     });
-    let draw = |problem: &grasp4::problem::PolygonProblem, prep: &grasp4::problem::Prepared| {
-        let solution = grasp4::method::solver::solve(&prep.problem);
-        render(&PlotInput {
+    match (solved.prepared(), &loaded.kind) {
+        (Some((problem, prep)), _) => render(&PlotInput {
             title: &title,
             problem: &prep.problem,
-            solution: &solution,
+            solution: &solved.solution,
             polygon: Some(PolygonPlot {
                 polygon: &problem.polygon,
                 center: prep.center,
                 contacts: prep.contacts,
                 fourth: prep.fourth,
             }),
-        })
-    };
-    Ok(match &loaded.kind {
-        input::Kind::Wrench(p) => {
-            let solution = grasp4::method::solver::solve(p);
-            render(&PlotInput {
-                title: &title,
-                problem: p,
-                solution: &solution,
-                polygon: None,
-            })
-        }
-        input::Kind::Polygon { problem, prepared } => draw(problem, prepared),
-        input::Kind::AnyEdge { problem, edges } => {
-            // The best edge, as `solve` ranks them: largest Q, ties to the lower index.
-            let best = edges
-                .iter()
-                .flatten()
-                .map(|p| (p, grasp4::method::solver::solve(&p.problem).quality))
-                .fold(
-                    None::<(&grasp4::problem::Prepared, f64)>,
-                    |acc, (p, q)| match acc {
-                        Some((_, bq)) if bq >= q => acc,
-                        _ => Some((p, q)),
-                    },
-                );
-            match best {
-                Some((p, _)) => draw(problem, p),
-                None => anyhow::bail!("no edge of the polygon is long enough for the margin"),
-            }
-        }
-    })
+        }),
+        (None, input::Kind::Wrench(p)) => render(&PlotInput {
+            title: &title,
+            problem: p,
+            solution: &solved.solution,
+            polygon: None,
+        }),
+        (None, _) => unreachable!("polygon inputs have a prepared problem"),
+    }
 }
 
-/// `solve FILE --plot OUT`: the usual record, and the picture of the same problem.
-fn solve_and_plot(task: &SolveTask, c: &Common, out: &std::path::Path) -> Result<ExitCode> {
+/// `solve FILE --plot OUT`: the usual record, and the picture of the same solution (the task
+/// draws it; see [`SolveTask::plot`]).
+fn solve_and_plot(task: &SolveTask, c: &Common) -> Result<ExitCode> {
     let single = c.lines.is_none() && c.files.len() == 1 && !c.files[0].is_dir();
     if !single {
         let _ = writeln!(
@@ -465,32 +451,7 @@ fn solve_and_plot(task: &SolveTask, c: &Common, out: &std::path::Path) -> Result
         );
         return Ok(ExitCode::from(2));
     }
-    let code = run_task(task, c)?;
-    let file = &c.files[0];
-    let name = file.display().to_string();
-    let text = if file.as_os_str() == "-" {
-        // Standard input was consumed by the solve; it cannot be read twice.
-        let _ = writeln!(
-            std::io::stderr(),
-            "grasp4: --plot cannot be used with standard input"
-        );
-        return Ok(ExitCode::from(2));
-    } else {
-        match std::fs::read_to_string(file) {
-            Ok(t) => t,
-            // The solve already reported the problem with the file.
-            Err(_) => return Ok(code),
-        }
-    };
-    let format = match InputFormat::from_path(file) {
-        Ok(f) => f,
-        Err(_) => return Ok(code),
-    };
-    if let Ok(loaded) = input::load_at(&text, format, 1, task.opts) {
-        let svg = render_plot(&name, &loaded)?;
-        write_svg(out, &svg)?;
-    }
-    Ok(code)
+    run_task(task, c)
 }
 
 fn write_svg(path: &std::path::Path, svg: &str) -> Result<()> {
@@ -561,7 +522,8 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
             return Ok(ExitCode::from(2));
         }
     };
-    let svg = render_plot(&name, &loaded)?;
+    let solved = output::Solved::new(&loaded);
+    let svg = render_plot(&name, &solved);
     let png = match args.format {
         Some(f) => f == PictureFormat::Png,
         None => args
@@ -576,15 +538,7 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
     } else {
         write_svg(&args.output, &svg)?;
     }
-    let fc = match &loaded.kind {
-        input::Kind::Wrench(p) => grasp4::method::solver::solve(p).force_closure,
-        input::Kind::Polygon { prepared, .. } => {
-            grasp4::method::solver::solve(&prepared.problem).force_closure
-        }
-        input::Kind::AnyEdge { edges, .. } => edges
-            .iter()
-            .flatten()
-            .any(|p| grasp4::method::solver::solve(&p.problem).force_closure),
-    };
+    // The winning edge has force closure iff some edge has (the ranking puts those first).
+    let fc = solved.solution.force_closure;
     Ok(ExitCode::from(if fc { 0 } else { 1 }))
 }

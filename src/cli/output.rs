@@ -398,6 +398,61 @@ enum Ctx<'a> {
     Wrench(&'a FourthFinger),
 }
 
+/// A loaded `solve` input and its solution: the one place where the command line solves
+/// (parse → build → **solve** → render). The JSON record, the table and the picture are all
+/// drawn from it.
+pub struct Solved<'a> {
+    /// The input.
+    pub loaded: &'a Loaded,
+    /// The solution reported: for `fourth.edge = "any"`, the winning edge's.
+    pub solution: Solution,
+    /// For `fourth.edge = "any"`: every edge's optimum, the ranking and the winner (the
+    /// library's one best-edge rule, `any_edge::rank`).
+    pub any: Option<any_edge::AnyEdge>,
+}
+
+impl<'a> Solved<'a> {
+    /// Solves the loaded problem (every edge, for `fourth.edge = "any"`).
+    pub fn new(loaded: &'a Loaded) -> Self {
+        match &loaded.kind {
+            Kind::Polygon { prepared, .. } => Solved {
+                loaded,
+                solution: solver::solve(&prepared.problem),
+                any: None,
+            },
+            Kind::Wrench(p) => Solved {
+                loaded,
+                solution: solver::solve(p),
+                any: None,
+            },
+            Kind::AnyEdge { edges, .. } => {
+                let any = any_edge::solve_edges(edges);
+                let Some(solution) = any.solutions[any.best].clone() else {
+                    unreachable!("the winning edge has a solution");
+                };
+                Solved {
+                    loaded,
+                    solution,
+                    any: Some(any),
+                }
+            }
+        }
+    }
+
+    /// The prepared polygon problem of the solution shown (the winning edge's for "any"),
+    /// `None` in wrench mode.
+    pub fn prepared(&self) -> Option<(&PolygonProblem, &Prepared)> {
+        match &self.loaded.kind {
+            Kind::Polygon { problem, prepared } => Some((problem, prepared)),
+            Kind::AnyEdge { problem, edges } => {
+                let best = self.any.as_ref().map_or(0, |a| a.best);
+                edges[best].as_ref().map(|p| (&**problem, p))
+            }
+            Kind::Wrench(_) => None,
+        }
+    }
+}
+
 /// One solved input, ready to print.
 pub struct Report<'a> {
     file: &'a str,
@@ -408,41 +463,28 @@ pub struct Report<'a> {
 }
 
 impl<'a> Report<'a> {
-    /// Solves the loaded problem (every edge, for `fourth.edge = "any"`).
-    pub fn new(file: &'a str, loaded: &'a Loaded) -> Self {
+    /// The record of a solved input (the solving is done by [`Solved::new`], once).
+    pub fn new(file: &'a str, solved: &'a Solved<'a>) -> Self {
+        let loaded = solved.loaded;
         let name = loaded.name.as_deref();
-        match &loaded.kind {
-            Kind::Polygon { problem, prepared } => Report {
-                file,
-                name,
-                ctx: Ctx::Polygon { problem, prepared },
-                sol: solver::solve(&prepared.problem),
-                ranking: None,
-            },
-            Kind::Wrench(p) => Report {
-                file,
-                name,
-                ctx: Ctx::Wrench(p),
-                sol: solver::solve(p),
-                ranking: None,
-            },
+        let ctx = match &loaded.kind {
+            Kind::Polygon { problem, prepared } => Ctx::Polygon { problem, prepared },
+            Kind::Wrench(p) => Ctx::Wrench(p),
             Kind::AnyEdge { problem, edges } => {
-                let mut any = any_edge::solve_edges(edges);
-                let best = any.best;
+                let best = solved.any.as_ref().map_or(0, |a| a.best);
                 // `prepare_edges` guarantees one feasible edge, which `best` is.
-                let (Some(prepared), Some(sol)) =
-                    (edges[best].as_ref(), any.solutions[best].take())
-                else {
-                    unreachable!("the winning edge has a solution");
+                let Some(prepared) = edges[best].as_ref() else {
+                    unreachable!("the winning edge is prepared");
                 };
-                Report {
-                    file,
-                    name,
-                    ctx: Ctx::Polygon { problem, prepared },
-                    sol,
-                    ranking: Some(any.ranking),
-                }
+                Ctx::Polygon { problem, prepared }
             }
+        };
+        Report {
+            file,
+            name,
+            ctx,
+            sol: solved.solution.clone(),
+            ranking: solved.any.as_ref().map(|a| a.ranking.clone()),
         }
     }
 

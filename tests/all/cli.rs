@@ -3233,3 +3233,56 @@ fn mutated_inputs_never_panic() {
         );
     }
 }
+
+/// One pipeline: `solve --plot` draws the record it printed (one solve), so it works on
+/// standard input too, and with `fourth.edge = "any"` the picture shows the edge of the record
+/// (the library's one best-edge rule).
+#[test]
+fn solve_plot_draws_the_solved_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = dir.path().join("a.svg");
+    let b = dir.path().join("b.svg");
+    let text = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
+    let r = run(grasp4()
+        .args(["solve", "-", "--plot", a.to_str().unwrap()])
+        .write_stdin(text.clone()));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let r = run(grasp4().args(["plot", "polygons/square.toml", "-o", b.to_str().unwrap()]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(
+        std::fs::read_to_string(&a).unwrap(),
+        std::fs::read_to_string(&b).unwrap()
+    );
+    // "any": the picture is the winning edge's, the same as the record's.
+    let c = dir.path().join("c.svg");
+    let d = dir.path().join("d.svg");
+    let r = run(grasp4().args([
+        "solve",
+        "polygons/hexagon.json",
+        "--fourth-edge",
+        "any",
+        "--plot",
+        c.to_str().unwrap(),
+    ]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let edge = json(&r.stdout)["contact"]["edge"].as_u64().unwrap();
+    // The same problem with that edge given explicitly draws the same picture.
+    let v: Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("polygons/hexagon.json")).unwrap(),
+    )
+    .unwrap();
+    let mut v = v;
+    v["fourth"]["edge"] = Value::from(edge);
+    let f = dir.path().join("hexagon.json");
+    std::fs::write(&f, serde_json::to_string(&v).unwrap()).unwrap();
+    let mut cmd = assert_cmd::cargo::cargo_bin_cmd!("grasp4");
+    let r =
+        run(cmd
+            .current_dir(dir.path())
+            .args(["plot", "hexagon.json", "-o", d.to_str().unwrap()]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(
+        std::fs::read_to_string(&c).unwrap(),
+        std::fs::read_to_string(&d).unwrap()
+    );
+}
