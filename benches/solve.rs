@@ -20,7 +20,7 @@ use common::SplitMix;
 
 /// Seeded random instances with force closure, bucketed by case (index 0 = case 1).
 fn instances(per_case: usize) -> [Vec<FourthFinger>; 4] {
-    let mut rng = SplitMix(0xBE4C_0001);
+    let mut rng = SplitMix::new(0xBE4C_0001);
     let mut out: [Vec<FourthFinger>; 4] = Default::default();
     while out.iter().any(|v| v.len() < per_case) {
         let a: Vec<f64> = (0..4).map(|_| rng.unit() * std::f64::consts::TAU).collect();

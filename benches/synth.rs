@@ -14,7 +14,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("synth_certified_1e-9");
     g.sample_size(20);
     for n in [4usize, 6, 8] {
-        let mut rng = SplitMix(0xB0B0 + n as u64);
+        let mut rng = SplitMix::new(0xB0B0 + n as u64);
         let set: Vec<SynthProblem> = (0..16).map(|_| star(&mut rng, n)).collect();
         g.bench_with_input(BenchmarkId::new("edges", n), &set, |b, set| {
             let mut k = 0;

@@ -35,7 +35,7 @@ fn main() {
         sizes = vec![4, 5, 6, 8, 12, 16, 24, 32, 48, 64];
     }
     for n in sizes {
-        let mut rng = SplitMix(0x5EED_0000 + n as u64);
+        let mut rng = SplitMix::new(0x5EED_0000 + n as u64);
         let (mut times, mut examined, mut boxes) = (Vec::new(), Vec::new(), Vec::new());
         let (mut total, mut certified) = (0, 0);
         for _ in 0..per {

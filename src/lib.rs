@@ -69,6 +69,8 @@ pub mod plot;
 pub mod problem;
 pub mod roots;
 pub mod synth;
+#[doc(hidden)]
+pub mod testing;
 
 pub use error::{Error, ErrorKind};
 pub use geometry::polygon::Polygon;

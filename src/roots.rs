@@ -1111,29 +1111,7 @@ fn bisect(a: f64, b: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// SplitMix64.
-    struct Rng(u64);
-
-    impl Rng {
-        fn next_u64(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^ (z >> 31)
-        }
-        /// Uniform in [0, 1).
-        fn unit(&mut self) -> f64 {
-            (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-        }
-        /// Uniform in [lo, hi).
-        fn range(&mut self, lo: f64, hi: f64) -> f64 {
-            lo + (hi - lo) * self.unit()
-        }
-        fn sign(&mut self) -> f64 {
-            if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
-        }
-    }
+    use crate::testing::Rng;
 
     /// Coefficients (ascending) of `lead · Π (x - r_i)`.
     fn from_roots(roots: &[f64], lead: f64) -> Vec<f64> {
@@ -1233,7 +1211,7 @@ mod tests {
 
     #[test]
     fn known_roots_random() {
-        let mut rng = Rng(0x1234_5678);
+        let mut rng = Rng::new(0x1234_5678);
         let mut max_err = 0.0f64;
         let mut max_ulps_wc = 0.0f64; // well-conditioned roots (cond <= 10)
         let mut max_ulps_rel = 0.0f64; // ulps / (1 + cond)
@@ -1317,7 +1295,7 @@ mod tests {
 
     #[test]
     fn random_multiple_roots_reported_once() {
-        let mut rng = Rng(99);
+        let mut rng = Rng::new(99);
         let mut max_err = 0.0f64;
         for _ in 0..3000 {
             let rs = 10f64.powf(rng.range(-2.0, 2.0));
@@ -1477,7 +1455,7 @@ mod tests {
     /// distance to the Schur root, max residual).
     fn schur_cross_check(n: usize, seed: u64) -> (usize, usize, f64, f64) {
         use nalgebra::{Matrix4, Schur};
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let (mut checked, mut schur_roots) = (0usize, 0usize);
         let mut max_err = 0.0f64;
         let mut max_resid = 0.0f64;
@@ -1572,7 +1550,7 @@ mod tests {
     /// above rounding) holds a real root, and a reported root must lie in it.
     #[test]
     fn cross_check_sign_changes() {
-        let mut rng = Rng(4242);
+        let mut rng = Rng::new(4242);
         let (mut cells, mut instances) = (0usize, 0usize);
         for inst in 0..12_000 {
             let mut c = [0.0; 5];
@@ -1624,7 +1602,7 @@ mod tests {
     /// on finite intervals must never drop a root).
     #[test]
     fn narrow_intervals() {
-        let mut rng = Rng(31);
+        let mut rng = Rng::new(31);
         for _ in 0..4000 {
             let deg = 3 + (rng.next_u64() % 2) as usize;
             let mut r: Vec<f64> = (0..deg).map(|_| rng.sign() * rng.range(0.1, 3.0)).collect();
@@ -1686,7 +1664,7 @@ mod tests {
                 assert!((g - w).abs() < 1e-6, "c4 = {c4}: {got:?}");
             }
         }
-        let mut rng = Rng(77);
+        let mut rng = Rng::new(77);
         let mut max_pair = 0.0f64;
         for _ in 0..4000 {
             let big = rng.sign() * 10f64.powf(rng.range(3.0, 12.0));

@@ -5,19 +5,8 @@
 use grasp4::geometry::polygon::Polygon;
 use grasp4::synth::SynthProblem;
 
-/// SplitMix64: reproducible from its seed.
-pub struct SplitMix(pub u64);
-
-impl SplitMix {
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+/// The crate's seeded generator (SplitMix64), the one every test and benchmark draws from.
+pub use grasp4::testing::Rng as SplitMix;
 
 /// A random star-shaped (generally non-convex) polygon with `n` vertices: jittered angles
 /// `(k + 0.8 u_k) 2π/n` (so consecutive vertices are at least 0.2·2π/n apart) at radii in

@@ -123,6 +123,7 @@ fn min_support(pts: &[[f64; 3]]) -> (f64, Option<[f64; 3]>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::Rng;
     use std::f64::consts::PI;
 
     #[test]
@@ -169,11 +170,8 @@ mod tests {
     /// Lemma 1: Q ≤ Q_f.
     #[test]
     fn lemma1_holds() {
-        let mut s = 3u64;
-        let mut next = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1);
-            ((s >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut rng = Rng::new(3);
+        let mut next = || rng.unit();
         for _ in 0..2000 {
             let w: Vec<Wrench> = (0..5)
                 .map(|_| Wrench::new(next() * 6.3, next() * 2.0 - 1.0))

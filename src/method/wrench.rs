@@ -432,23 +432,17 @@ pub fn det_wrenches(w1: Wrench, w2: Wrench, w3: Wrench) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*state >> 11) as f64) / ((1u64 << 53) as f64)
-    }
+    use crate::testing::Rng;
 
     /// The reading of k1…k7 reproduces the direct distance |det| / |normal| (eq. (3)).
     #[test]
     fn k_constants_match_direct_plane_distance() {
-        let mut s = 7u64;
+        let mut s = Rng::new(7);
         for _ in 0..10_000 {
-            let w1 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
-            let w2 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
-            let a3 = lcg(&mut s) * 6.3;
-            let t3 = lcg(&mut s) * 10.0 - 5.0;
+            let w1 = Wrench::new(s.unit() * 6.3, s.unit() * 4.0 - 2.0);
+            let w2 = Wrench::new(s.unit() * 6.3, s.unit() * 4.0 - 2.0);
+            let a3 = s.unit() * 6.3;
+            let t3 = s.unit() * 10.0 - 5.0;
             let w3 = Wrench::new(a3, t3);
             let d = FaceDistance::new(w1, w2, a3, 1.0);
             let n = cross3(
@@ -474,24 +468,36 @@ mod tests {
         assert!((d.eval(-1e9) + l).abs() < 1e-6);
     }
 
-    /// Eq. (11): the stationary point is where the derivative vanishes.
+    /// Eq. (11): the stationary point is an extremum of D — at every step h from 1e-3 down to
+    /// 1e-7 (relative), D(τ_M) is at or beyond both neighbours D(τ_M ± h). (A central difference
+    /// does not resolve faces whose k7 is tiny: D then has a sharp minimum of width ~k7.)
     #[test]
-    fn stationary_point_has_zero_derivative() {
-        let mut s = 11u64;
+    fn stationary_point_is_an_extremum() {
+        let mut s = Rng::new(11);
+        let mut checked = 0;
         for _ in 0..1000 {
-            let w1 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
-            let w2 = Wrench::new(lcg(&mut s) * 6.3, lcg(&mut s) * 4.0 - 2.0);
-            let d = FaceDistance::new(w1, w2, lcg(&mut s) * 6.3, 1.0);
-            if let Some(t) = d.stationary() {
-                if t.abs() > 1e4 {
-                    continue;
-                }
-                let h = 1e-5 * (1.0 + t.abs());
-                let deriv = (d.eval(t + h) - d.eval(t - h)) / (2.0 * h);
-                let scale = (d.eval(t + h).abs() + d.eval(t - h).abs()) / h;
-                assert!(deriv.abs() <= 1e-6 * scale.max(1.0), "D'({t}) = {deriv}");
+            let w1 = Wrench::new(s.unit() * 6.3, s.unit() * 4.0 - 2.0);
+            let w2 = Wrench::new(s.unit() * 6.3, s.unit() * 4.0 - 2.0);
+            let d = FaceDistance::new(w1, w2, s.unit() * 6.3, 1.0);
+            let Some(t) = d.stationary() else { continue };
+            if t.abs() > 1e4 {
+                continue;
             }
+            let m = d.eval(t);
+            let noise = 1e-14 * (1.0 + m.abs());
+            for e in [1e-3, 1e-4, 1e-5, 1e-6, 1e-7] {
+                let h = e * (1.0 + t.abs());
+                let (l, r) = (d.eval(t - h), d.eval(t + h));
+                let is_max = m >= l - noise && m >= r - noise;
+                let is_min = m <= l + noise && m <= r + noise;
+                assert!(
+                    is_max || is_min,
+                    "τ_M = {t} is no extremum at h = {h}: {l} {m} {r} ({w1:?} {w2:?} {d:?})"
+                );
+            }
+            checked += 1;
         }
+        assert!(checked > 500, "{checked}");
     }
 
     #[test]

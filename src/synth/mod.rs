@@ -893,23 +893,17 @@ fn maxmin_affine(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn lcg(s: &mut u64) -> f64 {
-        *s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*s >> 11) as f64) / ((1u64 << 53) as f64)
-    }
+    use crate::testing::Rng;
 
     /// The face functions reproduce Q: with σ the orientation, Q = min_F σ β_F / |n_F| when all
     /// are positive, for one of σ = ±1.
     #[test]
     fn faces_reproduce_quality() {
-        let mut s = 5u64;
+        let mut s = Rng::new(5);
         let mut checked = 0;
         for _ in 0..5000 {
-            let alphas: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) * std::f64::consts::TAU);
-            let tau: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) * 2.0 - 1.0);
+            let alphas: [f64; 4] = std::array::from_fn(|_| s.unit() * std::f64::consts::TAU);
+            let tau: [f64; 4] = std::array::from_fn(|_| s.unit() * 2.0 - 1.0);
             let f = Faces::new(&alphas);
             let dot = |a: &[f64; 4]| (0..4).map(|k| a[k] * tau[k]).sum::<f64>();
             let q = quality_value(&std::array::from_fn::<_, 4, _>(|i| {
@@ -936,14 +930,14 @@ mod tests {
     /// The simplex's max–min over a box is not beaten by random points and is attained.
     #[test]
     fn maxmin_affine_is_optimal() {
-        let mut s = 9u64;
+        let mut s = Rng::new(9);
         for _ in 0..2000 {
             let g: [[f64; 4]; 4] =
-                std::array::from_fn(|_| std::array::from_fn(|_| lcg(&mut s) * 2.0 - 1.0));
-            let h: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) - 0.5);
+                std::array::from_fn(|_| std::array::from_fn(|_| s.unit() * 2.0 - 1.0));
+            let h: [f64; 4] = std::array::from_fn(|_| s.unit() - 0.5);
             let bx: [Interval; 4] = std::array::from_fn(|_| {
-                let a = lcg(&mut s) * 2.0 - 1.0;
-                Interval::new(a, a + lcg(&mut s))
+                let a = s.unit() * 2.0 - 1.0;
+                Interval::new(a, a + s.unit())
             });
             let (v, x, status) = maxmin_affine(&g, &h, &bx, LP_MAX_PIVOTS);
             assert_eq!(status, LpStatus::Optimal);
@@ -957,7 +951,7 @@ mod tests {
                 assert!(bx[k].contains(x[k]));
             }
             for _ in 0..200 {
-                let t: [f64; 4] = std::array::from_fn(|k| bx[k].min + lcg(&mut s) * bx[k].len());
+                let t: [f64; 4] = std::array::from_fn(|k| bx[k].min + s.unit() * bx[k].len());
                 assert!(
                     val(&t) <= v + 1e-9,
                     "random point {} beats simplex {v}",
@@ -970,14 +964,14 @@ mod tests {
     /// The linear relaxation contains every grasp with Q ≥ t (it is a relaxation).
     #[test]
     fn relaxation_is_valid() {
-        let mut s = 13u64;
+        let mut s = Rng::new(13);
         for _ in 0..3000 {
             let alphas: [f64; 4] = std::array::from_fn(|k| {
-                (k as f64 * std::f64::consts::FRAC_PI_2 + lcg(&mut s) - 0.5)
+                (k as f64 * std::f64::consts::FRAC_PI_2 + s.unit() - 0.5)
                     .rem_euclid(std::f64::consts::TAU)
             });
-            let c: [f64; 4] = std::array::from_fn(|_| lcg(&mut s) - 0.5);
-            let tau: [f64; 4] = std::array::from_fn(|k| c[k] + 0.3 * (lcg(&mut s) - 0.5));
+            let c: [f64; 4] = std::array::from_fn(|_| s.unit() - 0.5);
+            let tau: [f64; 4] = std::array::from_fn(|k| c[k] + 0.3 * (s.unit() - 0.5));
             let q = quality_value(&std::array::from_fn::<_, 4, _>(|i| {
                 Wrench::new(alphas[i], tau[i])
             }));

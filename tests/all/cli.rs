@@ -3150,13 +3150,8 @@ fn mutated_inputs_never_panic() {
         "3",
         "99999999999999999999",
     ];
-    let mut state = 0x1234_5678_9abc_def0u64;
-    let mut next = |n: usize| {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((state >> 33) as usize) % n
-    };
+    let mut rng = crate::rng::Rng::new(0x1234_5678_9abc_def0);
+    let mut next = |n: usize| rng.below(n);
     let mut lines = Vec::new();
     for k in 0..3000 {
         let src = if k % 3 == 0 { wrench } else { base };

@@ -499,19 +499,9 @@ mod tests {
 
     const TAU3: f64 = 2.0 * PI / 3.0;
 
-    /// Deterministic pseudo-random numbers (xorshift), to avoid any dependency.
-    struct Rng(u64);
-    impl Rng {
-        fn next_f64(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn range(&mut self, a: f64, b: f64) -> f64 {
-            a + (b - a) * self.next_f64()
-        }
-    }
+    // benches/solve.rs includes this file, without a test harness: its tests are not built there.
+    #[allow(unused_imports)]
+    use grasp4::testing::Rng;
 
     /// Hand formula for the symmetric case: three wrenches at angles 0, 2π/3, 4π/3 with torque
     /// 1/2 (their plane z = 1/2 is at distance 1/2; the vertical faces through the fourth point
@@ -683,9 +673,9 @@ mod tests {
 
     #[test]
     fn permutation_invariance() {
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut rng = Rng::new(0x9e37_79b9_7f4a_7c15);
         for _ in 0..200 {
-            let n = 4 + (rng.next_f64() * 5.0) as usize; // 4..=8
+            let n = 4 + (rng.unit() * 5.0) as usize; // 4..=8
             let w: Vec<(f64, f64)> = (0..n)
                 .map(|_| (rng.range(0.0, 2.0 * PI), rng.range(-1.5, 1.5)))
                 .collect();
@@ -701,7 +691,7 @@ mod tests {
             for _ in 0..5 {
                 let mut v = w.clone();
                 for i in (1..n).rev() {
-                    let j = (rng.next_f64() * (i + 1) as f64) as usize;
+                    let j = (rng.unit() * (i + 1) as f64) as usize;
                     v.swap(i, j.min(i));
                 }
                 assert!((quality(&v) - q).abs() < 1e-12);
@@ -711,7 +701,7 @@ mod tests {
 
     #[test]
     fn tetra_path_matches_general_enumeration() {
-        let mut rng = Rng(12345);
+        let mut rng = Rng::new(12345);
         let mut positive = 0;
         for _ in 0..20000 {
             let w: Vec<(f64, f64)> = (0..4)
@@ -764,10 +754,10 @@ mod tests {
 
     #[test]
     fn general_enumeration_matches_support_function_definition() {
-        let mut rng = Rng(777);
+        let mut rng = Rng::new(777);
         let mut n_pos = 0;
         for _ in 0..300 {
-            let n = 4 + (rng.next_f64() * 7.0) as usize; // 4..=10
+            let n = 4 + (rng.unit() * 7.0) as usize; // 4..=10
             let w: Vec<(f64, f64)> = (0..n)
                 .map(|_| (rng.range(0.0, 2.0 * PI), rng.range(-1.0, 1.0)))
                 .collect();
@@ -800,7 +790,7 @@ mod tests {
 
     #[test]
     fn best_fourth_consistent_with_sampling_and_fc() {
-        let mut rng = Rng(4242);
+        let mut rng = Rng::new(4242);
         let mut checked = 0;
         for _ in 0..300 {
             let fixed = [

@@ -582,13 +582,8 @@ fn gallery_is_up_to_date() {
 /// ranges) always give well-formed pictures with finite coordinates and the marker on the axes.
 #[test]
 fn random_problems_render_well_formed() {
-    let mut state = 0x5eed_u64;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((state >> 11) as f64) / ((1u64 << 53) as f64)
-    };
+    let mut rng = crate::rng::Rng::new(0x5eed);
+    let mut next = || rng.unit();
     let (mut with, mut without) = (0, 0);
     for k in 0..300 {
         let mut fixed = [(0.0, 0.0); 3];

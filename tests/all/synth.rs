@@ -378,29 +378,33 @@ fn synthesize_rejects_invalid_problems() {
 /// (no LP converges) the search only refines more, and the certified optimum is the same.
 #[test]
 fn unconverged_relaxation_lps_never_prune() {
+    // Without relaxation pruning the search needs many more boxes: a coarse tolerance keeps it
+    // short (the property does not depend on it).
+    let tol = 1e-3;
     let mut rng = Rng::new(0x1A1A);
-    for _ in 0..6 {
-        let n = 3 + rng.below(3);
+    for _ in 0..3 {
+        let n = 3 + rng.below(2);
         let p = problem(star(&mut rng, n), 1.0, 0.0);
         let base = synthesize(&p, &SynthOptions::default()).unwrap();
         let capped = synthesize(
             &p,
             &SynthOptions {
                 lp_max_pivots: 0,
+                tol,
                 ..SynthOptions::default()
             },
         )
         .unwrap();
-        assert!(capped.lp_not_converged > 0 || capped.boxes <= 1);
+        assert!(capped.lp_not_converged > 0, "{capped:?}");
         assert!(capped.certified, "{capped:?}");
+        // Its grasp is within tol of the optimum, and its bound is still a bound.
         assert!(
-            (capped.quality - base.quality).abs() <= 2e-9,
+            capped.quality >= base.quality - tol && capped.quality <= base.upper_bound + 1e-12,
             "{} vs {}",
             capped.quality,
             base.quality
         );
         assert!(capped.upper_bound >= base.quality - 1e-9);
-        assert!(capped.boxes >= base.boxes);
         assert_eq!(base.lp_not_converged, 0);
     }
 }

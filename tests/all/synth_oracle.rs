@@ -1080,23 +1080,7 @@ pub fn best_grasp_starts(
 // random polygons
 // ---------------------------------------------------------------------------------------------
 
-struct SmRng(u64);
-
-impl SmRng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
+use crate::rng::Rng as SmRng;
 
 /// Random simple polygon, counter-clockwise, deterministic in `seed`: `n` sorted random angles
 /// around the origin (consecutive gaps in [min(0.05, pi/n), pi - 0.05]) with radius 1 when
@@ -1105,7 +1089,7 @@ impl SmRng {
 /// scale in [0.5, 2] and translation in [-3, 3]^2.
 pub fn random_polygon(seed: u64, n: usize, convex: bool) -> Vec<[f64; 2]> {
     assert!(n >= 3);
-    let mut rng = SmRng(seed ^ 0x005E_ED0F_5A17_0000 ^ ((n as u64) << 48) ^ (convex as u64));
+    let mut rng = SmRng::new(seed ^ 0x005E_ED0F_5A17_0000 ^ ((n as u64) << 48) ^ (convex as u64));
     let min_gap = 0.05f64.min(PI / n as f64);
     let angles = loop {
         let mut a: Vec<f64> = (0..n).map(|_| rng.range(0.0, 2.0 * PI)).collect();
@@ -1282,7 +1266,7 @@ mod tests {
 
     #[test]
     fn wrench_quality_permutation_invariant_and_matches_tetra_path() {
-        let mut rng = SmRng(7);
+        let mut rng = SmRng::new(7);
         let mut positive = 0;
         for _ in 0..300 {
             let n = 4 + (rng.next_u64() % 5) as usize;
@@ -1495,7 +1479,7 @@ mod tests {
         for seed in 0..40u64 {
             let v = random_polygon(seed, 5, seed % 3 == 0);
             let tab = edge_table(&v, Lambda::Gyration, None, 0.0);
-            let mut rng = SmRng(seed + 100);
+            let mut rng = SmRng::new(seed + 100);
             let ed: [usize; 4] = std::array::from_fn(|_| (rng.next_u64() % 5) as usize);
             let e = [tab[ed[0]], tab[ed[1]], tab[ed[2]], tab[ed[3]]];
             let x: [f64; 4] = std::array::from_fn(|_| rng.range(0.1, 0.9));
