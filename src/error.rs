@@ -27,6 +27,7 @@ impl Error {
 }
 
 /// What is wrong.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub enum ErrorKind {
     /// The polygon is not a valid simple polygon.

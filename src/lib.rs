@@ -22,7 +22,7 @@
 //!     polygon: plate.clone(),
 //!     lambda: Lambda::default(), // the radius of gyration: the same answer in every unit
 //!     center: None,              // the area centroid
-//!     fingers: vec![
+//!     fingers: [
 //!         ContactSpec::At { edge: 0, at: 0.3 }, // 30 % along the bottom edge
 //!         ContactSpec::At { edge: 1, at: 0.6 },
 //!         ContactSpec::At { edge: 2, at: 0.5 },
@@ -59,6 +59,8 @@
 //! | [`interval`] | — | closed, possibly unbounded intervals |
 //! | [`math`] | — | named tolerances |
 //! | [`error`] | — | the library's error type |
+
+#![warn(missing_docs)]
 
 pub mod error;
 pub mod geometry;

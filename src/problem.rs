@@ -67,7 +67,7 @@ pub struct PolygonProblem {
     /// Centre of mass; `None` = area centroid.
     pub center: Option<[f64; 2]>,
     /// The three fixed contacts.
-    pub fingers: Vec<ContactSpec>,
+    pub fingers: [ContactSpec; 3],
     /// The edge for the fourth finger.
     pub fourth_edge: usize,
     /// Security distance kept free at both ends of the fourth edge (object units).
@@ -279,12 +279,6 @@ pub fn lambda_and_center(
 /// of the fourth edge.
 pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
     let polygon = &p.polygon;
-    if p.fingers.len() != 3 {
-        return Err(Error::new(
-            "fingers",
-            ErrorKind::FingerCount(p.fingers.len()),
-        ));
-    }
     let (lambda, center) = lambda_and_center(polygon, p.lambda, p.center)?;
     let mut contacts = [Contact {
         edge: 0,

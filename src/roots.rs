@@ -182,6 +182,7 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// // x⁴ + 1 has no real roots.
 /// assert!(real_roots_in(&[1.0, 0.0, 0.0, 0.0, 1.0], -10.0, 10.0).is_empty());
 /// ```
+#[must_use]
 pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
     let mut res = Roots::default();
     if lo.is_nan() || hi.is_nan() || lo > hi {
@@ -356,6 +357,7 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
 ///     assert!((x - want).abs() < 1e-14);
 /// }
 /// ```
+#[must_use]
 pub fn real_roots(c: &[f64]) -> Roots {
     real_roots_in(c, f64::NEG_INFINITY, f64::INFINITY)
 }

@@ -122,7 +122,9 @@ pub fn load(path: &Path) -> Result<Option<Loaded>, String> {
             polygon: polygon.clone(),
             lambda,
             center,
-            fingers: specs,
+            fingers: specs
+                .try_into()
+                .map_err(|v: Vec<ContactSpec>| format!("expected 3 fingers, found {}", v.len()))?,
             fourth_edge: edge as usize,
             margin,
         })

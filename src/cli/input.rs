@@ -467,6 +467,9 @@ fn build(
                     "missing: give the edge for the fourth finger",
                 ));
             };
+            let specs: [ContactSpec; 3] = specs.try_into().map_err(|v: Vec<ContactSpec>| {
+                Error::new("fingers", ErrorKind::FingerCount(v.len()))
+            })?;
             let mut problem = PolygonProblem {
                 polygon,
                 lambda: lambda.map(|l| l.0).unwrap_or_default(),

@@ -36,6 +36,7 @@ use crate::math::{EPS_ON_BOUNDARY, cross2, sub2, wrap_angle};
 pub const EPS_ZERO_AREA: f64 = 1e-12;
 
 /// Why a vertex list is not a valid simple polygon.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub enum PolygonError {
     /// Fewer than three vertices were given.
@@ -79,6 +80,7 @@ pub const MIN_SCALE: f64 = 1e-100;
 pub const MAX_SCALE: f64 = 1e100;
 
 /// Why a point could not be placed on the polygon boundary by [`Polygon::locate`].
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub enum LocateError {
     /// No edge is within the boundary tolerance of the point.

@@ -60,6 +60,7 @@ pub struct Ranked {
 /// The edges best first: force-closure edges by Q descending (Q within [`EPS_QUALITY`]
 /// relative of the best of its group counts as a tie, broken by the lower edge index), then the
 /// others in edge order. `solutions[e]` is edge `e`'s solution, `None` when it is infeasible.
+#[must_use]
 pub fn rank(solutions: &[Option<&Solution>]) -> Vec<Ranked> {
     let entry = |edge: usize, s: Option<&Solution>| match s {
         Some(s) if s.force_closure => Ranked {
@@ -99,6 +100,7 @@ pub fn rank(solutions: &[Option<&Solution>]) -> Vec<Ranked> {
 }
 
 /// The optimum on every edge.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnyEdge {
     /// Edge `e`'s solution (`None`: too short for the margin).
@@ -110,6 +112,32 @@ pub struct AnyEdge {
 }
 
 /// Solves the fourth-finger problem on every edge of [`prepare_edges`].
+///
+/// # Example
+/// ```
+/// use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, prepare_edges, solve_edges};
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let problem = PolygonProblem {
+///     polygon: Polygon::new(vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]])?,
+///     lambda: Lambda::default(),
+///     center: None,
+///     fingers: [
+///         ContactSpec::At { edge: 0, at: 0.3 },
+///         ContactSpec::At { edge: 1, at: 0.6 },
+///         ContactSpec::At { edge: 2, at: 0.5 },
+///     ],
+///     fourth_edge: 0, // not used: every edge is tried
+///     margin: 0.0,
+/// };
+/// let any = solve_edges(&prepare_edges(&problem)?);
+/// assert_eq!(any.ranking.len(), 4); // every edge, best first
+/// assert_eq!(any.ranking[0].edge, any.best);
+/// assert!(any.solutions[any.best].as_ref().unwrap().force_closure);
+/// # Ok(())
+/// # }
+/// ```
+#[must_use]
 pub fn solve_edges(edges: &[Option<Prepared>]) -> AnyEdge {
     let solutions: Vec<Option<Solution>> = edges
         .iter()
@@ -139,7 +167,7 @@ mod tests {
             polygon: Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap(),
             lambda: Lambda::Value(1.0),
             center: None,
-            fingers: vec![
+            fingers: [
                 ContactSpec::At { edge: 0, at: 0.3 },
                 ContactSpec::At { edge: 1, at: 0.6 },
                 ContactSpec::At { edge: 2, at: 0.5 },

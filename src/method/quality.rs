@@ -19,6 +19,7 @@ use crate::method::force::ForceSpace;
 use crate::method::wrench::Wrench;
 
 /// Q and where it is attained.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct QualityReport {
     /// The Ferrari–Canny Q (0 without force closure).
@@ -37,6 +38,26 @@ pub struct QualityReport {
 }
 
 /// The Ferrari–Canny Q of a set of wrenches (eq. (2)), with its binding face.
+///
+/// # Example
+/// Four fingers a quarter turn apart with torques ±1: Q = 1/√5 (every face is the plane
+/// 2y + z = 1 up to symmetry).
+///
+/// ```
+/// use grasp4::{Wrench, quality};
+/// use std::f64::consts::PI;
+///
+/// let w = [
+///     Wrench::new(0.0, 1.0),
+///     Wrench::new(PI / 2.0, -1.0),
+///     Wrench::new(PI, 1.0),
+///     Wrench::new(1.5 * PI, -1.0),
+/// ];
+/// let r = quality(&w);
+/// assert!(r.force_closure && (r.quality - 1.0 / 5f64.sqrt()).abs() < 1e-12);
+/// assert!(r.quality <= r.q_f); // Lemma 1
+/// ```
+#[must_use]
 pub fn quality(wrenches: &[Wrench]) -> QualityReport {
     let pts: Vec<[f64; 3]> = wrenches.iter().map(|w| w.vector()).collect();
     let q_f = ForceSpace::new(&wrenches.iter().map(|w| w.alpha).collect::<Vec<_>>()).q_f;
@@ -71,6 +92,7 @@ pub fn quality(wrenches: &[Wrench]) -> QualityReport {
 }
 
 /// Just the number: `quality(w).quality`.
+#[must_use]
 pub fn quality_value(wrenches: &[Wrench]) -> f64 {
     let pts: Vec<[f64; 3]> = wrenches.iter().map(|w| w.vector()).collect();
     let (h, n) = min_support(&pts);

@@ -32,6 +32,7 @@ use crate::problem::FourthFinger;
 use crate::roots::Roots;
 
 /// Why no force-closure position exists on the fourth edge.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NoForceClosure {
     /// The four forces do not positively span the plane (Q_f = 0): no torques can help.
@@ -90,6 +91,7 @@ pub struct Candidate {
 }
 
 /// The solution of one fourth-finger problem.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
     /// Whether a force-closure position exists (Q > 0 at `tau`).
@@ -178,12 +180,51 @@ fn constant_face(fixed: &[Wrench; 3], alpha4: f64, face: &FaceDistance, p: usize
 /// # Behaviour
 /// Never fails: a problem without force closure is a [`Solution`] with `force_closure` false and
 /// a `reason`.
+///
+/// # Example
+/// The paper's example of Case 3 (§IV), in wrench space:
+///
+/// ```
+/// use grasp4::{FourthFinger, Interval, Wrench, solve};
+///
+/// let problem = FourthFinger {
+///     fixed: [
+///         Wrench::new(0.0, 0.2),
+///         Wrench::new(2.7744, 1.0),
+///         Wrench::new(1.5708, 0.4),
+///     ],
+///     alpha: 4.1123,
+///     edge_range: Interval::new(-2.4630, -0.1609),
+/// };
+/// let s = solve(&problem);
+/// assert_eq!(s.class.unwrap().case.number(), 3);
+/// assert!((s.tau.unwrap() - -0.9387).abs() < 1e-4 && (s.quality - 0.1674).abs() < 1e-4);
+/// // The paper's own procedure agrees here.
+/// assert_eq!(s.paper.unwrap().tau, s.tau.unwrap());
+/// ```
+#[must_use]
 pub fn solve(problem: &FourthFinger) -> Solution {
     solve_impl(problem, true)
 }
 
 /// [`solve`] without the comparison with the paper's procedure (`paper` and `paper_quality`
 /// are `None`): the same optimum, for hot loops (synthesis, planners).
+///
+/// # Example
+/// ```
+/// use grasp4::{FourthFinger, Interval, Wrench, solve, solve_optimum};
+///
+/// let problem = FourthFinger {
+///     fixed: [Wrench::new(0.0, -0.2), Wrench::new(4.9574, 0.5), Wrench::new(2.7744, 1.0)],
+///     alpha: 4.1123,
+///     edge_range: Interval::new(-2.4630, -0.1609),
+/// };
+/// let fast = solve_optimum(&problem);
+/// assert!(fast.paper.is_none());
+/// assert_eq!(fast.tau, solve(&problem).tau); // the paper's Case 1: the end of the edge
+/// assert_eq!(fast.tau, Some(-2.4630));
+/// ```
+#[must_use]
 pub fn solve_optimum(problem: &FourthFinger) -> Solution {
     solve_impl(problem, false)
 }

@@ -304,6 +304,21 @@ fn object_fit(pp: &PolygonPlot) -> ObjectTransform {
 /// (wrench mode). Right: the distances to the faces of P_w as functions of τ4 with Q, R_fc,
 /// R_edge and the optimum (Figs. 4a and 5a). Without force closure the curves and ranges are
 /// still drawn, without an optimum, under a note `no force closure: <reason>`.
+///
+/// # Example
+/// ```
+/// use grasp4::{FourthFinger, Interval, PlotInput, Wrench, render, solve};
+///
+/// let problem = FourthFinger {
+///     fixed: [Wrench::new(0.0, 0.2), Wrench::new(2.7744, 1.0), Wrench::new(1.5708, 0.4)],
+///     alpha: 4.1123,
+///     edge_range: Interval::new(-2.4630, -0.1609),
+/// };
+/// let solution = solve(&problem);
+/// let svg = render(&PlotInput { title: "case 3", problem: &problem, solution: &solution, polygon: None });
+/// assert!(svg.starts_with("<?xml") && svg.trim_end().ends_with("</svg>"));
+/// ```
+#[must_use]
 pub fn render(input: &PlotInput) -> String {
     let mut s = Svg::default();
     let sol = input.solution;

@@ -138,6 +138,7 @@ pub struct EdgeSets {
 }
 
 /// The result of a synthesis.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthResult {
     /// Whether some placement has force closure.
@@ -444,6 +445,24 @@ impl SynthProblem {
     }
 }
 
+/// # Example
+/// The unit square, λ = 1: the optimum is 1/(2√2), certified.
+///
+/// ```
+/// use grasp4::{Polygon, SynthOptions, SynthProblem, synthesize};
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let polygon = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])?;
+/// let center = polygon.centroid();
+/// let problem = SynthProblem { polygon, lambda: 1.0, center, margin: 0.0 };
+/// let r = synthesize(&problem, &SynthOptions::default())?;
+/// assert!(r.certified && r.upper_bound - r.quality <= 1e-9);
+/// assert!((r.quality - 0.125f64.sqrt()).abs() < 1e-9);
+/// assert_eq!(r.contacts.len(), 4);
+/// # Ok(())
+/// # }
+/// ```
+///
 /// Finds the placement of four fingers with the largest Q, with a proven upper bound.
 ///
 /// # Errors
@@ -787,6 +806,7 @@ impl Faces {
 /// `max over τ in the box of min_F (g_F·τ + h_F)` and a maximiser, by a dense simplex (Bland's
 /// rule) on the 8 × 13 tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
 /// How the small simplex of the linear relaxation (docs/synthesis.md, B3) ended.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LpStatus {
     /// No improving column is left: the value is the maximum (up to rounding).

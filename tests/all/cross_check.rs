@@ -90,12 +90,10 @@ fn polygon_instance(rng: &mut Rng, size: f64, offset: [f64; 2], lambda: f64) -> 
         let Ok(polygon) = Polygon::new(v) else {
             continue;
         };
-        let fingers = (0..3)
-            .map(|_| ContactSpec::At {
-                edge: rng.below(n),
-                at: rng.range(0.0, 1.0),
-            })
-            .collect();
+        let fingers = std::array::from_fn(|_| ContactSpec::At {
+            edge: rng.below(n),
+            at: rng.range(0.0, 1.0),
+        });
         let problem = PolygonProblem {
             polygon,
             lambda: Lambda::Value(lambda),

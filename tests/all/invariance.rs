@@ -106,14 +106,12 @@ fn solve_is_invariant_under_motion_scaling_relabelling() {
         if checked >= 150 {
             break;
         }
-        let fingers: Vec<ContactSpec> = (0..3)
-            .map(|_| ContactSpec::At {
-                edge: rng.below(6),
-                at: rng.range(0.0, 1.0),
-            })
-            .collect();
+        let fingers: [ContactSpec; 3] = std::array::from_fn(|_| ContactSpec::At {
+            edge: rng.below(6),
+            at: rng.range(0.0, 1.0),
+        });
         let fourth = rng.below(6);
-        let make = |v: Vec<[f64; 2]>, f: Vec<ContactSpec>| PolygonProblem {
+        let make = |v: Vec<[f64; 2]>, f: [ContactSpec; 3]| PolygonProblem {
             polygon: Polygon::new(v).unwrap(),
             lambda: Lambda::Gyration,
             center: None,
@@ -121,7 +119,7 @@ fn solve_is_invariant_under_motion_scaling_relabelling() {
             fourth_edge: fourth,
             margin: 0.0,
         };
-        let p0 = prepare(&make(base.clone(), fingers.clone())).unwrap();
+        let p0 = prepare(&make(base.clone(), fingers)).unwrap();
         let s0 = solve(&p0.problem);
         let rot = rng.range(0.0, TAU);
         let scale = rng.range(0.2, 5.0);
@@ -130,10 +128,10 @@ fn solve_is_invariant_under_motion_scaling_relabelling() {
             .iter()
             .map(|&p| transform(p, rot, scale, shift))
             .collect();
-        let mut relabelled = fingers.clone();
+        let mut relabelled = fingers;
         relabelled.rotate_left(1 + rng.below(2));
         for (what, v, f) in [
-            ("moved", moved, fingers.clone()),
+            ("moved", moved, fingers),
             ("relabelled", base.clone(), relabelled),
         ] {
             let p1 = prepare(&make(v, f)).unwrap();

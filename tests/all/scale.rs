@@ -98,7 +98,7 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
             polygon: Polygon::new(v.iter().map(|p| [p[0] * s, p[1] * s]).collect()).unwrap(),
             lambda: Lambda::Value(s),
             center: None,
-            fingers: vec![
+            fingers: [
                 ContactSpec::At { edge: 2, at: 0.29 },
                 ContactSpec::At { edge: 1, at: 0.37 },
                 ContactSpec::At { edge: 3, at: 0.68 },
@@ -277,12 +277,10 @@ fn random_polygons_are_scale_invariant() {
                 [0.3 + r * a.cos(), -0.2 + r * a.sin()]
             })
             .collect();
-        let fingers: Vec<ContactSpec> = (0..3)
-            .map(|_| ContactSpec::At {
-                edge: rng.below(n),
-                at: rng.range(0.0, 1.0),
-            })
-            .collect();
+        let fingers: [ContactSpec; 3] = std::array::from_fn(|_| ContactSpec::At {
+            edge: rng.below(n),
+            at: rng.range(0.0, 1.0),
+        });
         let fourth = rng.below(n);
         let gyration = k % 2 == 0;
         if Polygon::new(v.clone()).is_err() {
@@ -298,7 +296,7 @@ fn random_polygons_are_scale_invariant() {
                     Lambda::Value(0.8 * s)
                 },
                 center: None,
-                fingers: fingers.clone(),
+                fingers,
                 fourth_edge: fourth,
                 margin: 0.01 * s,
             };
