@@ -1067,18 +1067,35 @@ mod tests {
         assert_eq!(torque([0.5, 0.0], nrm, c, 1.0), 0.0);
     }
 
+    /// A 3,000-vertex star (radii alternating 1 and 0.9) is validated as simple, and its area,
+    /// centroid and radius of gyration match the closed forms: n triangles of area
+    /// ½ · 1 · 0.9 · sin(2π/n) about the origin, centroid at the origin by symmetry. (Speed is
+    /// measured in the benchmarks, not here.)
     #[test]
-    fn many_vertices_is_fast_enough() {
+    fn many_vertices_match_closed_forms() {
         let n = 3000;
+        let d = std::f64::consts::TAU / n as f64;
         let v: Vec<[f64; 2]> = (0..n)
             .map(|k| {
-                let t = k as f64 * std::f64::consts::TAU / n as f64;
+                let t = k as f64 * d;
                 let r = if k % 2 == 0 { 1.0 } else { 0.9 };
                 [r * t.cos(), r * t.sin()]
             })
             .collect();
         let p = Polygon::new(v).expect("star");
         assert_eq!(p.len(), n);
-        assert!(p.area() > 0.0);
+        let area = n as f64 * 0.5 * 0.9 * d.sin();
+        assert!(
+            (p.area().abs() - area).abs() <= 1e-12 * area,
+            "{}",
+            p.area()
+        );
+        let c = p.centroid();
+        assert!(c[0].abs() < 1e-12 && c[1].abs() < 1e-12, "{c:?}");
+        // Polar moment of each triangle (0, a, b) about the origin: A (|a|² + |b|² + a·b) / 6.
+        let tri = 0.5 * 0.9 * d.sin();
+        let j = n as f64 * tri * (1.0 + 0.81 + 0.9 * d.cos()) / 6.0;
+        let k = (j / area).sqrt();
+        assert!((p.radius_of_gyration() - k).abs() <= 1e-12 * k);
     }
 }

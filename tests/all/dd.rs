@@ -147,6 +147,20 @@ pub fn q_tetra(p: [[f64; 3]; 4]) -> Dd {
     best.unwrap_or(Dd::from(0.0))
 }
 
+/// The distance from the origin to the plane through three points (f64 coordinates), in
+/// double-double: |n · a| / |n| with n = (b − a) × (c − a); 0 for a degenerate triple.
+pub fn plane_distance(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
+    let (a, b, c) = (v(a), v(b), v(c));
+    let n = vcross(vsub(b, a), vsub(c, a));
+    let n2 = vdot(n, n);
+    if !n2.is_pos() {
+        return 0.0;
+    }
+    let o = vdot(n, a);
+    let o = if o.is_neg() { o.neg() } else { o };
+    o.div(n2.sqrt()).to_f64()
+}
+
 /// Q of three fixed wrenches `(α, τ)` and the fourth `(α4, τ4)`, in double-double, from the same
 /// f64 coordinates (`cos α`, `sin α`, `τ`) as every other evaluator.
 pub fn q4(fixed: [(f64, f64); 3], alpha4: f64, tau4: f64) -> f64 {

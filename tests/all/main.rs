@@ -7,6 +7,7 @@ mod invariance;
 mod oracle;
 mod paper;
 mod plot;
+mod props;
 mod rng;
 mod scale;
 mod synth;

@@ -82,11 +82,24 @@ fn paper_example_case3() {
     near(paper.tau, -0.9386, "paper tau4opt");
 }
 
-/// The fixed face w1 w2 w3 that the paper's D1–D3 leave out is far in both examples.
+/// The fixed face w1 w2 w3 that the paper's D1–D3 leave out is far in both examples: its
+/// distance D0 matches the one computed here independently (|det(w1, w2, w3)| over the
+/// normal's length, in double-double) and the reading notes' values (0.378 and 0.585,
+/// `../shared/paper/NOTES.md`, from an independent brute force), and it is well above the
+/// optimal Q, so it does not bind.
 #[test]
 fn paper_examples_fixed_face_is_far() {
-    let s1 = solve(&problem([(0.0, -0.2), (4.9574, 0.5), (2.7744, 1.0)]));
-    let s3 = solve(&problem([(0.0, 0.2), (2.7744, 1.0), (1.5708, 0.4)]));
-    near(s1.fixed_face.unwrap(), 0.3777, "D0 case 1");
-    near(s3.fixed_face.unwrap(), 0.5850, "D0 case 3");
+    for (fixed, notes) in [
+        ([(0.0, -0.2), (4.9574, 0.5), (2.7744, 1.0)], 0.378),
+        ([(0.0, 0.2), (2.7744, 1.0), (1.5708, 0.4)], 0.585),
+    ] {
+        let s = solve(&problem(fixed));
+        let d0 = s.fixed_face.unwrap();
+        let w = fixed.map(|(a, t): (f64, f64)| [a.cos(), a.sin(), t]);
+        let direct = crate::dd::plane_distance(w[0], w[1], w[2]);
+        assert!((d0 - direct).abs() < 1e-14, "{d0} vs {direct}");
+        assert!((d0 - notes).abs() < 5e-4, "{d0} vs the notes' {notes}");
+        assert!(d0 > 2.0 * s.quality, "D0 = {d0}, Q = {}", s.quality);
+        assert!(s.plateau.is_none());
+    }
 }
