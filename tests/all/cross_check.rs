@@ -78,15 +78,7 @@ fn per_kind(kind: Kind) -> usize {
 fn polygon_instance(rng: &mut Rng, size: f64, offset: [f64; 2], lambda: f64) -> FourthFinger {
     loop {
         let n = 3 + rng.below(6);
-        let mut ang: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
-        ang.sort_by(f64::total_cmp);
-        let v: Vec<[f64; 2]> = ang
-            .iter()
-            .map(|&a| {
-                let r = size * rng.range(0.4, 1.0);
-                [offset[0] + r * a.cos(), offset[1] + r * a.sin()]
-            })
-            .collect();
+        let v = crate::draw::star(rng, n, size, offset);
         let Ok(polygon) = Polygon::new(v) else {
             continue;
         };

@@ -3,6 +3,7 @@
 mod cli;
 mod cross_check;
 mod dd;
+mod draw;
 mod invariance;
 mod oracle;
 mod paper;

@@ -160,15 +160,7 @@ proptest! {
         for w in r.windows(2) {
             prop_assume!(w[1] - w[0] > 0.05 * s);
         }
-        let mut c = vec![lead];
-        for &x in &r {
-            let mut n = vec![0.0; c.len() + 1];
-            for (i, &ci) in c.iter().enumerate() {
-                n[i + 1] += ci;
-                n[i] -= x * ci;
-            }
-            c = n;
-        }
+        let c = crate::draw::from_roots(&r, lead);
         let (lo, hi) = (-1.5 * s, 1.5 * s);
         let got = real_roots_in(&c, lo, hi);
         prop_assert_eq!(got.len(), r.len(), "{:?} for roots {:?}", got, r);

@@ -122,16 +122,7 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
 #[test]
 fn quartic_with_roots_in_the_thousands_keeps_its_degree() {
     // (x − 10797)(x − 14000)(x + 2000)(x + 30000) · 2
-    let r = [10797.0, 14000.0, -2000.0, -30000.0];
-    let mut c = vec![2.0];
-    for &x in &r {
-        let mut n = vec![0.0; c.len() + 1];
-        for (i, &ci) in c.iter().enumerate() {
-            n[i + 1] += ci;
-            n[i] -= x * ci;
-        }
-        c = n;
-    }
+    let c = crate::draw::from_roots(&[10797.0, 14000.0, -2000.0, -30000.0], 2.0);
     let got = grasp4::roots::real_roots_in(&c, 5000.0, 17000.0);
     assert_eq!(got.len(), 2, "{got:?} for {c:?}");
     assert!((got.as_slice()[0] - 10797.0).abs() < 1e-8);
@@ -268,15 +259,7 @@ fn random_polygons_are_scale_invariant() {
     let mut solved = 0;
     for k in 0..2000 {
         let n = 3 + rng.below(6);
-        let mut ang: Vec<f64> = (0..n).map(|_| rng.range(0.0, TAU)).collect();
-        ang.sort_by(f64::total_cmp);
-        let v: Vec<[f64; 2]> = ang
-            .iter()
-            .map(|&a| {
-                let r = rng.range(0.4, 1.0);
-                [0.3 + r * a.cos(), -0.2 + r * a.sin()]
-            })
-            .collect();
+        let v = crate::draw::star(&mut rng, n, 1.0, [0.3, -0.2]);
         let fingers: [ContactSpec; 3] = std::array::from_fn(|_| ContactSpec::At {
             edge: rng.below(n),
             at: rng.range(0.0, 1.0),
