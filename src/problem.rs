@@ -274,9 +274,11 @@ pub fn lambda_and_center(
 /// Resolves a polygon-mode problem into wrench space.
 ///
 /// # Errors
-/// An [`Error`] naming the field: wrong finger count, an edge out of range, `at` outside [0, 1],
-/// a point off the boundary, λ ≤ 0, a non-finite centre or margin, a margin that leaves nothing
-/// of the fourth edge.
+/// An [`Error`] naming the field of [`PolygonProblem`] (in the library's terms; the command
+/// line maps them to its file keys): `fingers[i]` (an edge out of range, `at` outside [0, 1], a
+/// point off the boundary), `fourth_edge` (out of range), `lambda` (≤ 0, not finite, or so
+/// small that the torques overflow), `center` (not finite), `margin` (negative, not finite, or
+/// leaving nothing of the fourth edge).
 pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
     let polygon = &p.polygon;
     let (lambda, center) = lambda_and_center(polygon, p.lambda, p.center)?;
@@ -289,13 +291,13 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
     for (i, spec) in p.fingers.iter().enumerate() {
         contacts[i] = resolve_contact(polygon, *spec, center, lambda, &format!("fingers[{i}]"))?;
     }
-    let e = check_edge("fourth.edge".into(), p.fourth_edge, polygon)?;
-    let margin = finite("fourth.margin", p.margin)?;
+    let e = check_edge("fourth_edge".into(), p.fourth_edge, polygon)?;
+    let margin = finite("margin", p.margin)?;
     if margin < 0.0 {
-        return Err(Error::new("fourth.margin", ErrorKind::Negative(margin)));
+        return Err(Error::new("margin", ErrorKind::Negative(margin)));
     }
-    let fourth = edge_torque(polygon, e, center, lambda, margin)
-        .map_err(|k| Error::new("fourth.margin", k))?;
+    let fourth =
+        edge_torque(polygon, e, center, lambda, margin).map_err(|k| Error::new("margin", k))?;
     // τ = ((p − c) × n)/λ overflows for a tiny λ (or huge coordinates); the solver would then
     // work on infinities and report nonsense.
     let taus = contacts.iter().map(|c| c.wrench.tau);
@@ -327,7 +329,8 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
 /// A wrench-mode problem (the paper's tables): validates and builds the [`FourthFinger`].
 ///
 /// # Errors
-/// Wrong finger count, non-finite values, a reversed `tau_range`.
+/// `fingers` (not three), `fingers[i].alpha` / `fingers[i].tau`, `alpha4` (not finite),
+/// `tau_range` (not finite, or reversed).
 pub fn wrench_problem(
     fingers: &[(f64, f64)],
     alpha4: f64,
@@ -343,12 +346,12 @@ pub fn wrench_problem(
             finite(&format!("fingers[{i}].tau"), t)?,
         );
     }
-    let alpha = finite("fourth.alpha", alpha4)?;
-    let lo = finite("fourth.tau_range", tau_range[0])?;
-    let hi = finite("fourth.tau_range", tau_range[1])?;
+    let alpha = finite("alpha4", alpha4)?;
+    let lo = finite("tau_range", tau_range[0])?;
+    let hi = finite("tau_range", tau_range[1])?;
     if lo > hi {
         return Err(Error::new(
-            "fourth.tau_range",
+            "tau_range",
             ErrorKind::Reversed { min: lo, max: hi },
         ));
     }

@@ -414,6 +414,19 @@ fn wrench_finger(i: usize, f: &RawFinger) -> Result<(f64, f64), Error> {
     }
 }
 
+/// A library error's field (named in the library's terms: `margin`, `fourth_edge`, `alpha4`,
+/// `tau_range`, `fingers[i]`…) as the key of the problem file.
+fn file_field(e: Error) -> Error {
+    let field = match e.field.as_str() {
+        "fourth_edge" => "fourth.edge".to_string(),
+        "margin" => "fourth.margin".to_string(),
+        "alpha4" => "fourth.alpha".to_string(),
+        "tau_range" => "fourth.tau_range".to_string(),
+        other => other.to_string(),
+    };
+    Error::new(field, e.kind)
+}
+
 /// `lambda` and `center` are for polygon mode only.
 fn no_polygon_keys(lambda: Option<RawLambda>, center: Option<[f64; 2]>) -> Result<(), Error> {
     if lambda.is_some() {
@@ -481,14 +494,14 @@ fn build(
             match edge {
                 EdgeSel::Index(e) => {
                     problem.fourth_edge = e;
-                    let prepared = problem::prepare(&problem)?;
+                    let prepared = problem::prepare(&problem).map_err(file_field)?;
                     Ok(Kind::Polygon {
                         problem: Box::new(problem),
                         prepared: Box::new(prepared),
                     })
                 }
                 EdgeSel::Any => {
-                    let edges = any_edge::prepare_edges(&problem)?;
+                    let edges = any_edge::prepare_edges(&problem).map_err(file_field)?;
                     Ok(Kind::AnyEdge {
                         problem: Box::new(problem),
                         edges,
@@ -526,7 +539,9 @@ fn build(
                 .ok_or_else(|| invalid("fourth.alpha", "missing"))?;
             let range =
                 pair(fourth.tau_range).ok_or_else(|| invalid("fourth.tau_range", "missing"))?;
-            Ok(Kind::Wrench(problem::wrench_problem(&fixed, alpha, range)?))
+            Ok(Kind::Wrench(
+                problem::wrench_problem(&fixed, alpha, range).map_err(file_field)?,
+            ))
         }
     }
 }

@@ -33,7 +33,7 @@ pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error>
             .map(|e| p.polygon.edge_length(e))
             .fold(0.0, f64::max);
         return Err(Error::new(
-            "fourth.margin",
+            "margin",
             ErrorKind::Invalid(format!(
                 "margin {} leaves nothing of any edge (the longest has length {longest}; need \
                  2 x margin <= length)",
@@ -199,7 +199,7 @@ mod tests {
     #[test]
     fn margin_too_large_for_every_edge_is_an_error() {
         let err = prepare_edges(&square(0.6)).unwrap_err();
-        assert_eq!(err.field, "fourth.margin");
+        assert_eq!(err.field, "margin");
     }
 
     #[test]
