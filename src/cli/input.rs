@@ -667,7 +667,7 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
                 "missing: `grasp4 synth` needs the polygon (polygon mode)",
             )
         })?;
-        let polygon = Polygon::new(vertices.into_iter().map(|p| p.0).collect())
+        let polygon = Polygon::new(vertices.into_iter().map(|p| p.0))
             .map_err(|e| Error::new("vertices", e.into()))?;
         let (lambda, center) = problem::lambda_and_center(
             &polygon,

@@ -192,7 +192,25 @@ impl Polygon {
     ///
     /// The simplicity test is O(n²) with a bounding-box pre-filter; a few thousand vertices are
     /// fine.
-    pub fn new(vertices: Vec<[f64; 2]>) -> Result<Polygon, PolygonError> {
+    ///
+    /// # Points from other crates
+    /// Any point type that converts into `[f64; 2]` is accepted, so the types of the Rust
+    /// geometry and robotics crates hand over directly, whatever their version: nalgebra's
+    /// `Point2<f64>` (as parry2d-f64 and rapier2d-f64 use), glam's `DVec2`, or plain arrays.
+    ///
+    /// ```
+    /// use grasp4::Polygon;
+    /// // Arrays …
+    /// let a = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]).unwrap();
+    /// // … or anything that converts into them, such as a parry2d-f64 shape's `points()`:
+    /// // `Polygon::new(shape.points().iter().copied())`.
+    /// let b = Polygon::new([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]].into_iter()).unwrap();
+    /// assert_eq!(a, b);
+    /// ```
+    pub fn new<P: Into<[f64; 2]>>(
+        vertices: impl IntoIterator<Item = P>,
+    ) -> Result<Polygon, PolygonError> {
+        let vertices: Vec<[f64; 2]> = vertices.into_iter().map(Into::into).collect();
         let n = vertices.len();
         if n < 3 {
             return Err(PolygonError::TooFewVertices { found: n });

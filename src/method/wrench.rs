@@ -53,6 +53,17 @@ impl Wrench {
         Wrench { alpha, tau }
     }
 
+    /// The wrench of a frictionless contact from a wrench vector `(f_x, f_y, τ)` of any type
+    /// that converts into `[f64; 3]` (nalgebra's `Vector3<f64>`, glam's `DVec3`, an array):
+    /// α = atan2(f_y, f_x); τ is taken as given, for the force normalised to unit length
+    /// (τ / |f|), as every wrench here has a unit force. `None` for a zero or non-finite force.
+    pub fn from_vector(v: impl Into<[f64; 3]>) -> Option<Self> {
+        let [fx, fy, tau] = v.into();
+        let len = fx.hypot(fy);
+        (len > 0.0 && len.is_finite() && tau.is_finite())
+            .then(|| Wrench::new(crate::math::wrap_angle(fy.atan2(fx)), tau / len))
+    }
+
     /// The unit force `(cos α, sin α)`.
     #[inline]
     pub fn force(&self) -> [f64; 2] {

@@ -4,6 +4,7 @@ mod cli;
 mod cross_check;
 mod dd;
 mod draw;
+mod interop;
 mod invariance;
 mod oracle;
 mod paper;

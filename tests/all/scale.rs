@@ -95,7 +95,7 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
     ];
     for s in [1.0, 1e-4] {
         let problem = PolygonProblem {
-            polygon: Polygon::new(v.iter().map(|p| [p[0] * s, p[1] * s]).collect()).unwrap(),
+            polygon: Polygon::new(v.iter().map(|p| [p[0] * s, p[1] * s])).unwrap(),
             lambda: Lambda::Value(s),
             center: None,
             fingers: [
@@ -271,7 +271,7 @@ fn random_polygons_are_scale_invariant() {
         }
         let solve_at = |s: f64| {
             let p = PolygonProblem {
-                polygon: Polygon::new(v.iter().map(|p| [p[0] * s, p[1] * s]).collect())
+                polygon: Polygon::new(v.iter().map(|p| [p[0] * s, p[1] * s]))
                     .unwrap_or_else(|e| panic!("valid at scale 1, not at {s:e}: {e}")),
                 lambda: if gyration {
                     Lambda::Gyration
