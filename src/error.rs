@@ -24,6 +24,29 @@ impl Error {
             kind,
         }
     }
+
+    /// `x` if it is finite, else a [`ErrorKind::NonFinite`] error at `field`.
+    ///
+    /// # Errors
+    /// `x` is NaN or infinite.
+    pub fn finite(field: &str, x: f64) -> Result<f64, Error> {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(Error::new(field, ErrorKind::NonFinite(x)))
+        }
+    }
+
+    /// The torques τ = ((p − c) × n) / λ overflow: λ is too small for the object.
+    pub fn torque_overflow(lambda: f64) -> Error {
+        Error::new(
+            "lambda",
+            ErrorKind::Invalid(format!(
+                "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too small for \
+                 this object (or the coordinates are too large)"
+            )),
+        )
+    }
 }
 
 /// What is wrong.

@@ -152,14 +152,6 @@ impl Prepared {
     }
 }
 
-fn finite(field: &str, x: f64) -> Result<f64, Error> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Error::new(field, ErrorKind::NonFinite(x)))
-    }
-}
-
 fn check_edge(field: String, edge: usize, polygon: &Polygon) -> Result<usize, Error> {
     if edge < polygon.len() {
         Ok(edge)
@@ -214,7 +206,7 @@ pub fn resolve_contact(
     let (edge, at) = match spec {
         ContactSpec::At { edge, at } => {
             let edge = check_edge(format!("{field}.edge"), edge, polygon)?;
-            let at = finite(&format!("{field}.at"), at)?;
+            let at = Error::finite(&format!("{field}.at"), at)?;
             if !(0.0..=1.0).contains(&at) {
                 return Err(Error::new(
                     format!("{field}.at"),
@@ -224,8 +216,8 @@ pub fn resolve_contact(
             (edge, at)
         }
         ContactSpec::Point { edge, point } => {
-            finite(&format!("{field}.point"), point[0])?;
-            finite(&format!("{field}.point"), point[1])?;
+            Error::finite(&format!("{field}.point"), point[0])?;
+            Error::finite(&format!("{field}.point"), point[1])?;
             if let Some(e) = edge {
                 check_edge(format!("{field}.edge"), e, polygon)?;
             }
@@ -256,7 +248,7 @@ pub fn lambda_and_center(
 ) -> Result<(f64, [f64; 2]), Error> {
     let lambda = match lambda {
         Lambda::Value(l) => {
-            finite("lambda", l)?;
+            Error::finite("lambda", l)?;
             if l <= 0.0 {
                 return Err(Error::new("lambda", ErrorKind::NotPositive(l)));
             }
@@ -265,7 +257,10 @@ pub fn lambda_and_center(
         Lambda::Gyration => polygon.radius_of_gyration(),
     };
     let center = match center {
-        Some(c) => [finite("center", c[0])?, finite("center", c[1])?],
+        Some(c) => [
+            Error::finite("center", c[0])?,
+            Error::finite("center", c[1])?,
+        ],
         None => polygon.centroid(),
     };
     Ok((lambda, center))
@@ -292,7 +287,7 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
         contacts[i] = resolve_contact(polygon, *spec, center, lambda, &format!("fingers[{i}]"))?;
     }
     let e = check_edge("fourth_edge".into(), p.fourth_edge, polygon)?;
-    let margin = finite("margin", p.margin)?;
+    let margin = Error::finite("margin", p.margin)?;
     if margin < 0.0 {
         return Err(Error::new("margin", ErrorKind::Negative(margin)));
     }
@@ -305,13 +300,7 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
         .chain([fourth.tau_start, fourth.tau_end])
         .any(|t| !t.is_finite())
     {
-        return Err(Error::new(
-            "lambda",
-            ErrorKind::Invalid(format!(
-                "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too small for \
-                 this object (or the coordinates are too large)"
-            )),
-        ));
+        return Err(Error::torque_overflow(lambda));
     }
     Ok(Prepared {
         problem: FourthFinger {
@@ -342,13 +331,13 @@ pub fn wrench_problem(
     let mut fixed = [Wrench::new(0.0, 0.0); 3];
     for (i, &(a, t)) in fingers.iter().enumerate() {
         fixed[i] = Wrench::new(
-            finite(&format!("fingers[{i}].alpha"), a)?,
-            finite(&format!("fingers[{i}].tau"), t)?,
+            Error::finite(&format!("fingers[{i}].alpha"), a)?,
+            Error::finite(&format!("fingers[{i}].tau"), t)?,
         );
     }
-    let alpha = finite("alpha4", alpha4)?;
-    let lo = finite("tau_range", tau_range[0])?;
-    let hi = finite("tau_range", tau_range[1])?;
+    let alpha = Error::finite("alpha4", alpha4)?;
+    let lo = Error::finite("tau_range", tau_range[0])?;
+    let hi = Error::finite("tau_range", tau_range[1])?;
     if lo > hi {
         return Err(Error::new(
             "tau_range",

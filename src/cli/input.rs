@@ -546,14 +546,6 @@ fn build(
     }
 }
 
-fn finite(field: &str, x: f64) -> Result<f64, Error> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Error::new(field, ErrorKind::NonFinite(x)))
-    }
-}
-
 fn build_grasp(
     vertices: Option<Vec<[f64; 2]>>,
     lambda: Option<RawLambda>,
@@ -590,13 +582,7 @@ fn build_grasp(
                     &format!("fingers[{i}]"),
                 )?;
                 if !c.wrench.tau.is_finite() {
-                    return Err(invalid(
-                        "lambda",
-                        &format!(
-                            "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too \
-                             small for this object (or the coordinates are too large)"
-                        ),
-                    ));
+                    return Err(Error::torque_overflow(lambda));
                 }
                 out.push(GraspFinger {
                     contact: Some(c),
@@ -613,8 +599,8 @@ fn build_grasp(
                 out.push(GraspFinger {
                     contact: None,
                     wrench: Wrench::new(
-                        finite(&format!("fingers[{i}].alpha"), a)?,
-                        finite(&format!("fingers[{i}].tau"), t)?,
+                        Error::finite(&format!("fingers[{i}].alpha"), a)?,
+                        Error::finite(&format!("fingers[{i}].tau"), t)?,
                     ),
                 });
             }

@@ -433,13 +433,7 @@ impl SynthProblem {
         let scale = polygon.diameter_scale() / lambda;
         let offset = (self.center[0].abs() + self.center[1].abs()) / lambda;
         if !scale.is_finite() || !offset.is_finite() {
-            return Err(Error::new(
-                "lambda",
-                ErrorKind::Invalid(format!(
-                    "the torques (p - c) x n / lambda overflow: lambda = {lambda:e} is too small \
-                     for this object"
-                )),
-            ));
+            return Err(Error::torque_overflow(lambda));
         }
         Ok(())
     }
