@@ -26,6 +26,10 @@
 //!    their lower torque, or all at their upper torque ([`box_min_quality`]; proof in
 //!    `docs/synthesis.md`). This makes independent contact regions exactly checkable.
 
+mod lp;
+use lp::maxmin_affine;
+pub use lp::{LP_MAX_PIVOTS, LpStatus};
+
 use crate::error::{Error, ErrorKind};
 use crate::geometry::polygon::Polygon;
 use crate::interval::Interval;
@@ -795,113 +799,6 @@ impl Faces {
         }
         (g, h)
     }
-}
-
-/// `max over τ in the box of min_F (g_F·τ + h_F)` and a maximiser, by a dense simplex (Bland's
-/// rule) on the 8 × 13 tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
-/// How the small simplex of the linear relaxation (docs/synthesis.md, B3) ended.
-#[non_exhaustive]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LpStatus {
-    /// No improving column is left: the value is the maximum (up to rounding).
-    Optimal,
-    /// The pivot limit was reached, or no pivot row was found (which a bounded box cannot
-    /// produce, but rounding might): the value is a lower bound only, and must not be used to
-    /// prune.
-    NotConverged,
-}
-
-/// The default pivot limit of the relaxation LP (8 rows: an optimum is typically reached in
-/// fewer than 16 pivots).
-pub const LP_MAX_PIVOTS: usize = 64;
-
-fn maxmin_affine(
-    g: &[[f64; 4]; 4],
-    h: &[f64; 4],
-    bx: &[Interval; 4],
-    max_pivots: usize,
-) -> (f64, [f64; 4], LpStatus) {
-    const R: usize = 8;
-    const C: usize = 5 + 8; // x0..x3, s̃, 8 slacks
-    let lo = bx.map(|i| i.min);
-    let mut hh = [0.0; 4];
-    for f in 0..4 {
-        hh[f] = h[f] + (0..4).map(|k| g[f][k] * lo[k]).sum::<f64>();
-    }
-    // s = s̃ − shift with s̃ ≥ 0 and every right-hand side ≥ 0 at x = 0, s̃ = 0.
-    let shift = hh.iter().fold(0.0f64, |m, &v| m.max(-v)) + 1.0;
-    let mut a = [[0.0f64; C + 1]; R];
-    for f in 0..4 {
-        for k in 0..4 {
-            a[f][k] = -g[f][k];
-        }
-        a[f][4] = 1.0;
-        a[f][5 + f] = 1.0;
-        a[f][C] = hh[f] + shift;
-    }
-    for i in 0..4 {
-        a[4 + i][i] = 1.0;
-        a[4 + i][5 + 4 + i] = 1.0;
-        a[4 + i][C] = bx[i].len().max(0.0);
-    }
-    let mut obj = [0.0f64; C + 1];
-    obj[4] = -1.0;
-    let mut basis: [usize; R] = std::array::from_fn(|r| 5 + r);
-    let eps = 1e-14;
-    let mut status = LpStatus::NotConverged;
-    for pivots in 0..=max_pivots {
-        let Some(col) = (0..C).find(|&j| obj[j] < -eps) else {
-            status = LpStatus::Optimal;
-            break;
-        };
-        if pivots == max_pivots {
-            break; // an improving column is left, but no pivot may be made
-        }
-        let mut row = None;
-        let mut best = f64::INFINITY;
-        for r in 0..R {
-            if a[r][col] > eps {
-                let ratio = a[r][C] / a[r][col];
-                if ratio < best - 1e-15
-                    || (ratio <= best + 1e-15 && row.is_some_and(|q: usize| basis[r] < basis[q]))
-                {
-                    best = ratio;
-                    row = Some(r);
-                }
-            }
-        }
-        let Some(r) = row else { break };
-        let p = a[r][col];
-        for v in a[r].iter_mut() {
-            *v /= p;
-        }
-        let pivot_row = a[r];
-        for (q, rowq) in a.iter_mut().enumerate() {
-            if q != r && rowq[col] != 0.0 {
-                let m = rowq[col];
-                for (v, pv) in rowq.iter_mut().zip(pivot_row.iter()) {
-                    *v -= m * pv;
-                }
-            }
-        }
-        let m = obj[col];
-        for (v, pv) in obj.iter_mut().zip(pivot_row.iter()) {
-            *v -= m * pv;
-        }
-        basis[r] = col;
-    }
-    let mut x = [0.0; 5];
-    for r in 0..R {
-        if basis[r] < 5 {
-            x[basis[r]] = a[r][C];
-        }
-    }
-    let tau: [f64; 4] = std::array::from_fn(|k| (lo[k] + x[k]).clamp(bx[k].min, bx[k].max));
-    // Evaluate the objective at the point found (robust to the tableau's rounding).
-    let v = (0..4)
-        .map(|f| h[f] + (0..4).map(|k| g[f][k] * tau[k]).sum::<f64>())
-        .fold(f64::INFINITY, f64::min);
-    (v, tau, status)
 }
 
 #[cfg(test)]
