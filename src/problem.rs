@@ -23,6 +23,61 @@ pub struct FourthFinger {
     pub edge_range: Interval,
 }
 
+impl FourthFinger {
+    /// A validated problem.
+    ///
+    /// # Errors
+    /// See [`FourthFinger::validate`].
+    pub fn new(fixed: [Wrench; 3], alpha: f64, edge_range: Interval) -> Result<Self, Error> {
+        let p = FourthFinger {
+            fixed,
+            alpha,
+            edge_range,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks what the solver needs: finite directions and torques, and a finite R_edge with
+    /// `min ≤ max`. ([`crate::solve`] returns "no force closure" with the reason
+    /// `InvalidProblem` for a problem that fails this, without computing anything.)
+    ///
+    /// # Errors
+    /// The field, in the library's terms: `fixed[i].alpha`, `fixed[i].tau`, `alpha`,
+    /// `edge_range`.
+    pub fn validate(&self) -> Result<(), Error> {
+        // (The field names are formatted only on the error path: this runs on every solve.)
+        for (i, w) in self.fixed.iter().enumerate() {
+            if !w.alpha.is_finite() {
+                return Err(Error::new(
+                    format!("fixed[{i}].alpha"),
+                    ErrorKind::NonFinite(w.alpha),
+                ));
+            }
+            if !w.tau.is_finite() {
+                return Err(Error::new(
+                    format!("fixed[{i}].tau"),
+                    ErrorKind::NonFinite(w.tau),
+                ));
+            }
+        }
+        Error::finite("alpha", self.alpha)?;
+        let r = self.edge_range;
+        Error::finite("edge_range", r.min)?;
+        Error::finite("edge_range", r.max)?;
+        if r.min > r.max {
+            return Err(Error::new(
+                "edge_range",
+                ErrorKind::Reversed {
+                    min: r.min,
+                    max: r.max,
+                },
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// λ of the wrench metric (paper §II-A: a length that makes torques commensurable with
 /// forces, "considered to be the radius of gyration"; the paper takes λ = 1 for simplicity).
 ///

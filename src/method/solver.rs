@@ -45,6 +45,9 @@ pub enum NoForceClosure {
     EdgeOutsideRange,
     /// R_edge only touches R_fc at an end, where Q = 0.
     TouchesBoundary,
+    /// The problem is not valid ([`FourthFinger::validate`]): a NaN or infinite direction or
+    /// torque, or an R_edge that is reversed or unbounded. Nothing is computed.
+    InvalidProblem,
 }
 
 impl NoForceClosure {
@@ -62,6 +65,10 @@ impl NoForceClosure {
                 "R_edge and R_fc do not intersect: the edge cannot produce a force-closure torque"
             }
             NoForceClosure::TouchesBoundary => "R_edge touches R_fc only at its end, where Q = 0",
+            NoForceClosure::InvalidProblem => {
+                "the problem is invalid (a non-finite direction or torque, or a reversed or \
+                 unbounded R_edge): nothing was computed"
+            }
         }
     }
 }
@@ -264,6 +271,11 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         paper: None,
         paper_quality: None,
     };
+    if problem.validate().is_err() {
+        sol.reason = Some(NoForceClosure::InvalidProblem);
+        sol.fixed_face = None;
+        return sol;
+    }
     if !sol.force.positively_spans() {
         sol.reason = Some(NoForceClosure::ForcesDoNotSpan);
         return sol;

@@ -103,3 +103,54 @@ fn paper_examples_fixed_face_is_far() {
         assert!(s.plateau.is_none());
     }
 }
+
+/// The library validates a wrench-space problem: `FourthFinger::new` names the bad field, and
+/// `solve` on an invalid one (which used to answer "force closure" for a NaN R_edge end)
+/// computes nothing and says why.
+#[test]
+fn invalid_fourth_finger_problems_are_refused() {
+    use grasp4::method::solver::NoForceClosure;
+    let fixed = [(0.0, 0.2), (2.7744, 1.0), (1.5708, 0.4)];
+    let good = problem(fixed);
+    assert!(grasp4::FourthFinger::new(good.fixed, good.alpha, good.edge_range).is_ok());
+    let nan = f64::NAN;
+    let cases = [
+        ("fixed[0].tau", {
+            let mut p = good;
+            p.fixed[0].tau = nan;
+            p
+        }),
+        ("fixed[2].alpha", {
+            let mut p = good;
+            p.fixed[2].alpha = f64::INFINITY;
+            p
+        }),
+        ("alpha", {
+            let mut p = good;
+            p.alpha = nan;
+            p
+        }),
+        ("edge_range", {
+            let mut p = good;
+            p.edge_range.min = nan;
+            p
+        }),
+        ("edge_range", {
+            let mut p = good;
+            p.edge_range.max = f64::INFINITY;
+            p
+        }),
+        ("edge_range", {
+            let mut p = good;
+            p.edge_range = grasp4::Interval::new(1.0, -1.0);
+            p
+        }),
+    ];
+    for (field, p) in cases {
+        let e = grasp4::FourthFinger::new(p.fixed, p.alpha, p.edge_range).unwrap_err();
+        assert_eq!(e.field, field);
+        let s = solve(&p);
+        assert!(!s.force_closure && s.tau.is_none() && s.quality == 0.0);
+        assert_eq!(s.reason, Some(NoForceClosure::InvalidProblem));
+    }
+}
