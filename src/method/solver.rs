@@ -46,7 +46,7 @@ pub enum NoForceClosure {
     /// R_edge only touches R_fc at an end, where Q = 0.
     TouchesBoundary,
     /// The problem is not valid ([`FourthFinger::validate`]): a NaN or infinite direction or
-    /// torque, or an R_edge that is reversed or unbounded. Nothing is computed.
+    /// torque, or an R_edge that is reversed or unbounded. Nothing is solved.
     InvalidProblem,
 }
 
@@ -67,7 +67,7 @@ impl NoForceClosure {
             NoForceClosure::TouchesBoundary => "R_edge touches R_fc only at its end, where Q = 0",
             NoForceClosure::InvalidProblem => {
                 "the problem is invalid (a non-finite direction or torque, or a reversed or \
-                 unbounded R_edge): nothing was computed"
+                 unbounded R_edge): nothing was solved"
             }
         }
     }
@@ -238,6 +238,7 @@ pub fn solve_optimum(problem: &FourthFinger) -> Solution {
 
 fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
     let fixed = &problem.fixed;
+    let valid = problem.validate().is_ok();
     let alphas = [
         fixed[0].alpha,
         fixed[1].alpha,
@@ -252,8 +253,13 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         [problem.alpha.cos(), problem.alpha.sin()],
     ];
     let v3 = |i: usize| [forces[i][0], forces[i][1], fixed[i].tau];
-    // D0 depends on the fixed wrenches only: reported whatever the outcome.
-    let d0 = origin_plane_distance(v3(0), v3(1), v3(2));
+    // D0 depends on the fixed wrenches only: reported whatever the outcome (of a valid problem).
+    let d0 = if valid {
+        origin_plane_distance(v3(0), v3(1), v3(2))
+    } else {
+        0.0
+    };
+    let fixed_face = valid.then_some(d0);
     let mut sol = Solution {
         force_closure: false,
         reason: None,
@@ -265,15 +271,14 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         feasible: None,
         plateau: None,
         force,
-        fixed_face: Some(d0),
+        fixed_face,
         distances: None,
         candidates: Vec::new(),
         paper: None,
         paper_quality: None,
     };
-    if problem.validate().is_err() {
+    if !valid {
         sol.reason = Some(NoForceClosure::InvalidProblem);
-        sol.fixed_face = None;
         return sol;
     }
     if !sol.force.positively_spans() {
@@ -302,14 +307,23 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
     // The solver needs the crossings on F only (narrow, fast); the paper's procedure computes
     // the ones it needs on R_fc itself.
     let cross = Crossings::new(&faces, feasible);
-    let opt = optimise(fixed, problem.alpha, &faces, &cross, d0, feasible);
+    // The largest fixed |τ|: with the candidate τ4 it scales the thresholds on Q.
+    let fixed_scale = torque_scale(fixed.iter().map(|w| w.tau));
+    let opt = optimise(
+        fixed,
+        problem.alpha,
+        &faces,
+        &cross,
+        d0,
+        feasible,
+        fixed_scale,
+    );
     sol.candidates = opt.candidates;
     let q = opt.quality;
     let eval_all = |t: f64| [faces[0].eval(t), faces[1].eval(t), faces[2].eval(t), d0];
     sol.distances = Some(eval_all(opt.tau));
     // The same threshold as `quality::quality` applies to the four wrenches of the answer.
-    let scale = torque_scale(fixed.iter().map(|w| w.tau).chain([opt.tau]));
-    if q > force_closure_eps(scale) {
+    if q > force_closure_eps(fixed_scale.max(opt.tau.abs())) {
         sol.force_closure = true;
         sol.tau = Some(opt.tau);
         sol.quality = q;
@@ -371,6 +385,7 @@ fn optimise(
     cross: &Crossings,
     d0: f64,
     f: Interval,
+    fixed_scale: f64,
 ) -> Optimum {
     // Split the faces into varying ones and constants (the binding constant c includes D0).
     let mut varying: [usize; 3] = [0; 3];
@@ -441,7 +456,7 @@ fn optimise(
     }
     // Ties with the constant: relative to it, above the rounding floor of D (which is
     // `force_closure_eps` of the torques, see there).
-    let scale = torque_scale(fixed.iter().map(|w| w.tau).chain([f.min, f.max]));
+    let scale = fixed_scale.max(f.min.abs()).max(f.max.abs());
     let tol = EPS_QUALITY * c.abs() + force_closure_eps(scale);
     let mut plateau = None;
     let quality;

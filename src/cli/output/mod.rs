@@ -445,33 +445,25 @@ pub struct Report<'a> {
     file: &'a str,
     name: Option<&'a str>,
     ctx: Ctx<'a>,
-    sol: Solution,
-    ranking: Option<Vec<Ranked>>,
+    sol: &'a Solution,
+    ranking: Option<&'a [Ranked]>,
 }
 
 impl<'a> Report<'a> {
     /// The record of a solved input (the solving is done by [`Solved::new`], once).
     pub fn new(file: &'a str, solved: &'a Solved<'a>) -> Self {
         let loaded = solved.loaded;
-        let name = loaded.name.as_deref();
-        let ctx = match &loaded.kind {
-            Kind::Polygon { problem, prepared } => Ctx::Polygon { problem, prepared },
-            Kind::Wrench(p) => Ctx::Wrench(p),
-            Kind::AnyEdge { problem, edges } => {
-                let best = solved.any.as_ref().map_or(0, |a| a.best);
-                // `prepare_edges` guarantees one feasible edge, which `best` is.
-                let Some(prepared) = edges[best].as_ref() else {
-                    unreachable!("the winning edge is prepared");
-                };
-                Ctx::Polygon { problem, prepared }
-            }
+        let ctx = match (solved.prepared(), &loaded.kind) {
+            (Some((problem, prepared)), _) => Ctx::Polygon { problem, prepared },
+            (None, Kind::Wrench(p)) => Ctx::Wrench(p),
+            (None, _) => unreachable!("polygon inputs have a prepared problem"),
         };
         Report {
             file,
-            name,
+            name: loaded.name.as_deref(),
             ctx,
-            sol: solved.solution.clone(),
-            ranking: solved.any.as_ref().map(|a| a.ranking.clone()),
+            sol: &solved.solution,
+            ranking: solved.any.as_ref().map(|a| a.ranking.as_slice()),
         }
     }
 
@@ -606,7 +598,7 @@ impl<'a> Report<'a> {
                 }),
                 _ => None,
             },
-            ranking: self.ranking.as_deref().map(|r| RankingJson(r, p)),
+            ranking: self.ranking.map(|r| RankingJson(r, p)),
         };
         let _ = serde_json::to_writer(&mut *out, &rec);
         out.push(b'\n');

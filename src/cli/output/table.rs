@@ -137,7 +137,7 @@ impl Report<'_> {
                 let _ = writeln!(o, "No force-closure position: {why}");
             }
         }
-        if let Some(ranking) = &self.ranking {
+        if let Some(ranking) = self.ranking {
             let _ = writeln!(o, "Edges, best first:");
             for r in ranking {
                 match r.tau {
