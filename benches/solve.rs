@@ -36,7 +36,7 @@ fn instances(per_case: usize) -> [Vec<FourthFinger>; 4] {
             edge_range: Interval::new(lo, lo + 0.2 + rng.unit() * 2.8),
         };
         let s = solve(&p);
-        if let (true, Some(c)) = (s.force_closure, s.class) {
+        if let (true, Some(c)) = (s.force_closure(), s.class) {
             let v = &mut out[c.case.number() as usize - 1];
             if v.len() < per_case {
                 v.push(p);
@@ -109,7 +109,7 @@ fn bench(c: &mut Criterion) {
     let grasps: Vec<[Wrench; 4]> = mixed
         .iter()
         .map(|p| {
-            let t = solve(p).tau.unwrap_or(p.edge_range.min);
+            let t = solve(p).tau().unwrap_or(p.edge_range.min);
             [p.fixed[0], p.fixed[1], p.fixed[2], Wrench::new(p.alpha, t)]
         })
         .collect();

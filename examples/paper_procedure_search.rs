@@ -32,7 +32,7 @@ fn main() {
             edge_range: Interval::new(lo, lo + next() * scale * 3.0),
         };
         let r = solve(&p);
-        if !r.force_closure {
+        if !r.force_closure() {
             continue;
         }
         fc += 1;
@@ -40,15 +40,15 @@ fn main() {
             fallback += 1;
         }
         if let Some(q) = r.paper_quality
-            && q < r.quality * (1.0 - 1e-7)
+            && q < r.quality() * (1.0 - 1e-7)
         {
             short += 1;
             if short <= 5 {
                 println!(
                     "paper short: paper tau4 {:?} Q {q}, true tau4 {:?} Q {}: {p:?}",
                     r.paper.as_ref().map(|x| x.tau),
-                    r.tau,
-                    r.quality
+                    r.tau(),
+                    r.quality()
                 );
             }
         }

@@ -30,14 +30,14 @@ fn main() {
             alpha: rng.range(0.0, std::f64::consts::TAU),
             edge_range: Interval::new(lo, lo + rng.range(0.2, 3.0)),
         };
-        if solve(&p).force_closure {
+        if solve(&p).force_closure() {
             problems.push(p);
         }
     }
     let mut sum = 0.0;
     for _ in 0..iters {
         for p in &problems {
-            sum += std::hint::black_box(solve_optimum(std::hint::black_box(p))).quality;
+            sum += std::hint::black_box(solve_optimum(std::hint::black_box(p))).quality();
         }
     }
     println!("{sum}");

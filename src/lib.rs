@@ -13,7 +13,7 @@
 //! A polygon, three fingers and the edge for the fourth in; the optimal fourth contact out:
 //!
 //! ```
-//! use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, prepare, solve};
+//! use grasp4::{ContactSpec, Lambda, Outcome, Polygon, PolygonProblem, prepare, solve};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! // A 2 × 1 plate (either orientation; edge i runs from vertex i to vertex i + 1).
@@ -31,11 +31,15 @@
 //!     margin: 0.0,
 //! };
 //! let prepared = prepare(&problem)?; // validated, in wrench space (§III)
-//! let solution = solve(&prepared.problem);
-//! assert!(solution.force_closure);
-//! let contact = prepared.fourth_contact(&plate, solution.tau.unwrap());
-//! assert_eq!(contact.edge, 3);
-//! println!("fourth finger at {:?}, Q = {:.4}", contact.point, solution.quality);
+//! // A grasp, or the reason there is none.
+//! match solve(&prepared.problem).outcome {
+//!     Outcome::Grasp(grasp) => {
+//!         let contact = prepared.fourth_contact(&plate, grasp.tau);
+//!         assert_eq!(contact.edge, 3);
+//!         println!("fourth finger at {:?}, Q = {:.4}", contact.point, grasp.quality);
+//!     }
+//!     Outcome::NoGrasp(why) => panic!("no force closure: {}", why.describe()),
+//! }
 //! # Ok(())
 //! # }
 //! ```
@@ -79,7 +83,7 @@ pub use geometry::polygon::Polygon;
 pub use interval::Interval;
 pub use method::any_edge::{AnyEdge, prepare_edges, solve_edges};
 pub use method::quality::{QualityReport, quality};
-pub use method::solver::{Solution, solve, solve_optimum};
+pub use method::solver::{Grasp, NoForceClosure, Outcome, Solution, solve, solve_optimum};
 pub use method::wrench::Wrench;
 pub use plot::{PlotInput, render};
 pub use problem::{ContactSpec, FourthFinger, Lambda, PolygonProblem, Prepared, prepare};

@@ -539,6 +539,6 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
         write_svg(&args.output, &svg)?;
     }
     // The winning edge has force closure iff some edge has (the ranking puts those first).
-    let fc = solved.solution.force_closure;
+    let fc = solved.solution.force_closure();
     Ok(ExitCode::from(if fc { 0 } else { 1 }))
 }

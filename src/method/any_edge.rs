@@ -63,11 +63,11 @@ pub struct Ranked {
 #[must_use]
 pub fn rank(solutions: &[Option<&Solution>]) -> Vec<Ranked> {
     let entry = |edge: usize, s: Option<&Solution>| match s {
-        Some(s) if s.force_closure => Ranked {
+        Some(s) if s.force_closure() => Ranked {
             edge,
             force_closure: true,
-            tau: s.tau,
-            quality: s.quality,
+            tau: s.tau(),
+            quality: s.quality(),
         },
         _ => Ranked {
             edge,
@@ -133,7 +133,7 @@ pub struct AnyEdge {
 /// let any = solve_edges(&prepare_edges(&problem)?);
 /// assert_eq!(any.ranking.len(), 4); // every edge, best first
 /// assert_eq!(any.ranking[0].edge, any.best);
-/// assert!(any.solutions[any.best].as_ref().unwrap().force_closure);
+/// assert!(any.solutions[any.best].as_ref().unwrap().force_closure());
 /// # Ok(())
 /// # }
 /// ```
@@ -160,6 +160,7 @@ pub fn solve_edges(edges: &[Option<Prepared>]) -> AnyEdge {
 mod tests {
     use super::*;
     use crate::geometry::polygon::Polygon;
+    use crate::method::solver::{Grasp, Outcome};
     use crate::problem::{ContactSpec, Lambda};
 
     fn square(margin: f64) -> PolygonProblem {
@@ -205,9 +206,11 @@ mod tests {
     #[test]
     fn ties_go_to_the_lower_edge_and_infeasible_edges_come_last() {
         let fc = |q: f64| Solution {
-            force_closure: true,
-            tau: Some(0.0),
-            quality: q,
+            outcome: Outcome::Grasp(Grasp {
+                tau: 0.0,
+                quality: q,
+                plateau: None,
+            }),
             ..solve(&prepare(&square(0.0)).unwrap().problem)
         };
         let (a, b, c) = (fc(0.5), fc(0.5 + 1e-15), fc(0.7));

@@ -97,35 +97,51 @@ pub struct Candidate {
     pub quality: f64,
 }
 
-/// The solution of one fourth-finger problem.
+/// A force-closure position of the fourth finger: the optimum of Q over R_edge ∩ R_fc.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grasp {
+    /// The optimal τ4.
+    pub tau: f64,
+    /// The true Ferrari–Canny Q at `tau` (> 0).
+    pub quality: f64,
+    /// The interval of τ4 where Q equals its maximum, when it has positive length (`tau` is the
+    /// most robust point of it: see the module documentation).
+    pub plateau: Option<Interval>,
+}
+
+/// What a solve found: a grasp, or the reason there is none (never both, never neither).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Outcome {
+    /// A force-closure position exists; the optimum.
+    Grasp(Grasp),
+    /// No force-closure position exists on the fourth edge, and why.
+    NoGrasp(NoForceClosure),
+}
+
+/// The solution of one fourth-finger problem: the [`Outcome`] and what the method computed on
+/// the way (the paper's quantities, for reports and pictures).
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
-    /// Whether a force-closure position exists (Q > 0 at `tau`).
-    pub force_closure: bool,
-    /// Why not, when `force_closure` is false.
-    pub reason: Option<NoForceClosure>,
+    /// The grasp, or why there is none.
+    pub outcome: Outcome,
     /// Proposition 3's case and internal bound (whenever the forces positively span and R_fc
     /// exists).
     pub class: Option<Classification>,
-    /// The optimal τ4.
-    pub tau: Option<f64>,
-    /// The true Ferrari–Canny Q at `tau` (0 without force closure).
-    pub quality: f64,
     /// R_fc on the whole line.
     pub r_fc: Option<ForceClosureRange>,
     /// R_edge.
     pub r_edge: Interval,
     /// R_edge ∩ R_fc.
     pub feasible: Option<Interval>,
-    /// The interval of τ4 where Q equals its maximum, when it has positive length.
-    pub plateau: Option<Interval>,
     /// The force polygon and Q_f.
     pub force: ForceSpace,
     /// D0, the distance from the origin to the plane of the fixed face w1 w2 w3 (independent
-    /// of τ4; always present).
+    /// of τ4; present for every valid problem).
     pub fixed_face: Option<f64>,
-    /// D1, D2, D3 (faces opposite fixed fingers 1, 2, 3) and D0 at `tau`.
+    /// D1, D2, D3 (faces opposite fixed fingers 1, 2, 3) and D0 at the best τ4 of the search
+    /// (present whenever R_edge ∩ R_fc is not empty, also when Q is 0 there).
     pub distances: Option<[f64; 4]>,
     /// Every candidate evaluated, sorted by τ4.
     pub candidates: Vec<Candidate>,
@@ -133,6 +149,44 @@ pub struct Solution {
     pub paper: Option<PaperOutcome>,
     /// The true Q at the paper's τ4.
     pub paper_quality: Option<f64>,
+}
+
+impl Solution {
+    /// The grasp, when there is one.
+    pub fn grasp(&self) -> Option<&Grasp> {
+        match &self.outcome {
+            Outcome::Grasp(g) => Some(g),
+            Outcome::NoGrasp(_) => None,
+        }
+    }
+
+    /// Whether a force-closure position exists (Q > 0 at [`Solution::tau`]).
+    pub fn force_closure(&self) -> bool {
+        matches!(self.outcome, Outcome::Grasp(_))
+    }
+
+    /// Why there is no grasp, when there is none.
+    pub fn reason(&self) -> Option<NoForceClosure> {
+        match self.outcome {
+            Outcome::Grasp(_) => None,
+            Outcome::NoGrasp(r) => Some(r),
+        }
+    }
+
+    /// The optimal τ4, when there is a grasp.
+    pub fn tau(&self) -> Option<f64> {
+        self.grasp().map(|g| g.tau)
+    }
+
+    /// The optimal Q (0 without force closure).
+    pub fn quality(&self) -> f64 {
+        self.grasp().map_or(0.0, |g| g.quality)
+    }
+
+    /// The plateau of optimal τ4, when there is a grasp and Q is flat around its optimum.
+    pub fn plateau(&self) -> Option<Interval> {
+        self.grasp().and_then(|g| g.plateau)
+    }
 }
 
 /// The face distances D_p of the faces through w4 (0-based p: the face opposite fixed finger
@@ -205,9 +259,10 @@ fn constant_face(fixed: &[Wrench; 3], alpha4: f64, face: &FaceDistance, p: usize
 /// };
 /// let s = solve(&problem);
 /// assert_eq!(s.class.unwrap().case.number(), 3);
-/// assert!((s.tau.unwrap() - -0.9387).abs() < 1e-4 && (s.quality - 0.1674).abs() < 1e-4);
+/// let grasp = *s.grasp().expect("force closure");
+/// assert!((grasp.tau - -0.9387).abs() < 1e-4 && (grasp.quality - 0.1674).abs() < 1e-4);
 /// // The paper's own procedure agrees here.
-/// assert_eq!(s.paper.unwrap().tau, s.tau.unwrap());
+/// assert_eq!(s.paper.unwrap().tau, grasp.tau);
 /// ```
 #[must_use]
 pub fn solve(problem: &FourthFinger) -> Solution {
@@ -228,8 +283,8 @@ pub fn solve(problem: &FourthFinger) -> Solution {
 /// };
 /// let fast = solve_optimum(&problem);
 /// assert!(fast.paper.is_none());
-/// assert_eq!(fast.tau, solve(&problem).tau); // the paper's Case 1: the end of the edge
-/// assert_eq!(fast.tau, Some(-2.4630));
+/// assert_eq!(fast.outcome, solve(&problem).outcome);
+/// assert_eq!(fast.tau(), Some(-2.4630)); // the paper's Case 1: the end of the edge
 /// ```
 #[must_use]
 pub fn solve_optimum(problem: &FourthFinger) -> Solution {
@@ -261,15 +316,11 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
     };
     let fixed_face = valid.then_some(d0);
     let mut sol = Solution {
-        force_closure: false,
-        reason: None,
+        outcome: Outcome::NoGrasp(NoForceClosure::InvalidProblem),
         class: None,
-        tau: None,
-        quality: 0.0,
         r_fc: None,
         r_edge: problem.edge_range,
         feasible: None,
-        plateau: None,
         force,
         fixed_face,
         distances: None,
@@ -278,28 +329,28 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
         paper_quality: None,
     };
     if !valid {
-        sol.reason = Some(NoForceClosure::InvalidProblem);
+        sol.outcome = Outcome::NoGrasp(NoForceClosure::InvalidProblem);
         return sol;
     }
     if !sol.force.positively_spans() {
-        sol.reason = Some(NoForceClosure::ForcesDoNotSpan);
+        sol.outcome = Outcome::NoGrasp(NoForceClosure::ForcesDoNotSpan);
         return sol;
     }
     let r_fc = match force_closure_range_of_forces(fixed, &forces) {
         Ok(r) => r,
         Err(EmptyRange::FixedCoplanar) => {
-            sol.reason = Some(NoForceClosure::FixedCoplanar);
+            sol.outcome = Outcome::NoGrasp(NoForceClosure::FixedCoplanar);
             return sol;
         }
         Err(EmptyRange::NoTorque) => {
-            sol.reason = Some(NoForceClosure::RangeEmpty);
+            sol.outcome = Outcome::NoGrasp(NoForceClosure::RangeEmpty);
             return sol;
         }
     };
     sol.r_fc = Some(r_fc);
     sol.class = classify(&r_fc, &sol.force);
     let Some(feasible) = r_fc.range.intersect(&problem.edge_range) else {
-        sol.reason = Some(NoForceClosure::EdgeOutsideRange);
+        sol.outcome = Outcome::NoGrasp(NoForceClosure::EdgeOutsideRange);
         return sol;
     };
     sol.feasible = Some(feasible);
@@ -324,12 +375,13 @@ fn solve_impl(problem: &FourthFinger, with_paper: bool) -> Solution {
     sol.distances = Some(eval_all(opt.tau));
     // The same threshold as `quality::quality` applies to the four wrenches of the answer.
     if q > force_closure_eps(fixed_scale.max(opt.tau.abs())) {
-        sol.force_closure = true;
-        sol.tau = Some(opt.tau);
-        sol.quality = q;
-        sol.plateau = opt.plateau;
+        sol.outcome = Outcome::Grasp(Grasp {
+            tau: opt.tau,
+            quality: q,
+            plateau: opt.plateau,
+        });
     } else {
-        sol.reason = Some(NoForceClosure::TouchesBoundary);
+        sol.outcome = Outcome::NoGrasp(NoForceClosure::TouchesBoundary);
     }
     if let (true, Some(class)) = (with_paper, sol.class) {
         let paper = paper_procedure(&faces, &r_fc, class, feasible);

@@ -29,7 +29,7 @@ use std::fmt::Write as _;
 
 use crate::geometry::polygon::Polygon;
 use crate::interval::Interval;
-use crate::method::solver::{Solution, faces};
+use crate::method::solver::{Grasp, Solution, faces};
 use crate::method::wrench::{FaceDistance, det_wrenches};
 use crate::problem::FourthFinger;
 use crate::problem::{Contact, EdgeTorque};
@@ -215,9 +215,9 @@ fn curves(input: &PlotInput) -> Curves {
         .map(|i| tau[0] + (tau[1] - tau[0]) * i as f64 / (SAMPLES - 1) as f64)
         .collect();
     let mut extra: Vec<f64> = sol.candidates.iter().map(|c| c.tau).collect();
-    extra.extend(sol.tau);
+    extra.extend(sol.tau());
     extra.extend([e.min, e.max]);
-    for i in [sol.r_fc.map(|r| r.range), sol.feasible, sol.plateau]
+    for i in [sol.r_fc.map(|r| r.range), sol.feasible, sol.plateau()]
         .into_iter()
         .flatten()
     {
@@ -263,9 +263,9 @@ fn curves(input: &PlotInput) -> Curves {
     }
 }
 
-/// Whether the picture marks an optimum (force closure with a τ4).
+/// Whether the picture marks an optimum (a grasp).
 fn has_optimum(sol: &Solution) -> bool {
-    sol.force_closure && sol.tau.is_some()
+    sol.force_closure()
 }
 
 /// The axes of the curve panel that [`render`] uses for this input, so that a caller can find
@@ -347,13 +347,13 @@ pub fn render(input: &PlotInput) -> String {
         "<rect x=\"0\" y=\"0\" width=\"{WIDTH}\" height=\"{HEIGHT}\" fill=\"#ffffff\"/>\n"
     ));
     // Title line.
-    let summary = match (sol.force_closure, sol.tau) {
-        (true, Some(t)) => format!(
+    let summary = match sol.grasp() {
+        Some(g) => format!(
             "optimum \u{3c4}4 = {}, Q = {}",
-            num(t, 4),
-            num(sol.quality, 4)
+            num(g.tau, 4),
+            num(g.quality, 4)
         ),
-        _ => "no force closure".to_string(),
+        None => "no force closure".to_string(),
     };
     s.raw(&format!(
         "<text id=\"title\" x=\"{}\" y=\"26\" text-anchor=\"middle\" font-size=\"18\">\

@@ -249,8 +249,10 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
         );
     }
     // The optimum, or the note.
-    if let (true, Some(t)) = (sol.force_closure, sol.tau) {
-        let q = sol.quality;
+    if let Some(&Grasp {
+        tau: t, quality: q, ..
+    }) = sol.grasp()
+    {
         let p = a.map(t, q);
         let base = a.map(t, a.dist[0].max(0.0));
         s.line(
@@ -269,7 +271,7 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
         );
         let label = format!("\u{3c4}4 = {}, Q = {}", num(t, 4), num(q, 4));
         let plateau = sol
-            .plateau
+            .plateau()
             .map(|pl| format!("plateau {} to {}", num(pl.min, 4), num(pl.max, 4)));
         // The label box: the candidate position (around the marker, inside the plot) that
         // covers the fewest curve points; ties go to the first (above, centred).
@@ -340,7 +342,7 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
         }
     } else {
         let reason = sol
-            .reason
+            .reason()
             .map(|r| r.describe())
             .unwrap_or("Q = 0 everywhere on the edge");
         let note = format!("no force closure: {reason}");
@@ -546,7 +548,7 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
         .iter()
         .map(|ct| FingerGeometry::new(tr.map(ct.point), pdir(poly.inward_normal(ct.edge))))
         .collect();
-    let optimal = sol.force_closure.then_some(sol.tau).flatten().map(|t| {
+    let optimal = sol.tau().map(|t| {
         let p = tr.map(poly.point_at(e4, pp.fourth.at(t)));
         FingerGeometry::new(p, pdir(poly.inward_normal(e4)))
     });

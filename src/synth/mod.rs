@@ -350,7 +350,7 @@ impl Search<'_> {
                     alpha: e.map.alpha,
                     edge_range: e.range,
                 });
-                if let (true, Some(t)) = (sol.force_closure, sol.tau) {
+                if let Some(t) = sol.tau() {
                     let mut cand = tau;
                     cand[i] = t;
                     let qc = self.q_at(&set, &cand);

@@ -107,7 +107,7 @@ fn instance(rng: &mut Rng, kind: Kind) -> FourthFinger {
     let want_fc = kind != Kind::FarEdge && rng.unit() < 0.8;
     let mut p = draw(rng, kind);
     for _ in 0..200 {
-        if !want_fc || solve(&p).force_closure {
+        if !want_fc || solve(&p).force_closure() {
             break;
         }
         p = draw(rng, kind);
@@ -275,7 +275,7 @@ fn analytic_never_beaten_by_brute_force() {
             } else {
                 0.0
             };
-            let sq_dd = s.tau.map_or(0.0, |t| dd::q4(as_pairs(&p), p.alpha, t));
+            let sq_dd = s.tau().map_or(0.0, |t| dd::q4(as_pairs(&p), p.alpha, t));
             if oq_dd > 0.0 {
                 let e = oracle_f64_err.entry(format!("{kind:?}")).or_default();
                 *e = e.max((oq - oq_dd).abs() / oq_dd);
@@ -295,7 +295,7 @@ fn analytic_never_beaten_by_brute_force() {
             if rel > 1e-9 {
                 tally.0 += 1;
             }
-            let q_err = (sq_dd - s.quality).abs();
+            let q_err = (sq_dd - s.quality()).abs();
             if q_err > 1e-9 * sq_dd {
                 tally.1 += 1;
             }
@@ -303,14 +303,14 @@ fn analytic_never_beaten_by_brute_force() {
                 oq_dd - sq_dd <= 1e-9 * oq_dd + floor,
                 "{kind:?}: brute force Q = {oq} ({oq_dd} in double-double) at tau4 = {ot} beats \
                  analytic Q = {} ({sq_dd}) at {:?}\n{p:?}",
-                s.quality,
-                s.tau
+                s.quality(),
+                s.tau()
             );
             if rel > worst.0 {
                 worst = (rel, format!("{kind:?} {p:?}"));
             }
             // 2. The analytic Q is the true Q of the returned grasp, to 1e-9 relative.
-            if let Some(t) = s.tau {
+            if let Some(t) = s.tau() {
                 assert!(r.contains(t), "tau4 = {t} outside R_edge {r:?}");
                 let mut w = as_pairs(&p).to_vec();
                 w.push((p.alpha, t));
@@ -318,25 +318,25 @@ fn analytic_never_beaten_by_brute_force() {
                 assert!(
                     q_err <= 1e-9 * sq_dd + floor,
                     "{kind:?}: analytic Q = {} but the grasp's true Q = {sq_dd} (oracle: {q})\n{p:?}",
-                    s.quality
+                    s.quality()
                 );
-                assert!(s.force_closure && s.quality > 0.0);
-                if let Some(pl) = s.plateau {
+                assert!(s.force_closure() && s.quality() > 0.0);
+                if let Some(pl) = s.plateau() {
                     assert!(pl.min <= t && t <= pl.max, "tau outside plateau");
                     // Q is flat on the plateau.
                     for f in [0.1, 0.5, 0.9] {
                         let x = pl.min + f * (pl.max - pl.min);
                         let qx = dd::q4(as_pairs(&p), p.alpha, x);
                         assert!(
-                            (qx - s.quality).abs() <= 1e-9 * s.quality + floor,
+                            (qx - s.quality()).abs() <= 1e-9 * s.quality() + floor,
                             "plateau not flat at {x}: {qx} vs {}",
-                            s.quality
+                            s.quality()
                         );
                     }
                 }
             } else {
-                assert!(!s.force_closure && s.quality == 0.0);
-                assert!(s.reason.is_some());
+                assert!(!s.force_closure() && s.quality() == 0.0);
+                assert!(s.reason().is_some());
                 // Q ≤ min(1, T) for torques up to T: "no force closure" is checked relative to it.
                 assert!(
                     oq_dd <= 1e-9 * scale.min(1.0),
@@ -435,7 +435,7 @@ fn analytic_never_beaten_by_brute_force() {
                 }
             }
             // Tallies.
-            let case = match (s.force_closure, s.class) {
+            let case = match (s.force_closure(), s.class) {
                 (true, Some(c)) => format!("case {}", c.case.number()),
                 _ => "no force closure".to_string(),
             };
@@ -444,12 +444,12 @@ fn analytic_never_beaten_by_brute_force() {
                 by_kind.entry(format!("{kind:?}")).or_default(),
             ] {
                 t.instances += 1;
-                if s.force_closure {
+                if s.force_closure() {
                     t.solved += 1;
                 } else {
                     t.no_fc += 1;
                 }
-                if s.plateau.is_some() {
+                if s.plateau().is_some() {
                     t.plateaus += 1;
                 }
                 t.worst_rel = t.worst_rel.max(rel);
@@ -457,28 +457,28 @@ fn analytic_never_beaten_by_brute_force() {
                     t.paper_fallback += 1;
                 }
                 if let Some(d) = s.distances
-                    && s.force_closure
-                    && d[3] <= s.quality * (1.0 + 1e-12)
+                    && s.force_closure()
+                    && d[3] <= s.quality() * (1.0 + 1e-12)
                 {
                     t.d0_binds += 1;
                 }
                 if let Some(pq) = s.paper_quality
-                    && s.force_closure
-                    && pq < s.quality * (1.0 - 1e-9)
+                    && s.force_closure()
+                    && pq < s.quality() * (1.0 - 1e-9)
                 {
                     t.paper_short += 1;
                 }
             }
             if let Some(pq) = s.paper_quality
-                && s.force_closure
-                && pq < s.quality * (1.0 - 1e-9)
+                && s.force_closure()
+                && pq < s.quality() * (1.0 - 1e-9)
                 && paper_examples.len() < 8
             {
                 paper_examples.push(format!(
                     "{case} {kind:?}: paper tau4 = {:?} Q = {pq:.6}; true tau4 = {:?} Q = {:.6}; {p:?}",
                     s.paper.as_ref().map(|x| x.tau),
-                    s.tau,
-                    s.quality
+                    s.tau(),
+                    s.quality()
                 ));
             }
         }

@@ -41,8 +41,8 @@ fn a_parry_shape_is_handed_over_directly() {
     };
     let prepared = prepare(&problem).unwrap();
     let s = solve(&prepared.problem);
-    assert!(s.force_closure, "{s:?}");
-    let c = prepared.fourth_contact(&polygon, s.tau.unwrap());
+    assert!(s.force_closure(), "{s:?}");
+    let c = prepared.fourth_contact(&polygon, s.tau().unwrap());
     // Back to nalgebra: the contact is on the parry shape's boundary.
     let p = Point2::from(c.point);
     let d = shape.distance_to_local_point(&p, false);

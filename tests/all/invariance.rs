@@ -136,15 +136,15 @@ fn solve_is_invariant_under_motion_scaling_relabelling() {
         ] {
             let p1 = prepare(&make(v, f)).unwrap();
             let s1 = solve(&p1.problem);
-            assert_eq!(s0.force_closure, s1.force_closure, "{what}");
+            assert_eq!(s0.force_closure(), s1.force_closure(), "{what}");
             assert!(
-                (s0.quality - s1.quality).abs() <= 1e-9,
+                (s0.quality() - s1.quality()).abs() <= 1e-9,
                 "{what}: {} vs {}",
-                s0.quality,
-                s1.quality
+                s0.quality(),
+                s1.quality()
             );
-            if let (Some(t0), Some(t1)) = (s0.tau, s1.tau)
-                && s0.plateau.is_none()
+            if let (Some(t0), Some(t1)) = (s0.tau(), s1.tau())
+                && s0.plateau().is_none()
             {
                 let a0 = p0.fourth.at(t0);
                 let a1 = p1.fourth.at(t1);

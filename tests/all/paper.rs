@@ -28,7 +28,7 @@ fn near(x: f64, want: f64, what: &str) {
 #[test]
 fn paper_example_case1() {
     let s = solve(&problem([(0.0, -0.2), (4.9574, 0.5), (2.7744, 1.0)]));
-    assert!(s.force_closure);
+    assert!(s.force_closure());
     let r = s.r_fc.expect("R_fc").range;
     assert_eq!(r.min, f64::NEG_INFINITY);
     near(r.max, -1.7568, "R_fc max");
@@ -38,14 +38,14 @@ fn paper_example_case1() {
     assert_eq!(c.case, Case::One);
     near(c.c_ij, 0.4612, "C23");
     assert_eq!(c.pair, [1, 2]);
-    near(s.tau.unwrap(), -2.4630, "tau4opt");
-    near(s.quality, 0.0383, "Q");
+    near(s.tau().unwrap(), -2.4630, "tau4opt");
+    near(s.quality(), 0.0383, "Q");
     // Q = D2 at the optimum (the paper's "Q = D2(τ4opt)").
     let d = s.distances.unwrap();
-    assert!((d[1] - s.quality).abs() < 1e-12, "{d:?}");
-    assert!(s.plateau.is_none());
+    assert!((d[1] - s.quality()).abs() < 1e-12, "{d:?}");
+    assert!(s.plateau().is_none());
     // The paper's own procedure agrees.
-    assert!((s.paper_quality.unwrap() - s.quality).abs() < 1e-12);
+    assert!((s.paper_quality.unwrap() - s.quality()).abs() < 1e-12);
 }
 
 /// §IV, "Example of Case 3": R_fc = [−2.8409, −0.4430], Q_f = 0.4665 (f1 f4), C12 = 0.1826,
@@ -54,7 +54,7 @@ fn paper_example_case1() {
 #[test]
 fn paper_example_case3() {
     let s = solve(&problem([(0.0, 0.2), (2.7744, 1.0), (1.5708, 0.4)]));
-    assert!(s.force_closure);
+    assert!(s.force_closure());
     let r = s.r_fc.expect("R_fc").range;
     near(r.min, -2.8409, "R_fc min");
     near(r.max, -0.4430, "R_fc max");
@@ -64,9 +64,9 @@ fn paper_example_case3() {
     assert_eq!(c.case, Case::Three);
     near(c.c_ij, 0.1826, "C12");
     assert_eq!(c.pair, [0, 1]);
-    let t = s.tau.unwrap();
+    let t = s.tau().unwrap();
     near(t, -0.9386, "tau4opt");
-    near(s.quality, 0.1674, "Q");
+    near(s.quality(), 0.1674, "Q");
     let d = s.distances.unwrap();
     near(d[0], 0.3686, "D1(tau4')");
     near(d[1], 0.1674, "D2(tau4')");
@@ -99,8 +99,8 @@ fn paper_examples_fixed_face_is_far() {
         let direct = crate::dd::plane_distance(w[0], w[1], w[2]);
         assert!((d0 - direct).abs() < 1e-14, "{d0} vs {direct}");
         assert!((d0 - notes).abs() < 5e-4, "{d0} vs the notes' {notes}");
-        assert!(d0 > 2.0 * s.quality, "D0 = {d0}, Q = {}", s.quality);
-        assert!(s.plateau.is_none());
+        assert!(d0 > 2.0 * s.quality(), "D0 = {d0}, Q = {}", s.quality());
+        assert!(s.plateau().is_none());
     }
 }
 
@@ -150,7 +150,7 @@ fn invalid_fourth_finger_problems_are_refused() {
         let e = grasp4::FourthFinger::new(p.fixed, p.alpha, p.edge_range).unwrap_err();
         assert_eq!(e.field, field);
         let s = solve(&p);
-        assert!(!s.force_closure && s.tau.is_none() && s.quality == 0.0);
-        assert_eq!(s.reason, Some(NoForceClosure::InvalidProblem));
+        assert!(!s.force_closure() && s.tau().is_none() && s.quality() == 0.0);
+        assert_eq!(s.reason(), Some(NoForceClosure::InvalidProblem));
     }
 }

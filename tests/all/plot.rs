@@ -195,12 +195,12 @@ fn check_curve_panel(svg: &str, input: &PlotInput) {
         None => assert!(by_id(&doc, "band-rfc").is_empty()),
     }
     // The optimum marker, or the note.
-    if let (true, Some(t)) = (sol.force_closure, sol.tau) {
+    if let (true, Some(t)) = (sol.force_closure(), sol.tau()) {
         let m = one(&doc, "optimum");
         assert_eq!(m.tag_name().name(), "circle");
         assert!((f(m, "data-tau") - t).abs() < 1e-6);
-        assert!((f(m, "data-q") - sol.quality).abs() < 1e-6);
-        let want = axes.px(t, sol.quality);
+        assert!((f(m, "data-q") - sol.quality()).abs() < 1e-6);
+        let want = axes.px(t, sol.quality());
         assert!(
             (f(m, "cx") - want[0]).abs() < PX_TOL,
             "cx {} vs {}",
@@ -223,7 +223,7 @@ fn check_curve_panel(svg: &str, input: &PlotInput) {
         let label = text_of(one(&doc, "optimum-label"));
         assert_eq!(
             label,
-            format!("\u{3c4}4 = {:.4}, Q = {:.4}", t, sol.quality)
+            format!("\u{3c4}4 = {:.4}, Q = {:.4}", t, sol.quality())
         );
         let fe = one(&doc, "feasible-tau");
         let f0 = sol.feasible.unwrap();
@@ -232,7 +232,7 @@ fn check_curve_panel(svg: &str, input: &PlotInput) {
     } else {
         assert!(by_id(&doc, "optimum").is_empty());
         let note = text_of(one(&doc, "note"));
-        let reason = sol.reason.expect("a reason").describe();
+        let reason = sol.reason().expect("a reason").describe();
         assert_eq!(note, format!("no force closure: {reason}"));
     }
     // The case in the panel title.
@@ -438,7 +438,7 @@ fn every_shipped_problem() {
             }
             None => assert!(by_id(&doc, "feasible-segment").is_empty()),
         }
-        match (s.force_closure, s.tau) {
+        match (s.force_closure(), s.tau()) {
             (true, Some(t)) => {
                 let c = one(&doc, "optimal-contact");
                 let want = map(poly.point_at(e4, at_of(t)));
@@ -459,7 +459,7 @@ fn every_shipped_problem() {
 fn no_force_closure_in_wrench_mode() {
     let p = wrench_problem(&[(0.0, 0.1), (0.4, -0.3), (0.8, 0.5)], 1.2, [-1.0, 1.0]).unwrap();
     let s = solve(&p);
-    assert!(!s.force_closure);
+    assert!(!s.force_closure());
     let input = wrench_input("no closure", &p, &s);
     let svg = render(&input);
     check_curve_panel(&svg, &input);
@@ -594,7 +594,7 @@ fn random_problems_render_well_formed() {
         let len = if k % 10 == 0 { 0.0 } else { next() * 4.0 };
         let p = wrench_problem(&fixed, next() * std::f64::consts::TAU, [lo, lo + len]).unwrap();
         let s = solve(&p);
-        if s.force_closure {
+        if s.force_closure() {
             with += 1;
         } else {
             without += 1;
@@ -606,9 +606,9 @@ fn random_problems_render_well_formed() {
             one(&doc, &format!("curve-{name}"));
         }
         assert!(!svg.contains("NaN"));
-        if let (true, Some(t)) = (s.force_closure, s.tau) {
+        if let (true, Some(t)) = (s.force_closure(), s.tau()) {
             let m = one(&doc, "optimum");
-            let want = Axes::read(&doc).px(t, s.quality);
+            let want = Axes::read(&doc).px(t, s.quality());
             assert!((f(m, "cx") - want[0]).abs() < PX_TOL);
             assert!((f(m, "cy") - want[1]).abs() < PX_TOL);
         } else {

@@ -60,19 +60,19 @@ fn solve_case(
     };
     let prep = prepare(&p).ok()?;
     let s = solve(&prep.problem);
-    let at = s.tau.map_or(f64::NAN, |t| prep.fourth.at(t));
+    let at = s.tau().map_or(f64::NAN, |t| prep.fourth.at(t));
     Some((s, at))
 }
 
 fn same(a: &(Solution, f64), b: &(Solution, f64), unique_at: bool) -> Result<(), TestCaseError> {
-    prop_assert_eq!(a.0.force_closure, b.0.force_closure);
+    prop_assert_eq!(a.0.force_closure(), b.0.force_closure());
     prop_assert!(
-        (a.0.quality - b.0.quality).abs() <= 1e-9 * a.0.quality.max(1e-3),
+        (a.0.quality() - b.0.quality()).abs() <= 1e-9 * a.0.quality().max(1e-3),
         "Q {} vs {}",
-        a.0.quality,
-        b.0.quality
+        a.0.quality(),
+        b.0.quality()
     );
-    if unique_at && a.0.force_closure && a.0.plateau.is_none() {
+    if unique_at && a.0.force_closure() && a.0.plateau().is_none() {
         prop_assert!((a.1 - b.1).abs() <= 1e-6, "at {} vs {}", a.1, b.1);
     }
     Ok(())

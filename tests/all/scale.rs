@@ -74,12 +74,12 @@ fn issue8_wrench_mode_torques_in_the_thousands() {
         edge_range: Interval::new(921.0, 16969.0),
     };
     let s = solve(&p);
-    let t = s.tau.expect("force closure");
+    let t = s.tau().expect("force closure");
     assert!((t - 10797.14).abs() < 0.01, "tau4 = {t}");
-    assert!((s.quality - 0.123688).abs() < 1e-6, "Q = {}", s.quality);
+    assert!((s.quality() - 0.123688).abs() < 1e-6, "Q = {}", s.quality());
     let (bt, bq) = dd_best(&p);
-    assert!(bq <= s.quality * (1.0 + 1e-9), "brute force {bq} at {bt}");
-    assert!(s.paper_quality.unwrap() <= s.quality);
+    assert!(bq <= s.quality() * (1.0 + 1e-9), "brute force {bq} at {bt}");
+    assert!(s.paper_quality.unwrap() <= s.quality());
 }
 
 /// Issue 8, polygon mode with λ = 1 and coordinates in the thousands: "no force closure" was
@@ -108,11 +108,18 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
         };
         let p = prepare(&problem).unwrap();
         let sol = solve(&p.problem);
-        let t = sol.tau.expect("force closure");
+        let t = sol.tau().expect("force closure");
         assert!((t + 3127.91).abs() < 0.01, "scale {s}: tau4 = {t}");
-        assert!((sol.quality - 0.042232).abs() < 1e-6, "Q = {}", sol.quality);
+        assert!(
+            (sol.quality() - 0.042232).abs() < 1e-6,
+            "Q = {}",
+            sol.quality()
+        );
         let (bt, bq) = dd_best(&p.problem);
-        assert!(bq <= sol.quality * (1.0 + 1e-9), "brute force {bq} at {bt}");
+        assert!(
+            bq <= sol.quality() * (1.0 + 1e-9),
+            "brute force {bq} at {bt}"
+        );
     }
 }
 
@@ -285,7 +292,7 @@ fn random_polygons_are_scale_invariant() {
             };
             let prep = prepare(&p)?;
             let sol = solve(&prep.problem);
-            let contact = sol.tau.map(|t| prep.fourth_contact(&p.polygon, t));
+            let contact = sol.tau().map(|t| prep.fourth_contact(&p.polygon, t));
             Ok::<_, grasp4::error::Error>((sol, contact))
         };
         let s = 10f64.powf(rng.range(-6.0, 6.0));
@@ -295,13 +302,13 @@ fn random_polygons_are_scale_invariant() {
         let (ss, cs) =
             solve_at(s).unwrap_or_else(|e| panic!("valid at scale 1, not at {s:e}: {e}"));
         let name = format!("polygon {k} × {s:e}");
-        assert_eq!(ss.force_closure, s1.force_closure, "{name}");
+        assert_eq!(ss.force_closure(), s1.force_closure(), "{name}");
         assert_eq!(
             ss.class.map(|c| c.case.number()),
             s1.class.map(|c| c.case.number()),
             "{name}"
         );
-        rel_close(&name, ss.quality, s1.quality, 1e-9);
+        rel_close(&name, ss.quality(), s1.quality(), 1e-9);
         if let (Some(a), Some(b)) = (cs, c1) {
             solved += 1;
             assert_eq!(a.edge, b.edge, "{name}");

@@ -299,8 +299,8 @@ fn coordinate_ascent_alone_stalls_below_the_optimum() {
                     alpha: maps[i].alpha,
                     edge_range: maps[i].range(),
                 });
-                if let Some(t) = sol.tau
-                    && sol.quality > q_of(&tau) * (1.0 + 1e-12)
+                if let Some(t) = sol.tau()
+                    && sol.quality() > q_of(&tau) * (1.0 + 1e-12)
                 {
                     tau[i] = t;
                     moved = true;

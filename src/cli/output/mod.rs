@@ -13,7 +13,7 @@ use grasp4::interval::Interval;
 use grasp4::method::any_edge::{self, Ranked};
 use grasp4::method::cases::Step;
 use grasp4::method::quality::{self, QualityReport};
-use grasp4::method::solver::{self, Candidate, Solution, Source};
+use grasp4::method::solver::{self, Candidate, Outcome, Solution, Source};
 use grasp4::method::wrench::Wrench;
 use grasp4::problem::FourthFinger;
 use grasp4::problem::{Contact, PolygonProblem, Prepared};
@@ -469,12 +469,12 @@ impl<'a> Report<'a> {
 
     /// Whether an optimum with force closure was found.
     pub fn force_closure(&self) -> bool {
-        self.sol.force_closure
+        self.sol.force_closure()
     }
 
     /// Proposition 3's case of the optimum (with force closure only).
     pub fn case(&self) -> Option<u8> {
-        if self.sol.force_closure {
+        if self.sol.force_closure() {
             self.sol.class.map(|c| c.case.number())
         } else {
             None
@@ -489,7 +489,7 @@ impl<'a> Report<'a> {
     }
 
     fn contact(&self) -> Option<Contact> {
-        match (self.ctx, self.sol.tau) {
+        match (self.ctx, self.sol.tau()) {
             (Ctx::Polygon { problem, prepared }, Some(t)) => {
                 Some(prepared.fourth_contact(&problem.polygon, t))
             }
@@ -498,14 +498,14 @@ impl<'a> Report<'a> {
     }
 
     fn fingers_json(&self, p: Precision) -> [FingerJson; 4] {
-        let tau4 = p.opt(self.sol.tau);
+        let tau4 = p.opt(self.sol.tau());
         match self.ctx {
             Ctx::Polygon { problem, prepared } => {
                 let c = &prepared.contacts;
                 let f4 = &prepared.fourth;
                 let at = self
                     .sol
-                    .tau
+                    .tau()
                     .map(|t| prepared.fourth_contact(&problem.polygon, t));
                 [
                     fixed_finger(1, Some(&c[0]), c[0].wrench, p),
@@ -554,11 +554,11 @@ impl<'a> Report<'a> {
             line,
             name: self.name,
             mode,
-            force_closure: s.force_closure,
-            reason: s.reason.map(|r| r.describe()),
+            force_closure: s.force_closure(),
+            reason: s.reason().map(|r| r.describe()),
             case: self.case(),
-            tau: p.opt(s.tau),
-            quality: p.num(s.quality),
+            tau: p.opt(s.tau()),
+            quality: p.num(s.quality()),
             contact: self.contact().map(|c| ContactJson {
                 edge: c.edge,
                 at: p.num(c.at),
@@ -567,7 +567,7 @@ impl<'a> Report<'a> {
             r_fc: s.r_fc.map(|r| p.interval(r.range)),
             r_edge: p.interval(s.r_edge),
             feasible: s.feasible.map(|i| p.interval(i)),
-            plateau: s.plateau.map(|i| p.interval(i)),
+            plateau: s.plateau().map(|i| p.interval(i)),
             q_f: p.num(s.force.q_f),
             q_f_pair: s.force.q_f_pair.map(|q| [q[0] + 1, q[1] + 1]),
             internal_bound: s.class.map(|c| BoundJson {
@@ -576,7 +576,7 @@ impl<'a> Report<'a> {
                 opposite: c.k + 1,
             }),
             fixed_face: p.opt(s.fixed_face),
-            distances: match (s.distances, s.force_closure) {
+            distances: match (s.distances, s.force_closure()) {
                 (Some(d), true) => Some(DistancesJson {
                     d1: p.num(d[0]),
                     d2: p.num(d[1]),
@@ -593,7 +593,7 @@ impl<'a> Report<'a> {
                 (Some(pp), Some(q)) => Some(PaperJson {
                     tau: p.num(pp.tau),
                     quality: p.num(q),
-                    agrees: q >= s.quality - 1e-9 * s.quality,
+                    agrees: q >= s.quality() - 1e-9 * s.quality(),
                     steps: StepsJson(&pp.candidates, p),
                 }),
                 _ => None,

@@ -26,7 +26,7 @@ impl Report<'_> {
             "  {:>6}  {:>10}  {:>10}   R_edge = {}",
             4,
             f(fixed.alpha),
-            s.tau.map(f).unwrap_or_else(|| "?".into()),
+            s.tau().map(f).unwrap_or_else(|| "?".into()),
             iv(s.r_edge)
         );
         let _ = writeln!(o, "Procedure:");
@@ -81,7 +81,7 @@ impl Report<'_> {
             } else {
                 "Infinite"
             };
-            let note = if s.force_closure {
+            let note = if s.force_closure() {
                 ""
             } else {
                 " (but no force-closure position on this edge)"
@@ -117,14 +117,14 @@ impl Report<'_> {
                 f(q)
             );
         }
-        match (s.force_closure, s.tau) {
-            (true, Some(t)) => {
-                let _ = write!(o, "Solution: tau4opt = {}, Q = {}", f(t), f(s.quality));
+        match s.outcome {
+            Outcome::Grasp(g) => {
+                let _ = write!(o, "Solution: tau4opt = {}, Q = {}", f(g.tau), f(g.quality));
                 if let Some(c) = self.contact() {
                     let _ = write!(o, " at edge {} (at = {})", c.edge, f(c.at));
                 }
                 let _ = writeln!(o);
-                if let Some(pl) = s.plateau {
+                if let Some(pl) = g.plateau {
                     let _ = writeln!(
                         o,
                         "  Q is flat on the plateau {} (the fixed face binds)",
@@ -132,9 +132,8 @@ impl Report<'_> {
                     );
                 }
             }
-            _ => {
-                let why = s.reason.map(|r| r.describe()).unwrap_or("no force closure");
-                let _ = writeln!(o, "No force-closure position: {why}");
+            Outcome::NoGrasp(why) => {
+                let _ = writeln!(o, "No force-closure position: {}", why.describe());
             }
         }
         if let Some(ranking) = self.ranking {
