@@ -39,22 +39,50 @@ pub struct Good {
     pub case: Option<u8>,
 }
 
+impl Good {
+    /// A good input with or without force closure, and its case (`solve`).
+    pub fn new(force_closure: bool, case: Option<u8>) -> Self {
+        Good {
+            outcome: if force_closure {
+                Outcome::Solved
+            } else {
+                Outcome::NoForceClosure
+            },
+            case,
+        }
+    }
+}
+
+/// One input as a task sees it: its text and where it came from.
+#[derive(Debug, Clone, Copy)]
+pub struct Input<'a> {
+    /// The path (or `-`).
+    pub file: &'a str,
+    /// Its line in a JSON Lines file (1-based).
+    pub line: Option<u64>,
+    /// The text of one problem.
+    pub text: &'a str,
+    /// How to parse it.
+    pub format: InputFormat,
+}
+
+impl Input<'_> {
+    /// The line of the file where `text` starts (for parser positions).
+    pub fn first_line(&self) -> usize {
+        self.line.unwrap_or(1) as usize
+    }
+}
+
 /// One command's work on one input.
 pub trait Task: Sync {
     /// The command's name (`solve`, `quality`), for the table format's error blocks.
     fn name(&self) -> &'static str;
     /// The summary's word for [`Outcome::Solved`].
-    fn solved_word(&self) -> &'static str;
-    /// Parses, validates and processes `text` (from `file`, line `line` of a JSON Lines
-    /// file), appending its record to `out`.
-    fn run(
-        &self,
-        file: &str,
-        line: Option<u64>,
-        text: &str,
-        format: InputFormat,
-        out: &mut Vec<u8>,
-    ) -> Result<Good>;
+    fn solved_word(&self) -> &'static str {
+        "force closure"
+    }
+    /// Parses, validates and processes one input, appending its record to `out`.
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good>;
 }
 
 /// How a batch runs.
@@ -277,7 +305,15 @@ fn run_one<T: Task>(
 ) -> std::result::Result<Good, String> {
     let start = out.len();
     let result = text
-        .and_then(|(text, format)| task.run(file, line, text, format, out))
+        .and_then(|(text, format)| {
+            let input = Input {
+                file,
+                line,
+                text,
+                format,
+            };
+            task.run(&input, out)
+        })
         .map_err(|e| format!("{e:#}"));
     if let Err(msg) = &result {
         out.truncate(start);

@@ -10,10 +10,10 @@ pub mod output;
 pub mod synth_out;
 
 use anyhow::Result;
-use batch::{Good, Outcome, Settings, Task};
+use batch::{Good, Input, Settings, Task};
 use clap::{Parser, Subcommand};
 use input::{EdgeSel, InputFormat, LoadOptions};
-use output::{Format, Precision};
+use output::{Format, Precision, Record};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -214,29 +214,16 @@ impl Emit {
         }
     }
 
-    /// Appends the record in the chosen format (tables default to 4 decimals).
-    fn write(
-        &self,
-        out: &mut Vec<u8>,
-        json: impl FnOnce(Precision, &mut Vec<u8>),
-        table: impl FnOnce(u32) -> String,
-    ) {
+    /// Appends the record in the chosen format (tables default to 4 decimals) and says what
+    /// the batch counts.
+    fn record(&self, out: &mut Vec<u8>, line: Option<u64>, record: &impl Record) -> Good {
         match self.format {
-            Format::Json => json(self.precision, out),
-            Format::Table => out.extend_from_slice(table(self.decimals.unwrap_or(4)).as_bytes()),
+            Format::Json => record.write_json(line, self.precision, out),
+            Format::Table => {
+                out.extend_from_slice(record.to_table(self.decimals.unwrap_or(4)).as_bytes())
+            }
         }
-    }
-}
-
-/// The outcome of one good input.
-fn good(force_closure: bool, case: Option<u8>) -> Good {
-    Good {
-        outcome: if force_closure {
-            Outcome::Solved
-        } else {
-            Outcome::NoForceClosure
-        },
-        case,
+        record.good()
     }
 }
 
@@ -257,27 +244,16 @@ impl Task for SolveTask {
         "solved"
     }
 
-    fn run(
-        &self,
-        file: &str,
-        line: Option<u64>,
-        text: &str,
-        format: InputFormat,
-        out: &mut Vec<u8>,
-    ) -> Result<Good> {
-        let first_line = line.unwrap_or(1) as usize;
-        let loaded = input::load_at(text, format, first_line, self.opts)?;
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
+        let (file, line) = (input.file, input.line);
+        let loaded = input::load_at(input.text, input.format, input.first_line(), self.opts)?;
         let solved = output::Solved::new(&loaded);
         if let Some(out) = &self.plot {
             write_svg(out, &render_plot(file, &solved))?;
         }
-        let report = output::Report::new(file, &solved);
-        self.emit.write(
-            out,
-            |p, o| report.write_json(line, p, o),
-            |d| report.to_table(d),
-        );
-        Ok(good(report.force_closure(), report.case()))
+        Ok(self
+            .emit
+            .record(out, line, &output::Report::new(file, &solved)))
     }
 }
 
@@ -291,27 +267,12 @@ impl Task for QualityTask {
         "quality"
     }
 
-    fn solved_word(&self) -> &'static str {
-        "force closure"
-    }
-
-    fn run(
-        &self,
-        file: &str,
-        line: Option<u64>,
-        text: &str,
-        format: InputFormat,
-        out: &mut Vec<u8>,
-    ) -> Result<Good> {
-        let first_line = line.unwrap_or(1) as usize;
-        let loaded = input::load_grasp_at(text, format, first_line)?;
-        let report = output::GraspReport::new(file, &loaded);
-        self.emit.write(
-            out,
-            |p, o| report.write_json(line, p, o),
-            |d| report.to_table(d),
-        );
-        Ok(good(report.force_closure(), None))
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
+        let (file, line) = (input.file, input.line);
+        let loaded = input::load_grasp_at(input.text, input.format, input.first_line())?;
+        Ok(self
+            .emit
+            .record(out, line, &output::GraspReport::new(file, &loaded)))
     }
 }
 
@@ -358,20 +319,9 @@ impl Task for SynthTask {
         "synth"
     }
 
-    fn solved_word(&self) -> &'static str {
-        "force closure"
-    }
-
-    fn run(
-        &self,
-        file: &str,
-        line: Option<u64>,
-        text: &str,
-        format: InputFormat,
-        out: &mut Vec<u8>,
-    ) -> Result<Good> {
-        let first_line = line.unwrap_or(1) as usize;
-        let loaded = input::load_synth_at(text, format, first_line)?;
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
+        let (file, line) = (input.file, input.line);
+        let loaded = input::load_synth_at(input.text, input.format, input.first_line())?;
         let opts = grasp4::synth::SynthOptions {
             tol: self
                 .tol
@@ -396,13 +346,9 @@ impl Task for SynthTask {
             loaded: &loaded,
             result,
             seconds: start.elapsed().as_secs_f64(),
+            timings: self.timings,
         };
-        self.emit.write(
-            out,
-            |p, o| report.write_json(line, p, self.timings, o),
-            |d| report.to_table(d),
-        );
-        Ok(good(report.result.force_closure, None))
+        Ok(self.emit.record(out, line, &report))
     }
 }
 

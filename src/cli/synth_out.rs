@@ -1,8 +1,9 @@
 //! Output of `grasp4 synth`: the JSON record (deterministic: no timings unless `--timings`)
 //! and a text report.
 
+use crate::cli::batch::Good;
 use crate::cli::input::LoadedSynth;
-use crate::cli::output::{Num, Precision};
+use crate::cli::output::{Num, Precision, Record};
 use grasp4::synth::SynthResult;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -76,11 +77,17 @@ pub struct SynthReport<'a> {
     pub result: SynthResult,
     /// Wall time of the search.
     pub seconds: f64,
+    /// `--timings`: the JSON record has `seconds` (the table always has the time).
+    pub timings: bool,
 }
 
-impl SynthReport<'_> {
+impl Record for SynthReport<'_> {
+    fn good(&self) -> Good {
+        Good::new(self.result.force_closure, None)
+    }
+
     /// Appends the JSON record (one line).
-    pub fn write_json(&self, line: Option<u64>, p: Precision, timings: bool, out: &mut Vec<u8>) {
+    fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let r = &self.result;
         let rec = SynthJson {
             file: self.file,
@@ -132,7 +139,7 @@ impl SynthReport<'_> {
             lambda: p.num(self.loaded.problem.lambda),
             center: p.point(self.loaded.problem.center),
             margin: p.num(self.loaded.problem.margin),
-            seconds: timings.then_some(self.seconds),
+            seconds: self.timings.then_some(self.seconds),
         };
         // Writing into a Vec cannot fail.
         let _ = serde_json::to_writer(&mut *out, &rec);
@@ -140,7 +147,7 @@ impl SynthReport<'_> {
     }
 
     /// The text report, numbers with `prec` decimals (timings included).
-    pub fn to_table(&self, prec: u32) -> String {
+    fn to_table(&self, prec: u32) -> String {
         let p = prec as usize;
         let r = &self.result;
         let mut o = String::new();

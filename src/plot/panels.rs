@@ -634,45 +634,25 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
     if let Some(g) = &optimal {
         finger(s, g, "f4", "finger-4", true);
     }
-    // Legend.
-    let y = 468.0;
-    s.raw("<g id=\"object-legend\" font-size=\"13\">\n");
-    let _ = writeln!(
-        s.out,
-        "<circle cx=\"30\" cy=\"{}\" r=\"{}\" fill=\"#000000\"/>",
-        px(y - 4.5),
-        px(DOT_R)
+    legend(
+        s,
+        "object-legend",
+        &[
+            (Swatch::Dot(30.0), 40.0, "fixed finger"),
+            (Swatch::Ring(140.0), 150.0, "optimal f4"),
+            (
+                Swatch::Line(240.0, 262.0, "stroke=\"#111111\" stroke-width=\"7\""),
+                268.0,
+                "feasible",
+            ),
+            (
+                Swatch::Line(336.0, 356.0, "stroke=\"#d35400\" stroke-width=\"4\""),
+                362.0,
+                "edge",
+            ),
+            (Swatch::Cross(406.0), 416.0, "CoM"),
+        ],
     );
-    s.text(40.0, y, "", "fixed finger");
-    let _ = writeln!(
-        s.out,
-        "<circle cx=\"140\" cy=\"{}\" r=\"6\" fill=\"#ffffff\" stroke=\"#000000\" \
-         stroke-width=\"2\"/>",
-        px(y - 4.5)
-    );
-    s.text(150.0, y, "", "optimal f4");
-    s.line(
-        [240.0, y - 4.5],
-        [262.0, y - 4.5],
-        "stroke=\"#111111\" stroke-width=\"7\"",
-    );
-    s.text(268.0, y, "", "feasible");
-    s.line(
-        [336.0, y - 4.5],
-        [356.0, y - 4.5],
-        "stroke=\"#d35400\" stroke-width=\"4\"",
-    );
-    s.text(362.0, y, "", "edge");
-    let _ = writeln!(
-        s.out,
-        "<path d=\"M401 {} L411 {} M401 {} L411 {}\" stroke=\"#000000\" stroke-width=\"2\"/>",
-        px(y - 9.5),
-        px(y + 0.5),
-        px(y + 0.5),
-        px(y - 9.5)
-    );
-    s.text(416.0, y, "", "CoM");
-    s.raw("</g>\n");
     s.raw("</g>\n");
 }
 
@@ -804,27 +784,96 @@ pub(super) fn force_panel(s: &mut Svg, input: &PlotInput) {
             &format!("f{}", k + 1),
         );
     }
-    // Legend.
-    let y = 468.0;
-    s.raw("<g id=\"force-legend\" font-size=\"13\">\n");
-    s.line(
-        [30.0, y - 4.5],
-        [60.0, y - 4.5],
-        "stroke=\"#000000\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"",
+    legend(
+        s,
+        "force-legend",
+        &[
+            (
+                Swatch::Line(
+                    30.0,
+                    60.0,
+                    "stroke=\"#000000\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"",
+                ),
+                66.0,
+                "radius Q_f",
+            ),
+            (
+                Swatch::Line(
+                    160.0,
+                    190.0,
+                    "stroke=\"#c0392b\" stroke-width=\"2.5\" stroke-dasharray=\"10 4 2 4\"",
+                ),
+                196.0,
+                "internal bound C_ij",
+            ),
+            (Swatch::Rect(340.0), 370.0, "P_f"),
+        ],
     );
-    s.text(66.0, y, "", "radius Q_f");
-    s.line(
-        [160.0, y - 4.5],
-        [190.0, y - 4.5],
-        "stroke=\"#c0392b\" stroke-width=\"2.5\" stroke-dasharray=\"10 4 2 4\"",
-    );
-    s.text(196.0, y, "", "internal bound C_ij");
-    let _ = writeln!(
-        s.out,
-        "<rect x=\"340\" y=\"{}\" width=\"24\" height=\"12\" fill=\"#e2e2e2\" stroke=\"#333333\"/>",
-        px(y - 10.0)
-    );
-    s.text(370.0, y, "", "P_f");
     s.raw("</g>\n");
+}
+
+/// A legend swatch, drawn left of its label (x in whole pixels, printed as integers).
+enum Swatch {
+    /// A filled dot at x (a fixed finger).
+    Dot(f64),
+    /// An open ring at x (the optimal f4).
+    Ring(f64),
+    /// A line from x1 to x2 with the given stroke attributes.
+    Line(f64, f64, &'static str),
+    /// A cross at x (the centre of mass).
+    Cross(f64),
+    /// A small grey rectangle at x (a polygon).
+    Rect(f64),
+}
+
+/// The legend row under a panel: each swatch, then its label at `text_x`.
+fn legend(s: &mut Svg, id: &str, items: &[(Swatch, f64, &str)]) {
+    let y = 468.0;
+    let _ = writeln!(s.out, "<g id=\"{id}\" font-size=\"13\">");
+    for (swatch, text_x, label) in items {
+        match *swatch {
+            Swatch::Dot(x) => {
+                let _ = writeln!(
+                    s.out,
+                    "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"#000000\"/>",
+                    x,
+                    px(y - 4.5),
+                    px(DOT_R)
+                );
+            }
+            Swatch::Ring(x) => {
+                let _ = writeln!(
+                    s.out,
+                    "<circle cx=\"{}\" cy=\"{}\" r=\"6\" fill=\"#ffffff\" stroke=\"#000000\" \
+                     stroke-width=\"2\"/>",
+                    x,
+                    px(y - 4.5)
+                );
+            }
+            Swatch::Line(x1, x2, style) => s.line([x1, y - 4.5], [x2, y - 4.5], style),
+            Swatch::Cross(x) => {
+                let (a, b) = (x - 5.0, x + 5.0);
+                let _ = writeln!(
+                    s.out,
+                    "<path d=\"M{a} {} L{b} {} M{a} {} L{b} {}\" stroke=\"#000000\" \
+                     stroke-width=\"2\"/>",
+                    px(y - 9.5),
+                    px(y + 0.5),
+                    px(y + 0.5),
+                    px(y - 9.5)
+                );
+            }
+            Swatch::Rect(x) => {
+                let _ = writeln!(
+                    s.out,
+                    "<rect x=\"{}\" y=\"{}\" width=\"24\" height=\"12\" fill=\"#e2e2e2\" \
+                     stroke=\"#333333\"/>",
+                    x,
+                    px(y - 10.0)
+                );
+            }
+        }
+        s.text(*text_x, y, "", label);
+    }
     s.raw("</g>\n");
 }

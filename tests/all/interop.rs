@@ -67,3 +67,40 @@ fn nalgebra_wrench_vectors() {
     assert!((back - Vector3::new(0.0, 1.0, -1.0)).norm() < 1e-15);
     assert!(Wrench::from_vector(Vector3::new(0.0, 0.0, 1.0)).is_none());
 }
+
+/// The boundary is plain arrays with `Into` conversions, so it speaks every nalgebra at once:
+/// parry2d-f64 0.25 brings nalgebra 0.34, the current nalgebra is 0.35, and a dependent may have
+/// both in its tree. The same polygon comes in from either, and the contact goes back to either.
+#[test]
+fn two_nalgebra_versions_at_once() {
+    let square = [[0.0, 0.0], [3.0, 0.0], [3.0, 3.0], [0.0, 3.0]];
+    let from_034 = Polygon::new(square.map(|[x, y]| parry2d_f64::na::Point2::new(x, y))).unwrap();
+    let from_035 = Polygon::new(square.map(|[x, y]| nalgebra::Point2::new(x, y))).unwrap();
+    assert_eq!(from_034, from_035);
+    assert_eq!(from_034, Polygon::new(square).unwrap());
+    let problem = PolygonProblem {
+        polygon: from_035.clone(),
+        lambda: Lambda::default(),
+        center: None,
+        fingers: [
+            ContactSpec::At { edge: 0, at: 0.25 },
+            ContactSpec::At { edge: 1, at: 0.5 },
+            ContactSpec::At { edge: 2, at: 0.5 },
+        ],
+        fourth_edge: 3,
+        margin: 0.0,
+    };
+    let prepared = prepare(&problem).unwrap();
+    let grasp = *solve(&prepared.problem).grasp().expect("force closure");
+    let c = prepared.fourth_contact(&from_035, grasp.tau);
+    let (p34, p35) = (
+        parry2d_f64::na::Point2::from(c.point),
+        nalgebra::Point2::from(c.point),
+    );
+    assert_eq!([p34.x, p34.y], [p35.x, p35.y]);
+    assert!(p35.x.abs() < 1e-12 && (0.0..=3.0).contains(&p35.y), "{p35}");
+    // Wrenches from both versions' Vector3.
+    let w34 = Wrench::from_vector(parry2d_f64::na::Vector3::new(0.0, 2.0, 1.0)).unwrap();
+    let w35 = Wrench::from_vector(nalgebra::Vector3::new(0.0, 2.0, 1.0)).unwrap();
+    assert_eq!(w34, w35);
+}

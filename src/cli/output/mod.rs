@@ -8,10 +8,11 @@
 mod table;
 pub use table::write_error_table;
 
+use crate::cli::batch::Good;
 use crate::cli::input::{Kind, Loaded, LoadedGrasp};
 use grasp4::interval::Interval;
 use grasp4::method::any_edge::{self, Ranked};
-use grasp4::method::cases::Step;
+use grasp4::method::cases::{PaperCandidate, Step};
 use grasp4::method::quality::{self, QualityReport};
 use grasp4::method::solver::{self, Candidate, Outcome, Solution, Source};
 use grasp4::method::wrench::Wrench;
@@ -161,33 +162,38 @@ fn names() -> &'static Names {
         let two =
             |f: &dyn Fn(usize, usize) -> String| [0, 1, 2].map(|a| [f(a, 0), f(a, 1), f(a, 2)]);
         Names {
-            stationary: one(&|p| SourceName(Source::Stationary(p)).to_string()),
-            crossing: two(&|p, q| SourceName(Source::Crossing(p, q)).to_string()),
-            level: one(&|p| SourceName(Source::Level(p)).to_string()),
-            prime: two(&|j, k| StepName(Step::Prime(j, k)).to_string()),
-            second: two(&|i, j| StepName(Step::Second(i, j)).to_string()),
-            max: one(&|k| StepName(Step::Max(k)).to_string()),
+            stationary: one(&|p| Named(Source::Stationary(p)).to_string()),
+            crossing: two(&|p, q| Named(Source::Crossing(p, q)).to_string()),
+            level: one(&|p| Named(Source::Level(p)).to_string()),
+            prime: two(&|j, k| Named(Step::Prime(j, k)).to_string()),
+            second: two(&|i, j| Named(Step::Second(i, j)).to_string()),
+            max: one(&|k| Named(Step::Max(k)).to_string()),
         }
     })
 }
 
-struct SourceName(Source);
+/// A candidate's source or a procedure step, named as the records spell it: the names are made
+/// once ([`names`]) and served from there, formatted only when out of range.
+trait Name: Copy {
+    /// The name made once, if there is one.
+    fn cached(self) -> Option<&'static str>;
+    /// The name, formatted.
+    fn write(self, f: &mut fmt::Formatter) -> fmt::Result;
+}
 
-impl SourceName {
-    fn fixed(&self) -> Option<&'static str> {
+impl Name for Source {
+    fn cached(self) -> Option<&'static str> {
         let n = names();
-        match self.0 {
+        match self {
             Source::End => Some("end"),
             Source::Stationary(p) => n.stationary.get(p).map(String::as_str),
             Source::Crossing(p, q) => n.crossing.get(p)?.get(q).map(String::as_str),
             Source::Level(p) => n.level.get(p).map(String::as_str),
         }
     }
-}
 
-impl fmt::Display for SourceName {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        match self.0 {
+    fn write(self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self {
             Source::End => f.write_str("end"),
             Source::Stationary(p) => write!(f, "dD{}/dtau4=0", p + 1),
             Source::Crossing(p, q) => write!(f, "D{}=D{}", p + 1, q + 1),
@@ -196,31 +202,18 @@ impl fmt::Display for SourceName {
     }
 }
 
-impl Serialize for SourceName {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self.fixed() {
-            Some(name) => s.serialize_str(name),
-            None => s.collect_str(self),
-        }
-    }
-}
-
-struct StepName(Step);
-
-impl StepName {
-    fn fixed(&self) -> Option<&'static str> {
+impl Name for Step {
+    fn cached(self) -> Option<&'static str> {
         let n = names();
-        match self.0 {
+        match self {
             Step::Prime(j, k) => n.prime.get(j)?.get(k).map(String::as_str),
             Step::Second(i, j) => n.second.get(i)?.get(j).map(String::as_str),
             Step::Max(k) => n.max.get(k).map(String::as_str),
         }
     }
-}
 
-impl fmt::Display for StepName {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        match self.0 {
+    fn write(self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self {
             Step::Prime(j, k) => write!(f, "tau4' : D{}=D{}", j + 1, k + 1),
             Step::Second(i, j) => write!(f, "tau4'': D{}=D{}", i + 1, j + 1),
             Step::Max(k) => write!(f, "tau4'''': dD{}/dtau4=0", k + 1),
@@ -228,9 +221,19 @@ impl fmt::Display for StepName {
     }
 }
 
-impl Serialize for StepName {
+/// A [`Name`] for printing and for JSON.
+#[derive(Clone, Copy)]
+struct Named<T>(T);
+
+impl<T: Name> fmt::Display for Named<T> {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        self.0.write(f)
+    }
+}
+
+impl<T: Name> Serialize for Named<T> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self.fixed() {
+        match self.0.cached() {
             Some(name) => s.serialize_str(name),
             None => s.collect_str(self),
         }
@@ -238,56 +241,65 @@ impl Serialize for StepName {
 }
 
 fn source(s: Source) -> String {
-    SourceName(s).to_string()
+    Named(s).to_string()
 }
 
 #[derive(Serialize)]
 struct CandidateJson {
-    source: SourceName,
+    source: Named<Source>,
     tau: Num,
     quality: Num,
 }
 
-struct CandidatesJson<'r>(&'r [Candidate], Precision);
+/// Library values that have a JSON form at a precision.
+trait ToJson {
+    /// The JSON form.
+    type Json: Serialize;
+    /// Converts, rounding to `p`.
+    fn to_json(&self, p: Precision) -> Self::Json;
+}
 
-impl Serialize for CandidatesJson<'_> {
+/// A slice serialised element by element (nothing is collected first).
+struct SeqJson<'r, T>(&'r [T], Precision);
+
+impl<T: ToJson> Serialize for SeqJson<'_, T> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let p = self.1;
         let mut seq = s.serialize_seq(Some(self.0.len()))?;
         for c in self.0 {
-            seq.serialize_element(&CandidateJson {
-                source: SourceName(c.source),
-                tau: p.num(c.tau),
-                quality: p.num(c.quality),
-            })?;
+            seq.serialize_element(&c.to_json(self.1))?;
         }
         seq.end()
     }
 }
 
+impl ToJson for Candidate {
+    type Json = CandidateJson;
+    fn to_json(&self, p: Precision) -> CandidateJson {
+        CandidateJson {
+            source: Named(self.source),
+            tau: p.num(self.tau),
+            quality: p.num(self.quality),
+        }
+    }
+}
+
 #[derive(Serialize)]
 struct StepJson {
-    step: StepName,
+    step: Named<Step>,
     tau: Num,
     q: Num,
     in_r_fc: bool,
 }
 
-struct StepsJson<'r>(&'r [grasp4::method::cases::PaperCandidate], Precision);
-
-impl Serialize for StepsJson<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let p = self.1;
-        let mut seq = s.serialize_seq(Some(self.0.len()))?;
-        for c in self.0 {
-            seq.serialize_element(&StepJson {
-                step: StepName(c.step),
-                tau: p.num(c.tau),
-                q: p.num(c.q),
-                in_r_fc: c.in_range,
-            })?;
+impl ToJson for PaperCandidate {
+    type Json = StepJson;
+    fn to_json(&self, p: Precision) -> StepJson {
+        StepJson {
+            step: Named(self.step),
+            tau: p.num(self.tau),
+            q: p.num(self.q),
+            in_r_fc: self.in_range,
         }
-        seq.end()
     }
 }
 
@@ -296,7 +308,7 @@ struct PaperJson<'r> {
     tau: Num,
     quality: Num,
     agrees: bool,
-    steps: StepsJson<'r>,
+    steps: SeqJson<'r, PaperCandidate>,
 }
 
 #[derive(Serialize)]
@@ -307,21 +319,15 @@ struct RankedJson {
     quality: Num,
 }
 
-struct RankingJson<'r>(&'r [Ranked], Precision);
-
-impl Serialize for RankingJson<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let p = self.1;
-        let mut seq = s.serialize_seq(Some(self.0.len()))?;
-        for r in self.0 {
-            seq.serialize_element(&RankedJson {
-                edge: r.edge,
-                force_closure: r.force_closure,
-                tau: p.opt(r.tau),
-                quality: p.num(r.quality),
-            })?;
+impl ToJson for Ranked {
+    type Json = RankedJson;
+    fn to_json(&self, p: Precision) -> RankedJson {
+        RankedJson {
+            edge: self.edge,
+            force_closure: self.force_closure,
+            tau: p.opt(self.tau),
+            quality: p.num(self.quality),
         }
-        seq.end()
     }
 }
 
@@ -353,10 +359,10 @@ struct SolveJson<'r> {
     lambda: Option<Num>,
     #[serde(skip_serializing_if = "Option::is_none")]
     center: Option<[Num; 2]>,
-    candidates: CandidatesJson<'r>,
+    candidates: SeqJson<'r, Candidate>,
     paper: Option<PaperJson<'r>>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    ranking: Option<RankingJson<'r>>,
+    ranking: Option<SeqJson<'r, Ranked>>,
 }
 
 /// The record of a bad input in a batch.
@@ -440,6 +446,45 @@ impl<'a> Solved<'a> {
     }
 }
 
+/// The record of one good input, in either format.
+pub trait Record {
+    /// Appends the JSON record (one line, stable key order; `line` after `file` for a JSON
+    /// Lines record).
+    fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>);
+    /// The text report, numbers with `prec` decimals.
+    fn to_table(&self, prec: u32) -> String;
+    /// What the batch counts (and the exit code).
+    fn good(&self) -> Good;
+}
+
+impl Record for Report<'_> {
+    fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        self.json(line, p, out)
+    }
+
+    fn to_table(&self, prec: u32) -> String {
+        self.table(prec)
+    }
+
+    fn good(&self) -> Good {
+        Good::new(self.sol.force_closure(), self.case())
+    }
+}
+
+impl Record for GraspReport<'_> {
+    fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        self.json(line, p, out)
+    }
+
+    fn to_table(&self, prec: u32) -> String {
+        self.table(prec)
+    }
+
+    fn good(&self) -> Good {
+        Good::new(self.q.force_closure, None)
+    }
+}
+
 /// One solved input, ready to print.
 pub struct Report<'a> {
     file: &'a str,
@@ -465,11 +510,6 @@ impl<'a> Report<'a> {
             sol: &solved.solution,
             ranking: solved.any.as_ref().map(|a| a.ranking.as_slice()),
         }
-    }
-
-    /// Whether an optimum with force closure was found.
-    pub fn force_closure(&self) -> bool {
-        self.sol.force_closure()
     }
 
     /// Proposition 3's case of the optimum (with force closure only).
@@ -539,7 +579,7 @@ impl<'a> Report<'a> {
 
     /// Appends the JSON record (stable key order; `line` after `file` for a JSON Lines
     /// record) and a newline to `out`.
-    pub fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+    fn json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let s = &self.sol;
         let (mode, lambda, center) = match self.ctx {
             Ctx::Polygon { prepared, .. } => (
@@ -588,17 +628,17 @@ impl<'a> Report<'a> {
             fingers: self.fingers_json(p),
             lambda,
             center,
-            candidates: CandidatesJson(&s.candidates, p),
+            candidates: SeqJson(&s.candidates, p),
             paper: match (&s.paper, s.paper_quality) {
                 (Some(pp), Some(q)) => Some(PaperJson {
                     tau: p.num(pp.tau),
                     quality: p.num(q),
                     agrees: q >= s.quality() - 1e-9 * s.quality(),
-                    steps: StepsJson(&pp.candidates, p),
+                    steps: SeqJson(&pp.candidates, p),
                 }),
                 _ => None,
             },
-            ranking: self.ranking.map(|r| RankingJson(r, p)),
+            ranking: self.ranking.map(|r| SeqJson(r, p)),
         };
         let _ = serde_json::to_writer(&mut *out, &rec);
         out.push(b'\n');
@@ -639,13 +679,8 @@ impl<'a> GraspReport<'a> {
         }
     }
 
-    /// Whether the grasp is force closure.
-    pub fn force_closure(&self) -> bool {
-        self.q.force_closure
-    }
-
     /// Appends the JSON record and a newline to `out`.
-    pub fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+    fn json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let q = &self.q;
         let rec = GraspJson {
             file: self.file,

@@ -5,7 +5,7 @@ use super::*;
 
 impl Report<'_> {
     /// The text report, numbers with `prec` decimals.
-    pub fn to_table(&self, prec: u32) -> String {
+    pub(super) fn table(&self, prec: u32) -> String {
         let s = &self.sol;
         let f = fmt_num(prec);
         let iv = |i: Interval| {
@@ -162,7 +162,7 @@ impl Report<'_> {
 
 impl GraspReport<'_> {
     /// The text report, numbers with `prec` decimals.
-    pub fn to_table(&self, prec: u32) -> String {
+    pub(super) fn table(&self, prec: u32) -> String {
         let f = fmt_num(prec);
         let mut o = String::new();
         let title = self.loaded.name.as_deref().unwrap_or(self.file);
