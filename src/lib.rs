@@ -81,7 +81,7 @@ pub mod testing;
 pub use error::{Error, ErrorKind};
 pub use geometry::polygon::Polygon;
 pub use interval::Interval;
-pub use method::any_edge::{AnyEdge, prepare_edges, solve_edges};
+pub use method::any_edge::{AnyEdge, Ranked, Unranked, prepare_edges, solve_edges};
 pub use method::quality::{QualityReport, quality};
 pub use method::solver::{Grasp, NoForceClosure, Outcome, Solution, solve, solve_optimum};
 pub use method::wrench::Wrench;

@@ -6,7 +6,7 @@
 
 use crate::error::{Error, ErrorKind};
 use crate::math::EPS_QUALITY;
-use crate::method::solver::{Solution, solve};
+use crate::method::solver::{NoForceClosure, Outcome, Solution, solve};
 use crate::problem::{PolygonProblem, Prepared, prepare};
 
 /// Every edge resolved into wrench space: `None` for an edge too short for the margin.
@@ -44,6 +44,25 @@ pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error>
     Ok(edges)
 }
 
+/// Why an edge of the ranking holds no grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unranked {
+    /// The edge is too short for the margin: it cannot hold the finger at all.
+    TooShort,
+    /// The fourth finger fits, but no position on the edge gives force closure.
+    NoGrasp(NoForceClosure),
+}
+
+impl Unranked {
+    /// A sentence for users.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Unranked::TooShort => "the edge is shorter than twice the margin",
+            Unranked::NoGrasp(r) => r.describe(),
+        }
+    }
+}
+
 /// One edge of the ranking.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ranked {
@@ -55,6 +74,8 @@ pub struct Ranked {
     pub tau: Option<f64>,
     /// Its optimal Q (0 without force closure).
     pub quality: f64,
+    /// Why there is no grasp on it (`None` exactly when `force_closure`).
+    pub reason: Option<Unranked>,
 }
 
 /// The edges best first: force-closure edges by Q descending (Q within [`EPS_QUALITY`]
@@ -62,19 +83,19 @@ pub struct Ranked {
 /// others in edge order. `solutions[e]` is edge `e`'s solution, `None` when it is infeasible.
 #[must_use]
 pub fn rank(solutions: &[Option<&Solution>]) -> Vec<Ranked> {
-    let entry = |edge: usize, s: Option<&Solution>| match s {
-        Some(s) if s.force_closure() => Ranked {
+    let entry = |edge: usize, s: Option<&Solution>| {
+        let (grasp, reason) = match s.map(|s| s.outcome) {
+            Some(Outcome::Grasp(g)) => (Some(g), None),
+            Some(Outcome::NoGrasp(r)) => (None, Some(Unranked::NoGrasp(r))),
+            None => (None, Some(Unranked::TooShort)),
+        };
+        Ranked {
             edge,
-            force_closure: true,
-            tau: s.tau(),
-            quality: s.quality(),
-        },
-        _ => Ranked {
-            edge,
-            force_closure: false,
-            tau: None,
-            quality: 0.0,
-        },
+            force_closure: grasp.is_some(),
+            tau: grasp.map(|g| g.tau),
+            quality: grasp.map_or(0.0, |g| g.quality),
+            reason,
+        }
     };
     let all: Vec<Ranked> = solutions
         .iter()
@@ -160,7 +181,7 @@ pub fn solve_edges(edges: &[Option<Prepared>]) -> AnyEdge {
 mod tests {
     use super::*;
     use crate::geometry::polygon::Polygon;
-    use crate::method::solver::{Grasp, Outcome};
+    use crate::method::solver::Grasp;
     use crate::problem::{ContactSpec, Lambda};
 
     fn square(margin: f64) -> PolygonProblem {
@@ -218,5 +239,7 @@ mod tests {
         let order: Vec<usize> = r.iter().map(|r| r.edge).collect();
         assert_eq!(order, [3, 1, 2, 0, 4]);
         assert!(!r[3].force_closure && r[3].tau.is_none() && r[3].quality == 0.0);
+        assert_eq!(r[3].reason, Some(Unranked::TooShort));
+        assert!(r.iter().all(|e| e.force_closure == e.reason.is_none()));
     }
 }

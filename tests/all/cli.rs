@@ -2328,10 +2328,14 @@ fn check_ranking(file: &str, v: &Value, edges: usize) {
     assert_eq!(seen, (0..edges as u64).collect::<Vec<_>>());
     for r in ranking {
         let keys: Vec<&String> = r.as_object().unwrap().keys().collect();
-        assert_eq!(keys, ["edge", "force_closure", "tau", "quality"]);
         if r["force_closure"] == false {
+            // Every edge without a grasp says why (too short for the margin, or no closure).
+            assert_eq!(keys, ["edge", "force_closure", "reason", "tau", "quality"]);
+            assert!(!r["reason"].as_str().unwrap().is_empty(), "{file}: {r}");
             assert!(r["tau"].is_null());
             assert_eq!(r["quality"], 0.0);
+        } else {
+            assert_eq!(keys, ["edge", "force_closure", "tau", "quality"]);
         }
     }
     for w in ranking.windows(2) {
@@ -2454,6 +2458,15 @@ fn any_edge_margin_makes_short_edges_infeasible_not_bad() {
         .unwrap();
     assert_eq!(short["force_closure"], false);
     assert!(short["tau"].is_null());
+    assert_eq!(short["reason"], "the edge is shorter than twice the margin");
+    // The table says it too.
+    let t = solve_text("trap.toml", &text, &["--format", "table"]);
+    assert!(
+        t.stdout
+            .contains("edge   2  no grasp: the edge is shorter than twice the margin"),
+        "{}",
+        t.stdout
+    );
     // Choosing the short edge explicitly is an error.
     let text = polygon(verts, "", &fingers, "edge = 2\nmargin = 0.15");
     assert_bad(

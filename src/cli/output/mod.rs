@@ -315,6 +315,8 @@ struct PaperJson<'r> {
 struct RankedJson {
     edge: usize,
     force_closure: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<&'static str>,
     tau: Option<Num>,
     quality: Num,
 }
@@ -325,6 +327,7 @@ impl ToJson for Ranked {
         RankedJson {
             edge: self.edge,
             force_closure: self.force_closure,
+            reason: self.reason.map(|r| r.describe()),
             tau: p.opt(self.tau),
             quality: p.num(self.quality),
         }

@@ -139,8 +139,8 @@ impl Report<'_> {
         if let Some(ranking) = self.ranking {
             let _ = writeln!(o, "Edges, best first:");
             for r in ranking {
-                match r.tau {
-                    Some(t) if r.force_closure => {
+                match (r.tau, r.reason) {
+                    (Some(t), None) => {
                         let _ = writeln!(
                             o,
                             "  edge {:>3}  Q = {}  tau4 = {}",
@@ -149,8 +149,9 @@ impl Report<'_> {
                             f(t)
                         );
                     }
-                    _ => {
-                        let _ = writeln!(o, "  edge {:>3}  no force closure", r.edge);
+                    (_, why) => {
+                        let why = why.map_or("no force closure", |w| w.describe());
+                        let _ = writeln!(o, "  edge {:>3}  no grasp: {why}", r.edge);
                     }
                 }
             }
