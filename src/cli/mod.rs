@@ -78,7 +78,8 @@ struct SolveArgs {
     /// replaces the files' `fourth.edge`.
     #[arg(long, value_name = "EDGE|any")]
     fourth_edge: Option<EdgeSel>,
-    /// Also draw the grasp and its quality curves to this SVG file (one input file only).
+    /// Also draw the grasp and its quality curves to this file (one input file only): `.svg`
+    /// or `.png`, by its extension.
     #[arg(long, value_name = "OUT")]
     plot: Option<PathBuf>,
 }
@@ -118,15 +119,25 @@ enum PictureFormat {
     Png,
 }
 
+impl PictureFormat {
+    fn name(self) -> &'static str {
+        match self {
+            PictureFormat::Svg => "svg",
+            PictureFormat::Png => "png",
+        }
+    }
+}
+
 #[derive(clap::Args, Debug)]
 struct PlotArgs {
     /// The problem file (.toml or .json), as for `solve`; `-` reads standard input.
     #[arg(value_name = "FILE")]
     file: PathBuf,
-    /// Where to write the picture (`-`: standard output).
+    /// Where to write the picture: a `.svg` or `.png` file (the extension decides), or `-` for
+    /// standard output (SVG unless `--format png`).
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
-    /// Picture format (default: from OUT's extension, `.png` for PNG, else SVG).
+    /// Picture format; must agree with OUT's extension (needed only for `-o -`).
     #[arg(long, value_enum)]
     format: Option<PictureFormat>,
     /// Format of standard input (`-`).
@@ -152,11 +163,11 @@ pub fn run() -> Result<ExitCode> {
                 opts: LoadOptions {
                     fourth_edge: args.fourth_edge,
                 },
-                plot: args.plot.clone(),
+                plot: None,
             };
             match &args.plot {
                 None => run_task(&task, &args.common),
-                Some(_) => solve_and_plot(&task, &args.common),
+                Some(out) => solve_and_plot(task, out, &args.common),
             }
         }
         Command::Quality(args) => {
@@ -232,7 +243,7 @@ struct SolveTask {
     emit: Emit,
     opts: LoadOptions,
     /// `--plot OUT`: the picture of the solution, drawn from the same solve as the record.
-    plot: Option<PathBuf>,
+    plot: Option<(PathBuf, PictureFormat)>,
 }
 
 impl Task for SolveTask {
@@ -248,8 +259,8 @@ impl Task for SolveTask {
         let (file, line) = (input.file, input.line);
         let loaded = input::load_at(input.text, input.format, input.first_line(), self.opts)?;
         let solved = output::Solved::new(&loaded);
-        if let Some(out) = &self.plot {
-            write_svg(out, &render_plot(file, &solved))?;
+        if let Some((path, format)) = &self.plot {
+            write_picture(path, *format, &render_plot(file, &solved))?;
         }
         Ok(self
             .emit
@@ -388,7 +399,7 @@ fn render_plot(file: &str, solved: &output::Solved) -> String {
 
 /// `solve FILE --plot OUT`: the usual record, and the picture of the same solution (the task
 /// draws it; see [`SolveTask::plot`]).
-fn solve_and_plot(task: &SolveTask, c: &Common) -> Result<ExitCode> {
+fn solve_and_plot(mut task: SolveTask, out: &std::path::Path, c: &Common) -> Result<ExitCode> {
     let single = c.lines.is_none() && c.files.len() == 1 && !c.files[0].is_dir();
     if !single {
         let _ = writeln!(
@@ -397,11 +408,58 @@ fn solve_and_plot(task: &SolveTask, c: &Common) -> Result<ExitCode> {
         );
         return Ok(ExitCode::from(2));
     }
-    run_task(task, c)
+    match picture_format(out, None) {
+        Ok(format) => task.plot = Some((out.to_path_buf(), format)),
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "grasp4: --plot: {e:#}");
+            return Ok(ExitCode::from(2));
+        }
+    }
+    run_task(&task, c)
 }
 
-fn write_svg(path: &std::path::Path, svg: &str) -> Result<()> {
-    write_bytes(path, svg.as_bytes())
+/// The picture format of `path`: its extension decides (`.svg`, `.png`, any case); `-`
+/// (standard output) is SVG unless `flag` says PNG. A `flag` that contradicts the extension,
+/// and any other extension, are errors (nothing is written in a format the name does not say).
+fn picture_format(path: &std::path::Path, flag: Option<PictureFormat>) -> Result<PictureFormat> {
+    if path.as_os_str() == "-" {
+        return Ok(flag.unwrap_or(PictureFormat::Svg));
+    }
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let by_name = if ext.eq_ignore_ascii_case("svg") {
+        PictureFormat::Svg
+    } else if ext.eq_ignore_ascii_case("png") {
+        PictureFormat::Png
+    } else {
+        anyhow::bail!(
+            "{}: cannot tell the picture format from {}: the supported extensions are .svg and \
+             .png",
+            path.display(),
+            if ext.is_empty() {
+                "a name without an extension".to_string()
+            } else {
+                format!("the extension .{ext}")
+            }
+        );
+    };
+    if let Some(f) = flag
+        && f != by_name
+    {
+        anyhow::bail!(
+            "{}: --format {} contradicts the file's extension",
+            path.display(),
+            f.name()
+        );
+    }
+    Ok(by_name)
+}
+
+/// Writes the picture in `format` (PNG: rasterised).
+fn write_picture(path: &std::path::Path, format: PictureFormat, svg: &str) -> Result<()> {
+    match format {
+        PictureFormat::Svg => write_bytes(path, svg.as_bytes()),
+        PictureFormat::Png => write_bytes(path, &rasterise(svg)?),
+    }
 }
 
 fn write_bytes(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
@@ -446,6 +504,13 @@ fn rasterise(svg: &str) -> Result<Vec<u8>> {
 fn plot_command(args: PlotArgs) -> Result<ExitCode> {
     use std::io::Read;
     let name = args.file.display().to_string();
+    let picture = match picture_format(&args.output, args.format) {
+        Ok(f) => f,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "grasp4: -o: {e:#}");
+            return Ok(ExitCode::from(2));
+        }
+    };
     let loaded = (|| -> Result<input::Loaded> {
         let (text, format) = if args.file.as_os_str() == "-" {
             let mut s = String::new();
@@ -470,20 +535,7 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
     };
     let solved = output::Solved::new(&loaded);
     let svg = render_plot(&name, &solved);
-    let png = match args.format {
-        Some(f) => f == PictureFormat::Png,
-        None => args
-            .output
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("png")),
-    };
-    if png {
-        let bytes = rasterise(&svg)?;
-        write_bytes(&args.output, &bytes)?;
-    } else {
-        write_svg(&args.output, &svg)?;
-    }
+    write_picture(&args.output, picture, &svg)?;
     // The winning edge has force closure iff some edge has (the ranking puts those first).
     let fc = solved.solution.force_closure();
     Ok(ExitCode::from(if fc { 0 } else { 1 }))

@@ -3108,12 +3108,68 @@ fn plot_png_output() {
         "--format",
         "png",
     ]));
-    assert_eq!(r.code, Some(0));
-    assert_eq!(
-        std::fs::read(&b).unwrap(),
-        bytes,
-        "--format png overrides the extension"
-    );
+    // The extension decides: a --format that contradicts it is an error, and nothing is
+    // written.
+    assert_eq!(r.code, Some(2));
+    assert!(r.stderr.contains("contradicts"), "{}", r.stderr);
+    assert!(!b.exists());
+    // `-o -` has no extension: --format png writes the same PNG to standard output.
+    let out = grasp4()
+        .args([
+            "plot",
+            "polygons/hexagon.json",
+            "-o",
+            "-",
+            "--format",
+            "png",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(out.stdout, bytes);
+}
+
+/// The extension decides the picture format everywhere: `solve --plot x.png` writes a PNG (it
+/// used to write SVG into it); an unsupported extension (`.pdf`, none) is an error naming the
+/// supported ones, before anything is solved or written, for `plot -o` and `solve --plot`.
+#[test]
+fn picture_format_follows_the_extension() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("sq.PNG");
+    let r = run(grasp4().args([
+        "solve",
+        "polygons/square.toml",
+        "--plot",
+        png.to_str().unwrap(),
+    ]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = dir.path().join("sq.svg");
+    let r = run(grasp4().args([
+        "solve",
+        "polygons/square.toml",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    for bad in ["x.pdf", "x", "x.svgz"] {
+        let out = dir.path().join(bad);
+        let o = out.to_str().unwrap();
+        for args in [
+            vec!["plot", "polygons/square.toml", "-o", o],
+            vec!["solve", "polygons/square.toml", "--plot", o],
+        ] {
+            let r = run(grasp4().args(&args));
+            assert_eq!(r.code, Some(2), "{args:?}");
+            assert!(
+                r.stderr.contains(".svg and .png") && r.stdout.is_empty(),
+                "{args:?}: {}",
+                r.stderr
+            );
+            assert!(!out.exists(), "{args:?} wrote {bad}");
+        }
+    }
 }
 
 /// `synth --lines`: one JSON problem per line, records in order with their line numbers, a bad
