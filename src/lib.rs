@@ -53,6 +53,7 @@
 //! | [`method::solver`] | III-B, III-C | the true global optimum of the fourth finger |
 //! | [`method::quality`] | eq. (2) | the Ferrari–Canny Q of any set of frictionless wrenches |
 //! | [`method::any_edge`] | III (re-grasping) | the fourth finger on every edge, ranked |
+//! | `import` (feature `import`) | — | outlines from DXF and SVG drawings: curves flattened, chains joined, the outer contour and its holes |
 //! | [`synth`] | V (beyond the paper) | the best place for all four fingers, certified |
 //! | [`plot`] | Figs. 4, 5 | pictures of the grasp and of the distances D_p(τ4) |
 //! | [`roots`] | — | real roots of polynomials up to degree 4 |
@@ -64,6 +65,8 @@
 
 pub mod error;
 pub mod geometry;
+#[cfg(feature = "import")]
+pub mod import;
 pub mod interval;
 pub mod math;
 pub mod method;

@@ -4,6 +4,8 @@ mod cli;
 mod cross_check;
 mod dd;
 mod draw;
+mod drawings;
+mod import;
 mod interop;
 mod invariance;
 mod oracle;

@@ -1,0 +1,177 @@
+//! SVG drawings, read with `usvg` (the same version resvg uses for `grasp4 plot -o x.png`).
+//!
+//! usvg resolves the document first: `rect` (with rounded corners), `circle`, `ellipse`,
+//! `polygon`, `polyline`, `line` and `path` all become paths of lines and quadratic or cubic
+//! Béziers (elliptical arcs become cubics), with every `transform` and the `viewBox` composed
+//! into one map per path. Each subpath is one piece; `Z` closes it exactly. Images and text are
+//! skipped and counted; elements that draw nothing (no fill and no stroke, `display="none"`) are
+//! dropped by usvg before this module sees them.
+//!
+//! Coordinates are SVG user units of the canvas (CSS pixels, [`Units::SvgPixels`]), with y
+//! turned upwards (`y' = height − y`) so that the part is not mirrored. usvg stores
+//! coordinates in single precision; the default gap tolerance is never below the resulting
+//! rounding (16 ε₃₂ × the largest coordinate).
+
+use super::contour::{Affine, Collected, Curve, Piece, Seg, assemble};
+use super::{ImportError, ImportOptions, Outline, Units};
+use usvg::tiny_skia_path::PathSegment;
+use usvg::{Node, Tree};
+
+/// Reads the outline of an SVG document.
+///
+/// # Errors
+/// The text is not SVG ([`ImportError::Parse`]), no element has the `layer` id, the document
+/// has no closed shape, or any bad drawing of [`ImportError`].
+pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
+    let tree = Tree::from_str(text, &usvg::Options::default()).map_err(|e| ImportError::Parse {
+        format: "SVG",
+        message: e.to_string(),
+    })?;
+    let height = f64::from(tree.size().height());
+    let flip = Affine([1.0, 0.0, 0.0, -1.0, 0.0, height]);
+    let mut c = Collected::default();
+    match &opts.layer {
+        Some(id) => {
+            let Some(node) = tree.node_by_id(id) else {
+                let mut ids = Vec::new();
+                group_ids(tree.root(), &mut ids);
+                return Err(ImportError::EmptyLayer {
+                    layer: id.clone(),
+                    layers: ids,
+                });
+            };
+            visit(node, flip, &mut c);
+            if c.entities == 0 && c.skipped.is_empty() && !has_text(text, id) {
+                return Err(ImportError::EmptyLayer {
+                    layer: id.clone(),
+                    layers: Vec::new(),
+                });
+            }
+        }
+        None => {
+            for n in tree.root().children() {
+                visit(n, flip, &mut c);
+            }
+        }
+    }
+    // Text elements, counted from the XML (under the layer's element, if any).
+    if let Ok(doc) = usvg::roxmltree::Document::parse(text) {
+        let top = match &opts.layer {
+            Some(id) => doc
+                .descendants()
+                .find(|n| n.attribute("id") == Some(id.as_str())),
+            None => Some(doc.root()),
+        };
+        if let Some(top) = top {
+            for _ in top.descendants().filter(|n| n.has_tag_name("text")) {
+                c.skip("text");
+            }
+        }
+    }
+    let largest = c
+        .pieces
+        .iter()
+        .flat_map(|p| &p.segs)
+        .flat_map(|s| match &s.curve {
+            Curve::Bezier(pts) => pts.iter().map(|&q| s.map.apply(q)).collect::<Vec<_>>(),
+            Curve::Line(a, b) => vec![s.map.apply(*a), s.map.apply(*b)],
+            _ => Vec::new(),
+        })
+        .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    c.gap_floor = 16.0 * f64::from(f32::EPSILON) * largest;
+    assemble(c, Units::SvgPixels, opts)
+}
+
+fn group_ids(g: &usvg::Group, out: &mut Vec<String>) {
+    for n in g.children() {
+        if !n.id().is_empty() {
+            out.push(n.id().to_string());
+        }
+        if let Node::Group(g) = n {
+            group_ids(g, out);
+        }
+    }
+}
+
+fn visit(node: &Node, flip: Affine, c: &mut Collected) {
+    match node {
+        Node::Group(g) => {
+            for n in g.children() {
+                visit(n, flip, c);
+            }
+        }
+        Node::Path(p) => {
+            let t = p.abs_transform();
+            let map = flip.then_after(Affine([
+                f64::from(t.sx),
+                f64::from(t.kx),
+                f64::from(t.ky),
+                f64::from(t.sy),
+                f64::from(t.tx),
+                f64::from(t.ty),
+            ]));
+            let before = c.pieces.len();
+            path(p.data(), map, c);
+            if c.pieces.len() > before {
+                c.entities += 1;
+            }
+        }
+        Node::Image(_) => c.skip("image"),
+        // Counted from the document itself (usvg drops text that no font can lay out).
+        Node::Text(_) => {}
+    }
+}
+
+/// One piece per subpath.
+fn path(data: &usvg::tiny_skia_path::Path, map: Affine, c: &mut Collected) {
+    let p = |q: usvg::tiny_skia_path::Point| [f64::from(q.x), f64::from(q.y)];
+    let mut segs: Vec<Seg> = Vec::new();
+    let mut start = [0.0, 0.0];
+    let mut at = [0.0, 0.0];
+    let finish = |segs: &mut Vec<Seg>, c: &mut Collected| {
+        if !segs.is_empty() {
+            c.pieces.push(Piece {
+                segs: std::mem::take(segs),
+                kind: "path",
+            });
+        }
+    };
+    for s in data.segments() {
+        match s {
+            PathSegment::MoveTo(q) => {
+                finish(&mut segs, c);
+                start = p(q);
+                at = start;
+            }
+            PathSegment::LineTo(q) => {
+                segs.push(Seg::new(Curve::Line(at, p(q)), map));
+                at = p(q);
+            }
+            PathSegment::QuadTo(q1, q) => {
+                segs.push(Seg::new(Curve::Bezier(vec![at, p(q1), p(q)]), map));
+                at = p(q);
+            }
+            PathSegment::CubicTo(q1, q2, q) => {
+                segs.push(Seg::new(Curve::Bezier(vec![at, p(q1), p(q2), p(q)]), map));
+                at = p(q);
+            }
+            PathSegment::Close => {
+                if at != start {
+                    segs.push(Seg::new(Curve::Line(at, start), map));
+                }
+                at = start;
+                finish(&mut segs, c);
+            }
+        }
+    }
+    finish(&mut segs, c);
+}
+
+/// Whether the element with `id` holds text (which makes it a non-empty layer).
+fn has_text(text: &str, id: &str) -> bool {
+    usvg::roxmltree::Document::parse(text).is_ok_and(|doc| {
+        doc.descendants()
+            .find(|n| n.attribute("id") == Some(id))
+            .is_some_and(|n| n.descendants().any(|d| d.has_tag_name("text")))
+    })
+}

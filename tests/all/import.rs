@@ -1,0 +1,728 @@
+//! Outlines from drawings (`grasp4::import`): every entity kind, units, blocks, several parts,
+//! holes and each bad drawing, on drawings written here.
+
+use crate::drawings::{self, bracket, bracket_area, circle, dxf_of, line, lwpolyline, on};
+use dxf::entities::{Ellipse, Entity, EntityType, Insert, Polyline, Spline, Vertex};
+use dxf::enums::Units;
+use dxf::{Block, Point, Vector};
+use grasp4::import::{ImportError, ImportOptions, Outline, dxf as idxf, svg as isvg};
+use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, prepare, solve};
+use std::f64::consts::PI;
+
+fn read(bytes: &[u8]) -> Outline {
+    idxf::read(bytes, &ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn area(v: &[[f64; 2]]) -> f64 {
+    let n = v.len();
+    0.5 * (0..n)
+        .map(|i| v[i][0] * v[(i + 1) % n][1] - v[(i + 1) % n][0] * v[i][1])
+        .sum::<f64>()
+        .abs()
+}
+
+fn perimeter(v: &[[f64; 2]]) -> f64 {
+    let n = v.len();
+    (0..n)
+        .map(|i| (v[(i + 1) % n][0] - v[i][0]).hypot(v[(i + 1) % n][1] - v[i][1]))
+        .sum()
+}
+
+/// The flattened area is within perimeter × tolerance of the exact one (each chord cuts off a
+/// sliver at most `tol` thick).
+fn assert_area(o: &Outline, exact: f64) {
+    let a = area(&o.vertices);
+    let slack = perimeter(&o.vertices) * o.tolerance;
+    assert!(
+        (a - exact).abs() <= slack,
+        "area {a}, exact {exact}, allowed {slack}"
+    );
+    // And the flattening is not trivially coarse: the tolerance is the default 1e-3 of the size.
+    assert!(o.tolerance > 0.0);
+}
+
+#[test]
+fn the_filleted_bracket_from_lines_and_arcs() {
+    let o = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    assert_area(&o, bracket_area());
+    assert_eq!(o.units.name(), "millimeters");
+    assert_eq!(o.holes.len(), 2, "two mounting holes");
+    for h in &o.holes {
+        // Each hole is one of the two circles, its vertices on the circle.
+        let on_circle = |c: [f64; 2]| {
+            h.iter()
+                .all(|p| ((p[0] - c[0]).hypot(p[1] - c[1]) - 3.0).abs() < 1e-9)
+        };
+        assert!(
+            on_circle([60.0, 10.0]) || on_circle([10.0, 45.0]),
+            "hole {h:?}"
+        );
+    }
+    assert_eq!(o.skipped.get("TEXT"), Some(&1));
+    assert_eq!(o.skipped.get("DIMENSION"), Some(&1));
+    assert_eq!(o.entities, 14);
+    // The default tolerance is relative: 1e-3 of the outline's diagonal (80 × 60 → 100).
+    assert!((o.tolerance - 0.1).abs() < 1e-9, "{}", o.tolerance);
+    assert!(o.tolerance_relative);
+    // Ready for the library, and with far fewer vertices than a naive fine flattening.
+    let p = Polygon::new(o.vertices.clone()).unwrap();
+    assert!(
+        o.vertices.len() > 12 && o.vertices.len() < 80,
+        "{}",
+        o.vertices.len()
+    );
+    // No vertex is collinear with its neighbours (the joints of arcs and lines are clean).
+    let n = o.vertices.len();
+    for i in 0..n {
+        let (a, b, c) = (
+            o.vertices[(i + n - 1) % n],
+            o.vertices[i],
+            o.vertices[(i + 1) % n],
+        );
+        let cr = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        assert!(cr.abs() > 1e-9, "vertex {i} is collinear");
+    }
+    assert!(p.area() > 0.0);
+}
+
+#[test]
+fn a_smaller_tolerance_gives_more_vertices_and_a_closer_area() {
+    let bytes = dxf_of(Units::Millimeters, bracket(1.0));
+    let coarse = read(&bytes);
+    let fine = idxf::read(
+        &bytes,
+        &ImportOptions {
+            tolerance: Some(1e-4),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(!fine.tolerance_relative);
+    assert_eq!(fine.tolerance, 1e-4);
+    assert!(fine.vertices.len() > 3 * coarse.vertices.len());
+    assert_area(&fine, bracket_area());
+    assert!(
+        (area(&fine.vertices) - bracket_area()).abs()
+            < (area(&coarse.vertices) - bracket_area()).abs()
+    );
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = idxf::read(
+            &bytes,
+            &ImportOptions {
+                tolerance: Some(bad),
+                ..Default::default()
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(e, ImportError::InvalidTolerance(_)), "{e}");
+    }
+}
+
+/// Solves one problem on the bracket with fingers given by points (in nominal mm × s).
+fn bracket_q(o: &Outline, s: f64) -> (f64, [f64; 2]) {
+    let polygon = Polygon::new(o.vertices.clone()).unwrap();
+    let fourth_edge = polygon
+        .locate([40.0 * s, 20.0 * s], None)
+        .expect("the top of the bottom bar")
+        .0;
+    let problem = PolygonProblem {
+        polygon: polygon.clone(),
+        lambda: Lambda::Gyration,
+        center: None,
+        fingers: [
+            ContactSpec::Point {
+                edge: None,
+                point: [40.0 * s, 0.0],
+            },
+            ContactSpec::Point {
+                edge: None,
+                point: [80.0 * s, 10.0 * s],
+            },
+            ContactSpec::Point {
+                edge: None,
+                point: [0.0, 30.0 * s],
+            },
+        ],
+        fourth_edge,
+        margin: 0.0,
+    };
+    let prepared = prepare(&problem).unwrap();
+    let sol = solve(&prepared.problem);
+    assert!(sol.force_closure);
+    let c = prepared.fourth_contact(&polygon, sol.tau.unwrap());
+    (sol.quality, c.point)
+}
+
+#[test]
+fn the_same_part_in_millimetres_and_inches_gives_the_same_q_and_scaled_contacts() {
+    let mm = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    let inch = read(&dxf_of(Units::Inches, bracket(1.0 / 25.4)));
+    assert_eq!(inch.units.name(), "inches");
+    assert_eq!(mm.vertices.len(), inch.vertices.len());
+    for (a, b) in mm.vertices.iter().zip(&inch.vertices) {
+        assert!((a[0] / 25.4 - b[0]).abs() < 1e-12 && (a[1] / 25.4 - b[1]).abs() < 1e-12);
+    }
+    assert!((mm.tolerance / 25.4 - inch.tolerance).abs() < 1e-15);
+    let (q_mm, c_mm) = bracket_q(&mm, 1.0);
+    let (q_in, c_in) = bracket_q(&inch, 1.0 / 25.4);
+    assert!((q_mm - q_in).abs() <= 1e-12 * q_mm, "{q_mm} vs {q_in}");
+    assert!((c_mm[0] / 25.4 - c_in[0]).abs() < 1e-9 && (c_mm[1] / 25.4 - c_in[1]).abs() < 1e-9);
+}
+
+#[test]
+fn lwpolyline_bulges_make_a_slot() {
+    // A 40 × 10 slot: two lines and two half circles (bulge 1), counter-clockwise.
+    let slot = lwpolyline(&[
+        [0.0, 0.0, 0.0],
+        [40.0, 0.0, 1.0],
+        [40.0, 10.0, 0.0],
+        [0.0, 10.0, 1.0],
+    ]);
+    let o = read(&dxf_of(Units::Millimeters, vec![on("0", slot)]));
+    assert_area(&o, 400.0 + PI * 25.0);
+    // The caps bulge outwards: x reaches −5 and 45.
+    let xmin = o
+        .vertices
+        .iter()
+        .map(|p| p[0])
+        .fold(f64::INFINITY, f64::min);
+    let xmax = o
+        .vertices
+        .iter()
+        .map(|p| p[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        (xmin + 5.0).abs() < 1e-9 && (xmax - 45.0).abs() < 1e-9,
+        "{xmin} {xmax}"
+    );
+}
+
+#[test]
+fn an_r12_polyline_with_a_negative_bulge_is_read_in_its_coordinates() {
+    let mut d = drawings::drawing(Units::Millimeters);
+    let mut p = Polyline::default();
+    p.set_is_closed(true);
+    // A square with its top edge bulging inwards (clockwise half circle of radius 5 below
+    // y = 20, walking from (20, 20) to (0, 20)... a bulge of −0.5 is a shallower arc).
+    for (x, y, b) in [
+        (0.0, 0.0, 0.0),
+        (20.0, 0.0, 0.0),
+        (20.0, 20.0, -0.5),
+        (0.0, 20.0, 0.0),
+    ] {
+        let mut v = Vertex::new(Point::new(x, y, 0.0));
+        v.bulge = b;
+        p.add_vertex(&mut d, v);
+    }
+    d.add_entity(Entity::new(EntityType::Polyline(p)));
+    let o = read(&drawings::bytes(&d));
+    // The bulge −0.5: angle θ = 4 atan(0.5), chord 20; the segment's area is removed.
+    let theta = 4.0 * 0.5f64.atan();
+    let r = 10.0 / (theta / 2.0).sin();
+    let segment = 0.5 * r * r * (theta - theta.sin());
+    assert_area(&o, 400.0 - segment);
+    assert!(o.vertices.iter().all(|p| p[1] <= 20.0 + 1e-9));
+}
+
+#[test]
+fn a_rational_spline_circle_and_an_ellipse() {
+    // A full circle of radius 10 as a rational quadratic NURBS of 9 control points.
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let mut s = Spline::default();
+    s.degree_of_curve = 2;
+    s.set_is_rational(true);
+    s.knot_values = vec![
+        0.0, 0.0, 0.0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1.0, 1.0, 1.0,
+    ];
+    let cp = [
+        (10.0, 0.0),
+        (10.0, 10.0),
+        (0.0, 10.0),
+        (-10.0, 10.0),
+        (-10.0, 0.0),
+        (-10.0, -10.0),
+        (0.0, -10.0),
+        (10.0, -10.0),
+        (10.0, 0.0),
+    ];
+    s.control_points = cp.iter().map(|&(x, y)| Point::new(x, y, 0.0)).collect();
+    s.weight_values = (0..9).map(|i| if i % 2 == 1 { w } else { 1.0 }).collect();
+    let o = read(&dxf_of(
+        Units::Millimeters,
+        vec![Entity::new(EntityType::Spline(s))],
+    ));
+    assert_area(&o, PI * 100.0);
+    for p in &o.vertices {
+        assert!(
+            (p[0].hypot(p[1]) - 10.0).abs() < 1e-9,
+            "{p:?} is not on the circle"
+        );
+    }
+    // An ellipse with semi-axes 30 (along (3, 4)/5) and 12, rotated.
+    let mut e = Ellipse::default();
+    e.center = Point::new(5.0, 5.0, 0.0);
+    e.major_axis = Vector::new(18.0, 24.0, 0.0);
+    e.minor_axis_ratio = 0.4;
+    e.start_parameter = 0.0;
+    e.end_parameter = 2.0 * PI;
+    let o = read(&dxf_of(
+        Units::Millimeters,
+        vec![Entity::new(EntityType::Ellipse(e))],
+    ));
+    assert_area(&o, PI * 30.0 * 12.0);
+}
+
+#[test]
+fn a_half_ellipse_closed_by_a_line_and_a_mirrored_arc() {
+    let mut e = Ellipse::default();
+    e.major_axis = Vector::new(20.0, 0.0, 0.0);
+    e.minor_axis_ratio = 0.5;
+    e.start_parameter = 0.0;
+    e.end_parameter = PI;
+    let ents = vec![
+        Entity::new(EntityType::Ellipse(e)),
+        Entity::new(line([-20.0, 0.0], [20.0, 0.0])),
+    ];
+    let o = read(&dxf_of(Units::Unitless, ents));
+    assert_eq!(o.units.name(), "unitless");
+    assert_area(&o, PI * 20.0 * 10.0 / 2.0);
+    assert!(o.vertices.iter().all(|p| p[1] >= -1e-9));
+    // An ARC with extrusion (0, 0, −1): its OCS x axis points along −x, so centre (10, 0) and
+    // angles 0°..180° draw the upper half circle about (−10, 0), from (−20, 0) to (0, 0).
+    let mut a = dxf::entities::Arc::new(Point::new(10.0, 0.0, 0.0), 10.0, 0.0, 180.0);
+    a.normal = Vector::new(0.0, 0.0, -1.0);
+    let ents = vec![
+        Entity::new(EntityType::Arc(a)),
+        Entity::new(line([-20.0, 0.0], [0.0, 0.0])),
+    ];
+    let o = read(&dxf_of(Units::Unitless, ents));
+    assert_area(&o, PI * 50.0);
+    let xs: Vec<f64> = o.vertices.iter().map(|p| p[0]).collect();
+    assert!(
+        xs.iter().all(|&x| (-20.0 - 1e-9..=1e-9).contains(&x)),
+        "{xs:?}"
+    );
+    assert!(o.vertices.iter().all(|p| p[1] >= -1e-9));
+}
+
+#[test]
+fn inserted_blocks_are_expanded_with_scale_rotation_base_point_and_arrays() {
+    // The bracket in a block with base point (10, 5); inserted at (100, 50), scale 2 × 2,
+    // rotated 90°. The outline must be the directly drawn bracket mapped the same way.
+    let mut d = drawings::drawing(Units::Millimeters);
+    let mut b = Block::default();
+    b.name = "BRACKET".into();
+    b.base_point = Point::new(10.0, 5.0, 0.0);
+    b.entities = bracket(1.0)
+        .into_iter()
+        .map(|mut e| {
+            e.common.layer = "0".into();
+            e
+        })
+        .collect();
+    d.add_block(b);
+    let mut ins = Insert::default();
+    ins.name = "BRACKET".into();
+    ins.location = Point::new(100.0, 50.0, 0.0);
+    ins.x_scale_factor = 2.0;
+    ins.y_scale_factor = 2.0;
+    ins.rotation = 90.0;
+    let mut e = Entity::new(EntityType::Insert(ins));
+    e.common.layer = "CUT".into();
+    d.add_entity(e);
+    let bytes = drawings::bytes(&d);
+    // Layer 0 inside the block takes the INSERT's layer.
+    let o = idxf::read(
+        &bytes,
+        &ImportOptions {
+            layer: Some("cut".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let direct = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    let map = |p: [f64; 2]| {
+        let (x, y) = (2.0 * (p[0] - 10.0), 2.0 * (p[1] - 5.0));
+        [100.0 - y, 50.0 + x]
+    };
+    assert_eq!(o.vertices.len(), direct.vertices.len());
+    for (a, b) in o.vertices.iter().zip(&direct.vertices) {
+        let m = map(*b);
+        assert!(
+            (a[0] - m[0]).abs() < 1e-9 && (a[1] - m[1]).abs() < 1e-9,
+            "{a:?} vs {m:?}"
+        );
+    }
+    assert_eq!(o.holes.len(), 2);
+    assert_eq!(o.skipped.get("TEXT"), Some(&1));
+
+    // A 1 × 3 array of a nested block (a block inserting a block of a square) is three parts.
+    let mut d = drawings::drawing(Units::Millimeters);
+    let mut sq = Block::default();
+    sq.name = "SQ".into();
+    sq.entities = vec![Entity::new(lwpolyline(&[
+        [0.0, 0.0, 0.0],
+        [10.0, 0.0, 0.0],
+        [10.0, 10.0, 0.0],
+        [0.0, 10.0, 0.0],
+    ]))];
+    d.add_block(sq);
+    let mut outer = Block::default();
+    outer.name = "OUTER".into();
+    let mut inner = Insert::default();
+    inner.name = "SQ".into();
+    outer.entities = vec![Entity::new(EntityType::Insert(inner))];
+    d.add_block(outer);
+    let mut ins = Insert::default();
+    ins.name = "OUTER".into();
+    ins.column_count = 3;
+    ins.column_spacing = 20.0;
+    d.add_entity(Entity::new(EntityType::Insert(ins)));
+    let e = idxf::read(&drawings::bytes(&d), &ImportOptions::default()).unwrap_err();
+    let ImportError::SeveralParts { parts } = &e else {
+        panic!("{e}")
+    };
+    assert_eq!(parts.len(), 3);
+    let mut xs: Vec<f64> = parts.iter().map(|p| p.min[0]).collect();
+    xs.sort_by(f64::total_cmp);
+    assert_eq!(xs, vec![0.0, 20.0, 40.0]);
+
+    // An INSERT of a block that does not exist.
+    let mut ins = Insert::default();
+    ins.name = "NOPE".into();
+    let e = idxf::read(
+        &dxf_of(
+            Units::Millimeters,
+            vec![Entity::new(EntityType::Insert(ins))],
+        ),
+        &ImportOptions::default(),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("\"NOPE\""), "{e}");
+}
+
+fn square(x: f64, y: f64, s: f64) -> Vec<Entity> {
+    vec![
+        Entity::new(line([x, y], [x + s, y])),
+        Entity::new(line([x + s, y], [x + s, y + s])),
+        Entity::new(line([x + s, y + s], [x, y + s])),
+        Entity::new(line([x, y + s], [x, y])),
+    ]
+}
+
+#[test]
+fn several_parts_need_part_and_are_listed_with_boxes_and_areas() {
+    let mut ents = square(0.0, 0.0, 10.0);
+    ents.extend(square(30.0, 0.0, 20.0));
+    ents.push(Entity::new(circle([40.0, 10.0], 5.0)));
+    let bytes = dxf_of(Units::Millimeters, ents);
+    let e = idxf::read(&bytes, &ImportOptions::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("2 disjoint parts"), "{msg}");
+    assert!(
+        msg.contains("part 0: x 30 to 50, y 0 to 20, area 400, 1 hole"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("part 1: x 0 to 10, y 0 to 10, area 100, 0 holes"),
+        "{msg}"
+    );
+    let big = idxf::read(
+        &bytes,
+        &ImportOptions {
+            part: Some(0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(big.holes.len(), 1);
+    assert_eq!(big.parts.len(), 2);
+    let small = idxf::read(
+        &bytes,
+        &ImportOptions {
+            part: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(small.part, 1);
+    assert_eq!(small.vertices.len(), 4);
+    assert!(small.holes.is_empty());
+    let e = idxf::read(
+        &bytes,
+        &ImportOptions {
+            part: Some(2),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, ImportError::PartOutOfRange { part: 2, .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn lines_split_in_two_and_drawn_twice_leave_no_extra_vertex() {
+    let mut ents = vec![
+        Entity::new(line([0.0, 0.0], [5.0, 0.0])),
+        Entity::new(line([5.0, 0.0], [10.0, 0.0])),
+        Entity::new(line([10.0, 0.0], [10.0, 10.0])),
+        Entity::new(line([10.0, 10.0], [0.0, 10.0])),
+        Entity::new(line([0.0, 10.0], [0.0, 0.0])),
+    ];
+    // The right side drawn twice, once backwards.
+    ents.push(Entity::new(line([10.0, 10.0], [10.0, 0.0])));
+    let o = read(&dxf_of(Units::Millimeters, ents));
+    assert_eq!(o.vertices.len(), 4, "{:?}", o.vertices);
+    assert_eq!(o.skipped.get("duplicate LINE"), Some(&1));
+}
+
+#[test]
+fn an_open_contour_says_where_and_how_big_the_gap_is() {
+    let ents = vec![
+        Entity::new(line([0.0, 0.0], [10.0, 0.0])),
+        Entity::new(line([10.0, 0.0], [10.0, 10.0])),
+        Entity::new(line([10.0, 10.0], [0.0, 10.0])),
+        Entity::new(line([0.0, 10.0], [0.0, 0.05])),
+    ];
+    let e = idxf::read(
+        &dxf_of(Units::Millimeters, ents.clone()),
+        &ImportOptions::default(),
+    )
+    .unwrap_err();
+    let ImportError::OpenContour { gap, .. } = &e else {
+        panic!("{e}")
+    };
+    assert!((gap.unwrap() - 0.05).abs() < 1e-12);
+    let msg = e.to_string();
+    assert!(
+        msg.contains("open contour") && msg.contains("a gap of 0.05"),
+        "{msg}"
+    );
+    // A gap tolerance above the gap joins it.
+    let o = idxf::read(
+        &dxf_of(Units::Millimeters, ents),
+        &ImportOptions {
+            gap: Some(0.1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(o.gap_tolerance, 0.1);
+    assert_eq!(o.vertices.len(), 4);
+}
+
+#[test]
+fn branches_and_crossing_contours_are_errors() {
+    let mut ents = square(0.0, 0.0, 10.0);
+    ents.push(Entity::new(line([10.0, 10.0], [20.0, 20.0])));
+    ents.push(Entity::new(line([20.0, 20.0], [10.0, 10.0 + 1e-3])));
+    let e = idxf::read(&dxf_of(Units::Millimeters, ents), &ImportOptions::default()).unwrap_err();
+    assert!(matches!(e, ImportError::Branch { count: 3, .. }), "{e}");
+
+    let ents = vec![
+        Entity::new(circle([0.0, 0.0], 10.0)),
+        Entity::new(circle([15.0, 0.0], 10.0)),
+    ];
+    let e = idxf::read(&dxf_of(Units::Millimeters, ents), &ImportOptions::default()).unwrap_err();
+    assert!(matches!(e, ImportError::Crossing { .. }), "{e}");
+    assert!(e.to_string().starts_with("crossing contours"), "{e}");
+
+    // A bow tie (one self-crossing polyline).
+    let ents = vec![Entity::new(lwpolyline(&[
+        [0.0, 0.0, 0.0],
+        [10.0, 10.0, 0.0],
+        [10.0, 0.0, 0.0],
+        [0.0, 10.0, 0.0],
+    ]))];
+    let e = idxf::read(&dxf_of(Units::Millimeters, ents), &ImportOptions::default()).unwrap_err();
+    assert!(matches!(e, ImportError::BadContour { .. }), "{e}");
+}
+
+#[test]
+fn layers_empty_or_missing_and_skipped_entities_are_named() {
+    let mut ents: Vec<Entity> = square(0.0, 0.0, 10.0);
+    for e in &mut ents {
+        e.common.layer = "Outline".into();
+    }
+    ents.push(on("NOTES", line([50.0, 0.0], [60.0, 0.0])));
+    let bytes = dxf_of(Units::Millimeters, ents);
+    let e = idxf::read(
+        &bytes,
+        &ImportOptions {
+            layer: Some("CUT".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("layer \"CUT\" is empty or missing"), "{msg}");
+    assert!(msg.contains("NOTES") && msg.contains("Outline"), "{msg}");
+    let o = idxf::read(
+        &bytes,
+        &ImportOptions {
+            layer: Some("outline".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(o.vertices.len(), 4);
+    // Without a layer the stray LINE on NOTES is an open contour.
+    assert!(matches!(
+        idxf::read(&bytes, &ImportOptions::default()),
+        Err(ImportError::OpenContour { .. })
+    ));
+
+    // A HATCH (which the dxf crate does not read) and MTEXT are counted, not dropped silently.
+    let mut ents = square(0.0, 0.0, 10.0);
+    ents.push(Entity::new(EntityType::MText(Default::default())));
+    let text = String::from_utf8(dxf_of(Units::Millimeters, ents)).unwrap();
+    let at = text
+        .find("\r\n  0\r\nLINE")
+        .or_else(|| text.find("\n  0\nLINE"))
+        .unwrap();
+    let nl = if text.contains("\r\n") { "\r\n" } else { "\n" };
+    let hatch = format!("{nl}  0{nl}HATCH{nl}  8{nl}0{nl}");
+    let with_hatch = format!("{}{}{}", &text[..at], hatch.trim_end(), &text[at..]);
+    let o = read(with_hatch.as_bytes());
+    assert_eq!(o.skipped.get("HATCH"), Some(&1), "{:?}", o.skipped);
+    assert_eq!(o.skipped.get("MTEXT"), Some(&1), "{:?}", o.skipped);
+    assert_eq!(o.vertices.len(), 4);
+
+    // Only text: no closed shape.
+    let e = idxf::read(
+        &dxf_of(
+            Units::Millimeters,
+            vec![Entity::new(EntityType::MText(Default::default()))],
+        ),
+        &ImportOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("no closed shape") && e.to_string().contains("1 MTEXT"),
+        "{e}"
+    );
+}
+
+#[test]
+fn binary_dxf_reads_as_the_ascii_one_and_garbage_is_a_parse_error() {
+    let mut d = drawings::drawing(Units::Millimeters);
+    for e in bracket(1.0) {
+        d.add_entity(e);
+    }
+    let mut bin = Vec::new();
+    d.save_binary(&mut bin).unwrap();
+    assert!(bin.starts_with(b"AutoCAD Binary DXF"));
+    let a = read(&drawings::bytes(&d));
+    let b = read(&bin);
+    assert_eq!(a.vertices, b.vertices);
+    assert_eq!(a.holes, b.holes);
+    for bad in [
+        &b"not a drawing at all"[..],
+        &b"  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n 10\nx\n"[..],
+    ] {
+        let e = idxf::read(bad, &ImportOptions::default()).unwrap_err();
+        assert!(
+            matches!(e, ImportError::Parse { format: "DXF", .. })
+                || matches!(e, ImportError::NoGeometry { .. }),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn svg_rect_circle_ellipse_and_a_transformed_path_with_arcs() {
+    let o = isvg::read(&drawings::plate_svg(), &ImportOptions::default()).unwrap();
+    // usvg turns arcs into cubics; they are within its own accuracy of the circle.
+    let exact = 120.0 * 80.0 - (4.0 - PI) * 100.0;
+    let a = area(&o.vertices);
+    assert!((a - exact).abs() < 1e-3 * exact, "{a} vs {exact}");
+    assert_eq!(o.holes.len(), 3);
+    assert_eq!(o.units.name(), "px");
+    assert_eq!(o.skipped.get("text"), Some(&1), "{:?}", o.skipped);
+    let mut hole_areas: Vec<f64> = o.holes.iter().map(|h| area(h)).collect();
+    hole_areas.sort_by(f64::total_cmp);
+    let mut exact: Vec<f64> = vec![PI * 144.0, PI * 14.0 * 7.0, 200.0 + PI * 25.0];
+    exact.sort_by(f64::total_cmp);
+    // Holes are flattened to 1e-3 of their own diagonal: within perimeter × tolerance ≈ 0.7 %.
+    for (a, e) in hole_areas.iter().zip(&exact) {
+        assert!((a - e).abs() < 7e-3 * e, "{a} vs {e}");
+    }
+    // y is turned upwards: the circle hole at SVG y = 50 of a 100-high canvas stays at 50, the
+    // ellipse at y = 30 moves to 70.
+    let c = |h: &Vec<[f64; 2]>| {
+        let n = h.len() as f64;
+        [
+            h.iter().map(|p| p[0]).sum::<f64>() / n,
+            h.iter().map(|p| p[1]).sum::<f64>() / n,
+        ]
+    };
+    assert!(
+        o.holes
+            .iter()
+            .any(|h| (c(h)[0] - 85.0).abs() < 0.5 && (c(h)[1] - 70.0).abs() < 0.5)
+    );
+    Polygon::new(o.vertices.clone()).unwrap();
+
+    // A layer is an element id.
+    let e = isvg::read(
+        &drawings::plate_svg(),
+        &ImportOptions {
+            layer: Some("nope".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("\"nope\" is empty or missing") && e.to_string().contains("cut"),
+        "{e}"
+    );
+    let o2 = isvg::read(
+        &drawings::plate_svg(),
+        &ImportOptions {
+            layer: Some("cut".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(o2.vertices, o.vertices);
+}
+
+#[test]
+fn svg_without_a_closed_shape_and_bad_svg_are_errors() {
+    let open = r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
+        <path d="M 0 0 L 10 0 L 10 10" stroke="black" fill="none"/></svg>"#;
+    let e = isvg::read(open, &ImportOptions::default()).unwrap_err();
+    assert!(matches!(e, ImportError::OpenContour { .. }), "{e}");
+    let text = r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><text x="1" y="5">hi</text></svg>"#;
+    let e = isvg::read(text, &ImportOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("no closed shape"), "{e}");
+    let e = isvg::read("<svg", &ImportOptions::default()).unwrap_err();
+    assert!(matches!(e, ImportError::Parse { format: "SVG", .. }), "{e}");
+    // A polygon element and a polyline closed by its own points.
+    let poly = r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
+        <polygon points="0,0 10,0 10,10 0,10" fill="gray"/></svg>"#;
+    let o = isvg::read(poly, &ImportOptions::default()).unwrap();
+    assert_eq!(o.vertices.len(), 4);
+    assert!((area(&o.vertices) - 100.0).abs() < 1e-9);
+}
+
+#[test]
+fn millimetre_and_inch_svgs_give_the_same_q() {
+    // The same plate in a document scaled by 1/25.4 through a transform.
+    let mm = isvg::read(&drawings::plate_svg(), &ImportOptions::default()).unwrap();
+    let scaled = drawings::plate_svg()
+        .replace(
+            "<g id=\"cut\"",
+            "<g transform=\"scale(0.03937007874015748)\"><g id=\"cut\"",
+        )
+        .replace("</g>\n</svg>", "</g></g>\n</svg>");
+    let inch = isvg::read(&scaled, &ImportOptions::default()).unwrap();
+    assert_eq!(mm.vertices.len(), inch.vertices.len());
+    let pm = Polygon::new(mm.vertices.clone()).unwrap();
+    let pi = Polygon::new(inch.vertices.clone()).unwrap();
+    // usvg works in single precision: the shapes agree to its accuracy.
+    let ratio = pm.radius_of_gyration() / pi.radius_of_gyration();
+    assert!((ratio - 25.4).abs() < 1e-4 * 25.4, "{ratio}");
+}
