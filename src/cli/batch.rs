@@ -348,7 +348,7 @@ fn expand(args: &[PathBuf]) -> Vec<Source> {
     sources
 }
 
-fn read_source(path: &Path, stdin_format: InputFormat) -> Result<(String, InputFormat)> {
+pub(crate) fn read_source(path: &Path, stdin_format: InputFormat) -> Result<(String, InputFormat)> {
     if path.as_os_str() == "-" {
         let mut s = String::new();
         std::io::stdin()
@@ -356,8 +356,18 @@ fn read_source(path: &Path, stdin_format: InputFormat) -> Result<(String, InputF
             .context("cannot read standard input")?;
         return Ok((s, stdin_format));
     }
+    // A drawing is the polygon `grasp4 outline` prints (no fingers).
+    if super::drawing::is_drawing(path) {
+        return Ok((super::drawing::drawing_as_problem(path)?, InputFormat::Toml));
+    }
     let format = InputFormat::from_path(path)?;
     let text = std::fs::read_to_string(path).context("cannot read file")?;
+    // `outline = "part.dxf"`: the drawing's polygon in place of `vertices`.
+    if text.contains("outline")
+        && let Some(t) = super::drawing::expand_outline(&text, format == InputFormat::Json, path)?
+    {
+        return Ok((t, InputFormat::Toml));
+    }
     Ok((text, format))
 }
 

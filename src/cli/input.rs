@@ -191,6 +191,9 @@ struct RawProblem {
     /// Settings of `grasp4 synth`; accepted and not used by `solve`.
     #[allow(dead_code)]
     synth: Option<IgnoredAny>,
+    /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it); not used.
+    #[allow(dead_code)]
+    import: Option<IgnoredAny>,
 }
 
 /// `grasp4 quality`: the same keys, any number of fingers, `[fourth]` ignored.
@@ -208,6 +211,9 @@ struct RawGrasp {
     /// Settings of `grasp4 synth`; ignored.
     #[allow(dead_code)]
     synth: Option<IgnoredAny>,
+    /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it); not used.
+    #[allow(dead_code)]
+    import: Option<IgnoredAny>,
 }
 
 /// A problem ready to solve.
@@ -630,6 +636,9 @@ struct RawSynthProblem {
     #[allow(dead_code)]
     fourth: Option<IgnoredAny>,
     synth: Option<RawSynth>,
+    /// What `outline = "part.dxf"` imported; not used.
+    #[allow(dead_code)]
+    import: Option<IgnoredAny>,
 }
 
 /// A loaded synthesis problem.

@@ -5,6 +5,7 @@
 //! wins).
 
 pub mod batch;
+pub mod drawing;
 pub mod input;
 pub mod output;
 pub mod synth_out;
@@ -36,6 +37,41 @@ enum Command {
     Synth(SynthArgs),
     /// Draw the grasp and its quality curves (the paper's Figs. 4 and 5) as SVG.
     Plot(PlotArgs),
+    /// The polygon of a DXF or SVG drawing, printed as a ready problem file.
+    Outline(OutlineArgs),
+}
+
+/// `grasp4 outline --format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum OutlineFormat {
+    /// A TOML problem file with comments and a `[[fingers]]` template.
+    Toml,
+    /// A JSON problem file.
+    Json,
+}
+
+#[derive(clap::Args, Debug)]
+struct OutlineArgs {
+    /// The drawing (.dxf or .svg).
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// Only this layer (DXF) or the element with this id (SVG).
+    #[arg(long, value_name = "NAME")]
+    layer: Option<String>,
+    /// Which part (0 = the largest) when the drawing holds several.
+    #[arg(long, value_name = "N")]
+    part: Option<usize>,
+    /// Chord tolerance for flattening curves, in drawing units (default: 1e-3 of the part's
+    /// size).
+    #[arg(long, value_name = "T")]
+    tolerance: Option<f64>,
+    /// Gap tolerance for joining pieces, in drawing units (default: 1e-6 of the drawing's
+    /// size).
+    #[arg(long, value_name = "G")]
+    gap: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = OutlineFormat::Toml)]
+    format: OutlineFormat,
 }
 
 /// Inputs, output and batch flags shared by the commands.
@@ -167,6 +203,7 @@ pub fn run() -> Result<ExitCode> {
         }
         Command::Synth(args) => synth_command(args),
         Command::Plot(args) => plot_command(args),
+        Command::Outline(args) => outline_command(args),
     };
     // Report failures here rather than in `main`, whose `eprintln!` panics when stderr is a
     // closed pipe. A broken stdout pipe (e.g. `grasp4 solve … | head`) ends quietly.
@@ -265,6 +302,7 @@ impl Task for SolveTask {
         format: InputFormat,
         out: &mut Vec<u8>,
     ) -> Result<Good> {
+        no_fingers_in_a_drawing(file, "solve")?;
         let first_line = line.unwrap_or(1) as usize;
         let loaded = input::load_at(text, format, first_line, self.opts)?;
         let solved = output::Solved::new(&loaded);
@@ -304,6 +342,7 @@ impl Task for QualityTask {
         out: &mut Vec<u8>,
     ) -> Result<Good> {
         let first_line = line.unwrap_or(1) as usize;
+        no_fingers_in_a_drawing(file, "quality")?;
         let loaded = input::load_grasp_at(text, format, first_line)?;
         let report = output::GraspReport::new(file, &loaded);
         self.emit.write(
@@ -506,12 +545,8 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
             std::io::stdin().read_to_string(&mut s)?;
             (s, args.input_format)
         } else {
-            let format = InputFormat::from_path(&args.file)?;
-            (
-                std::fs::read_to_string(&args.file)
-                    .map_err(|e| anyhow::anyhow!("cannot read file: {e}"))?,
-                format,
-            )
+            no_fingers_in_a_drawing(&name, "plot")?;
+            batch::read_source(&args.file, args.input_format)?
         };
         input::load_at(&text, format, 1, LoadOptions::default())
     })();
@@ -541,4 +576,55 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
     // The winning edge has force closure iff some edge has (the ranking puts those first).
     let fc = solved.solution.force_closure;
     Ok(ExitCode::from(if fc { 0 } else { 1 }))
+}
+
+/// A drawing given to a command that needs fingers: say how to get there.
+fn no_fingers_in_a_drawing(file: &str, command: &str) -> Result<()> {
+    if drawing::is_drawing(std::path::Path::new(file)) {
+        anyhow::bail!(
+            "a drawing is a polygon without fingers, and `grasp4 {command}` needs three of them: \
+             write a problem file with `grasp4 outline {file} > part.toml`, give three \
+             [[fingers]] (by `point`) and a [fourth] edge, then `grasp4 {command} part.toml`; \
+             `grasp4 synth {file}` places all four fingers itself"
+        );
+    }
+    Ok(())
+}
+
+/// `grasp4 outline`: the drawing's polygon as a problem file on stdout.
+fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
+    let name = args.file.display().to_string();
+    let opts = grasp4::import::ImportOptions {
+        layer: args.layer.clone(),
+        part: args.part,
+        tolerance: args.tolerance,
+        gap: args.gap,
+    };
+    let result = (|| -> Result<String> {
+        if !drawing::is_drawing(&args.file) {
+            anyhow::bail!("expected a .dxf or .svg drawing");
+        }
+        let o = drawing::read_outline(&args.file, &opts)?;
+        let stem = args
+            .file
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("outline");
+        Ok(match args.format {
+            OutlineFormat::Toml => drawing::outline_toml(&name, stem, &o),
+            OutlineFormat::Json => drawing::outline_json(&name, stem, &o),
+        })
+    })();
+    match result {
+        Ok(text) => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())?;
+            out.flush()?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
+            Ok(ExitCode::from(2))
+        }
+    }
 }

@@ -726,3 +726,186 @@ fn millimetre_and_inch_svgs_give_the_same_q() {
     let ratio = pm.radius_of_gyration() / pi.radius_of_gyration();
     assert!((ratio - 25.4).abs() < 1e-4 * 25.4, "{ratio}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The command line: `grasp4 outline`, drawings where a problem is expected, `outline = "…"`.
+
+fn grasp4() -> assert_cmd::Command {
+    assert_cmd::cargo::cargo_bin_cmd!("grasp4")
+}
+
+fn stdout(c: &mut assert_cmd::Command) -> String {
+    let out = c.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn from_a_drawing_to_outline_to_solve_and_synth() {
+    let dir = tempfile::tempdir().unwrap();
+    let dxf = dir.path().join("bracket.dxf");
+    std::fs::write(&dxf, dxf_of(Units::Millimeters, bracket(1.0))).unwrap();
+
+    // `grasp4 outline` prints a problem file that says what it took.
+    let toml_text = stdout(grasp4().arg("outline").arg(&dxf));
+    assert!(toml_text.contains("# Units: millimeters."), "{toml_text}");
+    assert!(
+        toml_text.contains("# Holes (not grasped): 2."),
+        "{toml_text}"
+    );
+    assert!(
+        toml_text.contains("Skipped: 1 DIMENSION, 1 TEXT."),
+        "{toml_text}"
+    );
+    assert!(
+        toml_text.contains("# [[fingers]]\n# point = ["),
+        "{toml_text}"
+    );
+    let parsed: toml::Table = toml::from_str(&toml_text).unwrap();
+    let direct = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    let verts = parsed["vertices"].as_array().unwrap();
+    assert_eq!(verts.len(), direct.vertices.len());
+    // The vertices are written exactly (they read back as the same floats).
+    for (v, d) in verts.iter().zip(&direct.vertices) {
+        let v = v.as_array().unwrap();
+        assert_eq!([v[0].as_float().unwrap(), v[1].as_float().unwrap()], *d);
+    }
+    assert_eq!(parsed["import"]["units"].as_str(), Some("millimeters"));
+    assert_eq!(parsed["import"]["holes"].as_array().unwrap().len(), 2);
+    assert_eq!(
+        parsed["import"]["tolerance"].as_float(),
+        Some(direct.tolerance)
+    );
+
+    // JSON too, with the same vertices.
+    let json_text = stdout(grasp4().args(["outline", "--format", "json"]).arg(&dxf));
+    let j: serde_json::Value = serde_json::from_str(&json_text).unwrap();
+    assert_eq!(
+        j["vertices"].as_array().unwrap().len(),
+        direct.vertices.len()
+    );
+    assert_eq!(j["import"]["fingers_template"].as_array().unwrap().len(), 3);
+
+    // Add fingers by point: the printed file plus three fingers and a fourth edge solves, and
+    // gives the same answer as the library on the same outline.
+    let problem = format!(
+        "{}\n[[fingers]]\npoint = [40.0, 0.0]\n[[fingers]]\npoint = [80.0, 10.0]\n[[fingers]]\npoint = [0.0, 30.0]\n",
+        toml_text.replace("\n[import]", "\n[fourth]\nedge = \"any\"\n\n[import]")
+    );
+    let p = dir.path().join("bracket.toml");
+    std::fs::write(&p, &problem).unwrap();
+    let rec: serde_json::Value =
+        serde_json::from_str(&stdout(grasp4().arg("solve").arg(&p))).unwrap();
+    assert_eq!(rec["force_closure"], true, "{rec}");
+    let q_file = rec["quality"].as_f64().unwrap();
+
+    // The same problem by `outline = "bracket.dxf"` (relative to the problem file), from
+    // another working directory.
+    let by_ref = dir.path().join("by-ref.toml");
+    std::fs::write(
+        &by_ref,
+        "name = \"by reference\"\noutline = \"bracket.dxf\"\nlayer = \"cut\"\n\
+         [[fingers]]\npoint = [40.0, 0.0]\n[[fingers]]\npoint = [80.0, 10.0]\n[[fingers]]\npoint = [0.0, 30.0]\n",
+    )
+    .unwrap();
+    let rec: serde_json::Value = serde_json::from_str(&stdout(
+        grasp4()
+            .current_dir("/")
+            .args(["solve", "--fourth-edge", "any"])
+            .arg(&by_ref),
+    ))
+    .unwrap();
+    assert_eq!(rec["quality"].as_f64().unwrap(), q_file, "{rec}");
+    assert_eq!(rec["name"], "by reference");
+    // The same fourth-finger problem in the library: the any-edge optimum is at least the
+    // optimum of the edge on the top of the bottom bar.
+    let (q_lib, _) = bracket_q(&direct, 1.0);
+    assert!(q_file >= q_lib - 1e-12, "{q_file} < {q_lib}");
+
+    // `grasp4 synth` on the drawing itself.
+    let rec: serde_json::Value =
+        serde_json::from_str(&stdout(grasp4().arg("synth").arg(&dxf))).unwrap();
+    assert_eq!(rec["force_closure"], true, "{rec}");
+    assert!(rec["quality"].as_f64().unwrap() >= q_file - 1e-9);
+}
+
+#[test]
+fn drawing_errors_exit_2_and_name_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let open = dir.path().join("open.dxf");
+    std::fs::write(
+        &open,
+        dxf_of(
+            Units::Millimeters,
+            vec![
+                Entity::new(line([0.0, 0.0], [10.0, 0.0])),
+                Entity::new(line([10.0, 0.0], [10.0, 10.0])),
+                Entity::new(line([10.0, 10.0], [0.0, 0.2])),
+            ],
+        ),
+    )
+    .unwrap();
+    for args in [
+        vec!["outline"],
+        vec!["synth"],
+        vec!["solve"],
+        vec!["plot", "-o", "-"],
+    ] {
+        let out = grasp4().args(&args).arg(&open).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("open.dxf"), "{args:?}: {err}");
+        if args[0] != "solve" && args[0] != "plot" {
+            assert!(
+                err.contains("open contour") && err.contains("a gap of 0.2"),
+                "{err}"
+            );
+        }
+    }
+    // solve on a drawing says what to do.
+    let good = dir.path().join("good.svg");
+    std::fs::write(&good, drawings::plate_svg()).unwrap();
+    let out = grasp4().arg("solve").arg(&good).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("grasp4 outline"));
+    // A problem whose outline is missing, or that gives vertices too.
+    let p = dir.path().join("p.toml");
+    std::fs::write(
+        &p,
+        "outline = \"nope.dxf\"\n[[fingers]]\npoint = [0.0, 0.0]\n",
+    )
+    .unwrap();
+    let out = grasp4().arg("solve").arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("p.toml") && err.contains("nope.dxf") && err.contains("cannot read file"),
+        "{err}"
+    );
+    std::fs::write(
+        &p,
+        "outline = \"good.svg\"\nvertices = [[0, 0], [1, 0], [0, 1]]\n",
+    )
+    .unwrap();
+    let out = grasp4().arg("synth").arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("either `vertices` or `outline`"));
+    // Several parts without `part`: listed.
+    let two = dir.path().join("two.dxf");
+    let mut ents = square(0.0, 0.0, 10.0);
+    ents.extend(square(20.0, 0.0, 5.0));
+    std::fs::write(&two, dxf_of(Units::Millimeters, ents)).unwrap();
+    let out = grasp4().arg("outline").arg(&two).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("2 disjoint parts") && err.contains("part 1: x 20 to 25"),
+        "{err}"
+    );
+    let t = stdout(grasp4().args(["outline", "--part", "1"]).arg(&two));
+    assert!(t.contains("Part 1 of 2"), "{t}");
+}

@@ -1,0 +1,327 @@
+//! Drawings on the command line: `grasp4 outline FILE`, a `.dxf`/`.svg` path where a problem
+//! file is expected, and `outline = "part.dxf"` in a problem file. The file access is here; the
+//! geometry is the library's (`grasp4::import`).
+//!
+//! A problem file with `outline` (and optional `layer`, `part`, `tolerance`, `gap`) is rewritten
+//! before it is parsed: those keys are replaced by the imported `vertices` and an `[import]`
+//! table (units, tolerances, the part taken, the holes), which every command accepts and
+//! ignores. A drawing given directly is the problem file that `grasp4 outline` prints: a polygon
+//! without fingers.
+
+use anyhow::{Context, Result, anyhow, bail};
+use grasp4::import::{self, ImportOptions, Outline};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Whether `path` names a drawing (`.dxf` or `.svg`, any case).
+pub fn is_drawing(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("dxf") || e.eq_ignore_ascii_case("svg"))
+}
+
+/// Reads a drawing file and imports its outline.
+pub fn read_outline(path: &Path, opts: &ImportOptions) -> Result<Outline> {
+    let bytes = std::fs::read(path).context("cannot read file")?;
+    let dxf = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("dxf"));
+    let outline = if dxf {
+        import::dxf::read(&bytes, opts)
+    } else {
+        let text = std::str::from_utf8(&bytes).map_err(|e| anyhow!("the SVG is not UTF-8: {e}"))?;
+        import::svg::read(text, opts)
+    };
+    outline.map_err(|e| anyhow!("{e}"))
+}
+
+/// A float that reads back as the same float, and as a float (`6.0`, not `6`).
+fn num(x: f64) -> String {
+    format!("{x:?}")
+}
+
+fn points(v: &[[f64; 2]]) -> String {
+    v.iter()
+        .map(|p| format!("[{}, {}]", num(p[0]), num(p[1])))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The `[import]` table's lines (TOML).
+fn import_table(source: &str, o: &Outline) -> String {
+    let mut s = String::new();
+    let p = &o.parts[o.part];
+    let _ = writeln!(s, "[import]");
+    let _ = writeln!(s, "source = {}", toml_str(source));
+    if let Some(l) = &o.layer {
+        let _ = writeln!(s, "layer = {}", toml_str(l));
+    }
+    let _ = writeln!(s, "units = {}", toml_str(o.units.name()));
+    let _ = writeln!(s, "part = {}", o.part);
+    let _ = writeln!(s, "parts = {}", o.parts.len());
+    let _ = writeln!(s, "bbox = [{}]", points(&[p.min, p.max]));
+    let _ = writeln!(s, "area = {}", num(p.area));
+    let _ = writeln!(s, "tolerance = {}", num(o.tolerance));
+    let _ = writeln!(
+        s,
+        "tolerance_default = {}",
+        if o.tolerance_relative {
+            "true"
+        } else {
+            "false"
+        }
+    );
+    let _ = writeln!(s, "gap = {}", num(o.gap_tolerance));
+    let _ = writeln!(s, "entities = {}", o.entities);
+    if !o.skipped.is_empty() {
+        let _ = writeln!(
+            s,
+            "skipped = {}",
+            toml_str(&import::skipped_note(&o.skipped))
+        );
+    }
+    let _ = writeln!(s, "holes = [");
+    for h in &o.holes {
+        let _ = writeln!(s, "  [{}],", points(h));
+    }
+    let _ = writeln!(s, "]");
+    s
+}
+
+fn toml_str(s: &str) -> String {
+    // A TOML basic string is a JSON string (the escapes JSON needs are valid in TOML).
+    serde_json::to_string(s).expect("a string serialises")
+}
+
+/// Three points on the outline for the fingers template: the midpoints of the three longest
+/// edges.
+fn template_points(v: &[[f64; 2]]) -> Vec<(usize, [f64; 2])> {
+    let n = v.len();
+    let mut edges: Vec<(f64, usize)> = (0..n)
+        .map(|i| {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            ((b[0] - a[0]).hypot(b[1] - a[1]), i)
+        })
+        .collect();
+    edges.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    edges
+        .iter()
+        .take(3)
+        .map(|&(_, i)| {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            (i, [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])])
+        })
+        .collect()
+}
+
+/// The outline as a ready problem file (TOML): the polygon, comments saying what was taken, a
+/// commented `[[fingers]]` template, and the `[import]` table.
+pub fn outline_toml(source: &str, name: &str, o: &Outline) -> String {
+    let mut s = String::new();
+    let p = &o.parts[o.part];
+    let _ = writeln!(s, "# From {source} by `grasp4 outline`.");
+    let _ = writeln!(
+        s,
+        "# Units: {}. Part {} of {} (bounding box {} to {}, area {}), {} vertices.",
+        o.units,
+        o.part,
+        o.parts.len(),
+        points(&[p.min]),
+        points(&[p.max]),
+        num(p.area),
+        o.vertices.len()
+    );
+    let _ = writeln!(
+        s,
+        "# Curves flattened to a chord tolerance of {}{}; pieces joined within {}.",
+        num(o.tolerance),
+        if o.tolerance_relative {
+            " (the default: 1e-3 of the part's size)"
+        } else {
+            ""
+        },
+        num(o.gap_tolerance)
+    );
+    let _ = writeln!(
+        s,
+        "# Holes (not grasped): {}.{}",
+        o.holes.len(),
+        if o.skipped.is_empty() {
+            String::new()
+        } else {
+            format!(" Skipped: {}.", import::skipped_note(&o.skipped))
+        }
+    );
+    let _ = writeln!(s, "name = {}", toml_str(name));
+    let _ = writeln!(s, "vertices = [");
+    for v in &o.vertices {
+        let _ = writeln!(s, "  [{}, {}],", num(v[0]), num(v[1]));
+    }
+    let _ = writeln!(s, "]");
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "# Three fingers by points on the outline (here the midpoints of the longest edges),"
+    );
+    let _ = writeln!(
+        s,
+        "# and the edge for the fourth; then `grasp4 solve` (or `grasp4 synth` for all four)."
+    );
+    for (i, q) in template_points(&o.vertices) {
+        let _ = writeln!(s, "# [[fingers]]");
+        let _ = writeln!(
+            s,
+            "# point = [{}, {}]   # on edge {i}",
+            num(q[0]),
+            num(q[1])
+        );
+    }
+    let _ = writeln!(s, "# [fourth]");
+    let _ = writeln!(s, "# edge = \"any\"");
+    let _ = writeln!(s);
+    s.push_str(&import_table(source, o));
+    s
+}
+
+/// The outline as a ready problem file (JSON); the fingers template is under
+/// `import.fingers_template`.
+pub fn outline_json(source: &str, name: &str, o: &Outline) -> String {
+    use serde_json::{Value, json};
+    let pts = |v: &[[f64; 2]]| Value::Array(v.iter().map(|p| json!([p[0], p[1]])).collect());
+    let p = &o.parts[o.part];
+    let mut import = serde_json::Map::new();
+    import.insert("source".into(), json!(source));
+    if let Some(l) = &o.layer {
+        import.insert("layer".into(), json!(l));
+    }
+    import.insert("units".into(), json!(o.units.name()));
+    import.insert("part".into(), json!(o.part));
+    import.insert("parts".into(), json!(o.parts.len()));
+    import.insert("bbox".into(), pts(&[p.min, p.max]));
+    import.insert("area".into(), json!(p.area));
+    import.insert("tolerance".into(), json!(o.tolerance));
+    import.insert("tolerance_default".into(), json!(o.tolerance_relative));
+    import.insert("gap".into(), json!(o.gap_tolerance));
+    import.insert("entities".into(), json!(o.entities));
+    if !o.skipped.is_empty() {
+        import.insert("skipped".into(), json!(import::skipped_note(&o.skipped)));
+    }
+    import.insert(
+        "holes".into(),
+        Value::Array(o.holes.iter().map(|h| pts(h)).collect()),
+    );
+    import.insert(
+        "fingers_template".into(),
+        Value::Array(
+            template_points(&o.vertices)
+                .into_iter()
+                .map(|(_, q)| json!({ "point": [q[0], q[1]] }))
+                .collect(),
+        ),
+    );
+    let doc = json!({
+        "name": name,
+        "vertices": pts(&o.vertices),
+        "import": Value::Object(import),
+    });
+    let mut s = serde_json::to_string_pretty(&doc).expect("a JSON value serialises");
+    s.push('\n');
+    s
+}
+
+/// A drawing given where a problem file is expected: the problem file `grasp4 outline` prints
+/// (TOML), with default import options.
+pub fn drawing_as_problem(path: &Path) -> Result<String> {
+    let o = read_outline(path, &ImportOptions::default())?;
+    let name = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("outline");
+    Ok(outline_toml(&path.display().to_string(), name, &o))
+}
+
+/// `outline = "part.dxf"` in a problem file: the text with `outline`, `layer`, `part`,
+/// `tolerance` and `gap` replaced by the imported `vertices` and an `[import]` table; `None` when
+/// the file has no `outline`. `file` is the problem file (the drawing's path is relative to it).
+pub fn expand_outline(text: &str, json: bool, file: &Path) -> Result<Option<String>> {
+    let mut doc: serde_json::Map<String, serde_json::Value> = if json {
+        match serde_json::from_str(text) {
+            Ok(serde_json::Value::Object(m)) => m,
+            // Not an object, or not JSON: the parser's own error comes later.
+            _ => return Ok(None),
+        }
+    } else {
+        match toml::from_str::<toml::Table>(text) {
+            Ok(t) => match serde_json::to_value(t) {
+                Ok(serde_json::Value::Object(m)) => m,
+                _ => return Ok(None),
+            },
+            Err(_) => return Ok(None),
+        }
+    };
+    let Some(outline) = doc.remove("outline") else {
+        return Ok(None);
+    };
+    let serde_json::Value::String(rel) = outline else {
+        bail!("invalid problem: outline: expected the path of a .dxf or .svg file (a string)");
+    };
+    if doc.contains_key("vertices") {
+        bail!("invalid problem: outline: give either `vertices` or `outline`, not both");
+    }
+    let num =
+        |doc: &mut serde_json::Map<String, serde_json::Value>, key: &str| -> Result<Option<f64>> {
+            match doc.remove(key) {
+                None => Ok(None),
+                Some(v) => v
+                    .as_f64()
+                    .map(Some)
+                    .ok_or_else(|| anyhow!("invalid problem: {key}: expected a number, got {v}")),
+            }
+        };
+    let opts = ImportOptions {
+        layer: match doc.remove("layer") {
+            None => None,
+            Some(serde_json::Value::String(s)) => Some(s),
+            Some(v) => bail!("invalid problem: layer: expected a string, got {v}"),
+        },
+        part: match doc.remove("part") {
+            None => None,
+            Some(v) => Some(v.as_u64().map(|p| p as usize).ok_or_else(|| {
+                anyhow!("invalid problem: part: expected an integer >= 0, got {v}")
+            })?),
+        },
+        tolerance: num(&mut doc, "tolerance")?,
+        gap: num(&mut doc, "gap")?,
+    };
+    let path = file.parent().unwrap_or(Path::new("")).join(&rel);
+    if !is_drawing(&path) {
+        bail!("invalid problem: outline: {rel:?} is not a .dxf or .svg file");
+    }
+    let o = read_outline(&path, &opts).with_context(|| format!("outline {}", path.display()))?;
+    // The rewritten problem, in TOML (JSON values convert; key order is kept).
+    let mut out = toml::Table::new();
+    for (k, v) in doc {
+        if k == "vertices" || k == "import" {
+            continue;
+        }
+        let v: toml::Value =
+            serde_json::from_value(v).map_err(|e| anyhow!("invalid problem: {k}: {e}"))?;
+        out.insert(k, v);
+    }
+    let vertices: toml::Value = o
+        .vertices
+        .iter()
+        .map(|p| toml::Value::Array(vec![p[0].into(), p[1].into()]))
+        .collect::<Vec<_>>()
+        .into();
+    out.insert("vertices".into(), vertices);
+    let table: toml::Table = toml::from_str(&import_table(&path.display().to_string(), &o))
+        .map_err(|e| anyhow!("internal: the [import] table does not parse: {e}"))?;
+    if let Some(t) = table.get("import") {
+        out.insert("import".into(), t.clone());
+    }
+    Ok(Some(toml::to_string(&out).map_err(|e| {
+        anyhow!("internal: cannot write the problem: {e}")
+    })?))
+}
