@@ -4,7 +4,7 @@
 //!
 //! The readers ([`super::dxf`], [`super::svg`]) turn entities into [`Piece`]s — chains of
 //! [`Curve`]s seen through an affine [`Affine`] map (a block insertion, an SVG transform, the
-//! mirror of a DXF extrusion direction) — and hand them to [`assemble`]. Every tolerance here is
+//! mirror of a DXF extrusion direction) — and hand them to `assemble`. Every tolerance here is
 //! relative to a size of the drawing, so the same part drawn in millimetres or inches gives the
 //! same polygon, scaled.
 
@@ -282,8 +282,9 @@ fn de_boor(p: usize, knots: &[f64], points: &[[f64; 2]], weights: &[f64], x: f64
             let i = j + k - p;
             let den = knots[i + p + 1 - r] - knots[i];
             let a = if den > 0.0 { (x - knots[i]) / den } else { 0.0 };
-            for c in 0..3 {
-                d[j][c] = (1.0 - a) * d[j - 1][c] + a * d[j][c];
+            let prev = d[j - 1];
+            for (c, q) in d[j].iter_mut().enumerate() {
+                *q = (1.0 - a) * prev[c] + a * *q;
             }
         }
     }
@@ -424,9 +425,9 @@ impl Bbox {
         }
     }
     fn add(&mut self, p: [f64; 2]) {
-        for k in 0..2 {
-            self.min[k] = self.min[k].min(p[k]);
-            self.max[k] = self.max[k].max(p[k]);
+        for (k, x) in p.into_iter().enumerate() {
+            self.min[k] = self.min[k].min(x);
+            self.max[k] = self.max[k].max(x);
         }
     }
     fn of(points: impl IntoIterator<Item = [f64; 2]>) -> Bbox {

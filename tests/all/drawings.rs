@@ -1,5 +1,8 @@
 //! Drawings the tests write themselves: DXF with the `dxf` crate's writer, SVG as text.
 
+// The dxf crate's entities have dozens of fields; a test sets the few it means.
+#![allow(clippy::field_reassign_with_default)]
+
 use dxf::entities::{Arc, Circle, Entity, EntityType, Line, LwPolyline};
 use dxf::enums::{AcadVersion, Units};
 use dxf::{Drawing, LwPolylineVertex, Point};

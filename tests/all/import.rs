@@ -1,6 +1,9 @@
 //! Outlines from drawings (`grasp4::import`): every entity kind, units, blocks, several parts,
 //! holes and each bad drawing, on drawings written here.
 
+// The dxf crate's entities have dozens of fields; a test sets the few it means.
+#![allow(clippy::field_reassign_with_default)]
+
 use crate::drawings::{self, bracket, bracket_area, circle, dxf_of, line, lwpolyline, on};
 use dxf::entities::{Ellipse, Entity, EntityType, Insert, Polyline, Spline, Vertex};
 use dxf::enums::Units;
