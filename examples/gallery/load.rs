@@ -33,6 +33,7 @@ impl Loaded {
                 center: prep.center,
                 contacts: prep.contacts,
                 fourth: prep.fourth,
+                holes: &[],
             }),
         }
     }

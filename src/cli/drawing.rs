@@ -94,6 +94,15 @@ fn toml_str(s: &str) -> String {
     serde_json::to_string(s).expect("a string serialises")
 }
 
+/// With holes, the mass properties of the part with them removed (without, the polygon's own
+/// are the defaults and nothing is written).
+fn holes_mass(o: &Outline) -> Option<import::MassProperties> {
+    if o.holes.is_empty() {
+        return None;
+    }
+    o.mass_properties().ok()
+}
+
 /// Three points on the outline for the fingers template: the midpoints of the three longest
 /// edges.
 fn template_points(v: &[[f64; 2]]) -> Vec<(usize, [f64; 2])> {
@@ -154,6 +163,14 @@ pub fn outline_toml(source: &str, name: &str, o: &Outline) -> String {
         }
     );
     let _ = writeln!(s, "name = {}", toml_str(name));
+    if let Some(m) = holes_mass(o) {
+        let _ = writeln!(
+            s,
+            "# The centre of mass and lambda (the radius of gyration) of the part with its holes."
+        );
+        let _ = writeln!(s, "center = [{}, {}]", num(m.center[0]), num(m.center[1]));
+        let _ = writeln!(s, "lambda = {}", num(m.radius_of_gyration));
+    }
     let _ = writeln!(s, "vertices = [");
     for v in &o.vertices {
         let _ = writeln!(s, "  [{}, {}],", num(v[0]), num(v[1]));
@@ -220,11 +237,15 @@ pub fn outline_json(source: &str, name: &str, o: &Outline) -> String {
                 .collect(),
         ),
     );
-    let doc = json!({
-        "name": name,
-        "vertices": pts(&o.vertices),
-        "import": Value::Object(import),
-    });
+    let mut doc = serde_json::Map::new();
+    doc.insert("name".into(), json!(name));
+    if let Some(m) = holes_mass(o) {
+        doc.insert("center".into(), json!(m.center));
+        doc.insert("lambda".into(), json!(m.radius_of_gyration));
+    }
+    doc.insert("vertices".into(), pts(&o.vertices));
+    doc.insert("import".into(), Value::Object(import));
+    let doc = Value::Object(doc);
     let mut s = serde_json::to_string_pretty(&doc).expect("a JSON value serialises");
     s.push('\n');
     s
@@ -316,6 +337,18 @@ pub fn expand_outline(text: &str, json: bool, file: &Path) -> Result<Option<Stri
         .collect::<Vec<_>>()
         .into();
     out.insert("vertices".into(), vertices);
+    // The part's mass properties with its holes removed, unless the file gives its own.
+    if let Some(m) = holes_mass(&o) {
+        if !out.contains_key("center") {
+            out.insert(
+                "center".into(),
+                toml::Value::Array(vec![m.center[0].into(), m.center[1].into()]),
+            );
+        }
+        if !out.contains_key("lambda") {
+            out.insert("lambda".into(), m.radius_of_gyration.into());
+        }
+    }
     let table: toml::Table = toml::from_str(&import_table(&path.display().to_string(), &o))
         .map_err(|e| anyhow!("internal: the [import] table does not parse: {e}"))?;
     if let Some(t) = table.get("import") {
@@ -324,4 +357,59 @@ pub fn expand_outline(text: &str, json: bool, file: &Path) -> Result<Option<Stri
     Ok(Some(toml::to_string(&out).map_err(|e| {
         anyhow!("internal: cannot write the problem: {e}")
     })?))
+}
+
+/// The problem text as a JSON value (TOML converted), if it parses.
+fn as_value(text: &str, format: crate::cli::input::InputFormat) -> Option<serde_json::Value> {
+    match format {
+        crate::cli::input::InputFormat::Json => serde_json::from_str(text).ok(),
+        crate::cli::input::InputFormat::Toml => toml::from_str::<toml::Table>(text)
+            .ok()
+            .and_then(|t| serde_json::to_value(t).ok()),
+    }
+}
+
+/// What a problem file says about its imported outline: the holes, and a caption (units and
+/// tolerances); nothing for a typed-in polygon.
+pub fn import_info(
+    text: &str,
+    format: crate::cli::input::InputFormat,
+) -> (Vec<Vec<[f64; 2]>>, Option<String>) {
+    let Some(v) = as_value(text, format) else {
+        return (Vec::new(), None);
+    };
+    let Some(imp) = v.get("import") else {
+        return (Vec::new(), None);
+    };
+    let pair = |p: &serde_json::Value| -> Option<[f64; 2]> {
+        Some([p.get(0)?.as_f64()?, p.get(1)?.as_f64()?])
+    };
+    let holes = imp
+        .get("holes")
+        .and_then(|h| h.as_array())
+        .map(|hs| {
+            hs.iter()
+                .filter_map(|h| h.as_array()?.iter().map(pair).collect::<Option<Vec<_>>>())
+                .collect()
+        })
+        .unwrap_or_default();
+    let caption = format!(
+        "{}: {}, chord tolerance {}",
+        imp.get("source")
+            .and_then(|s| s.as_str())
+            .unwrap_or("drawing"),
+        imp.get("units")
+            .and_then(|s| s.as_str())
+            .unwrap_or("unitless"),
+        imp.get("tolerance")
+            .and_then(|t| t.as_f64())
+            .map(|t| format!("{t:.3e}"))
+            .unwrap_or_else(|| "?".into())
+    );
+    (holes, Some(caption))
+}
+
+/// Whether a problem text gives `[[fingers]]` (if it does not parse, the parser will say why).
+pub fn has_fingers(text: &str, format: crate::cli::input::InputFormat) -> bool {
+    as_value(text, format).is_none_or(|v| v.get("fingers").is_some())
 }

@@ -168,6 +168,10 @@ struct PlotArgs {
     /// Format of standard input (`-`).
     #[arg(long, value_enum, default_value_t = InputFormat::Toml)]
     input_format: InputFormat,
+    /// Draw the four fingers `grasp4 synth` places instead of the `solve` result (the default
+    /// for a drawing or a polygon without fingers).
+    #[arg(long)]
+    synth: bool,
 }
 
 /// Parses the flags and runs the command.
@@ -307,7 +311,8 @@ impl Task for SolveTask {
         let loaded = input::load_at(text, format, first_line, self.opts)?;
         let solved = output::Solved::new(&loaded);
         if let Some(out) = &self.plot {
-            write_svg(out, &render_plot(file, &solved))?;
+            let (holes, _) = drawing::import_info(text, format);
+            write_svg(out, &render_plot(file, &solved, &holes))?;
         }
         let report = output::Report::new(file, &solved);
         self.emit.write(
@@ -447,7 +452,7 @@ impl Task for SynthTask {
 
 /// The SVG of one solved `solve` problem (single fourth edge; with `"any"`, the winning edge).
 /// It draws the solution it is given: rendering never solves.
-fn render_plot(file: &str, solved: &output::Solved) -> String {
+fn render_plot(file: &str, solved: &output::Solved, holes: &[Vec<[f64; 2]>]) -> String {
     use grasp4::plot::{PlotInput, PolygonPlot, render};
     let loaded = solved.loaded;
     let title = loaded.name.clone().unwrap_or_else(|| {
@@ -467,6 +472,7 @@ fn render_plot(file: &str, solved: &output::Solved) -> String {
                 center: prep.center,
                 contacts: prep.contacts,
                 fourth: prep.fourth,
+                holes,
             }),
         }),
         (None, input::Kind::Wrench(p)) => render(&PlotInput {
@@ -539,26 +545,55 @@ fn rasterise(svg: &str) -> Result<Vec<u8>> {
 fn plot_command(args: PlotArgs) -> Result<ExitCode> {
     use std::io::Read;
     let name = args.file.display().to_string();
-    let loaded = (|| -> Result<input::Loaded> {
+    let loaded = (|| -> Result<(String, InputFormat)> {
         let (text, format) = if args.file.as_os_str() == "-" {
             let mut s = String::new();
             std::io::stdin().read_to_string(&mut s)?;
             (s, args.input_format)
         } else {
-            no_fingers_in_a_drawing(&name, "plot")?;
             batch::read_source(&args.file, args.input_format)?
         };
-        input::load_at(&text, format, 1, LoadOptions::default())
-    })();
-    let loaded = match loaded {
-        Ok(l) => l,
+        Ok((text, format))
+    })()
+    .and_then(|(text, format)| {
+        let info = drawing::import_info(&text, format);
+        // A polygon without fingers (a drawing, say), or `--synth`: the four fingers that
+        // `grasp4 synth` places.
+        if args.synth || !drawing::has_fingers(&text, format) {
+            return Ok(Err((text, format, info)));
+        }
+        Ok(Ok((
+            input::load_at(&text, format, 1, LoadOptions::default())?,
+            info,
+        )))
+    });
+    let (loaded, (holes, _)) = match loaded {
+        Ok(Ok(l)) => l,
+        Ok(Err((text, format, info))) => match plot_synth(&name, &text, format, info) {
+            Ok((svg, fc)) => {
+                write_picture(&args, &svg)?;
+                return Ok(ExitCode::from(if fc { 0 } else { 1 }));
+            }
+            Err(e) => {
+                let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
+                return Ok(ExitCode::from(2));
+            }
+        },
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
             return Ok(ExitCode::from(2));
         }
     };
     let solved = output::Solved::new(&loaded);
-    let svg = render_plot(&name, &solved);
+    let svg = render_plot(&name, &solved, &holes);
+    write_picture(&args, &svg)?;
+    // The winning edge has force closure iff some edge has (the ranking puts those first).
+    let fc = solved.solution.force_closure;
+    Ok(ExitCode::from(if fc { 0 } else { 1 }))
+}
+
+/// Writes the picture as SVG or PNG (by `--format`, else OUT's extension).
+fn write_picture(args: &PlotArgs, svg: &str) -> Result<()> {
     let png = match args.format {
         Some(f) => f == PictureFormat::Png,
         None => args
@@ -568,14 +603,69 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
             .is_some_and(|e| e.eq_ignore_ascii_case("png")),
     };
     if png {
-        let bytes = rasterise(&svg)?;
+        let bytes = rasterise(svg)?;
         write_bytes(&args.output, &bytes)?;
     } else {
-        write_svg(&args.output, &svg)?;
+        write_svg(&args.output, svg)?;
     }
-    // The winning edge has force closure iff some edge has (the ranking puts those first).
-    let fc = solved.solution.force_closure;
-    Ok(ExitCode::from(if fc { 0 } else { 1 }))
+    Ok(())
+}
+
+/// `grasp4 plot` of a polygon without fingers: synthesise the four (as `grasp4 synth` does,
+/// with the file's `synth.tol`) and draw them on the part with its holes. Returns the SVG and
+/// whether the grasp is force closure.
+fn plot_synth(
+    file: &str,
+    text: &str,
+    format: InputFormat,
+    (holes, import): (Vec<Vec<[f64; 2]>>, Option<String>),
+) -> Result<(String, bool)> {
+    use grasp4::plot::{PartContact, PartPlot, render_part};
+    let loaded = input::load_synth_at(text, format, 1)?;
+    let opts = grasp4::synth::SynthOptions {
+        tol: loaded
+            .tol
+            .unwrap_or(grasp4::synth::SynthOptions::default().tol),
+        ..Default::default()
+    };
+    let result = grasp4::synth::synthesize(&loaded.problem, &opts)
+        .map_err(|e| anyhow::anyhow!("invalid problem: {e}"))?;
+    let contacts: Vec<PartContact> = result
+        .contacts
+        .iter()
+        .map(|c| PartContact {
+            point: c.point,
+            normal: [c.alpha.cos(), c.alpha.sin()],
+        })
+        .collect();
+    let title = loaded.name.clone().unwrap_or_else(|| {
+        std::path::Path::new(file)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or(file)
+            .to_string()
+    });
+    let grasp = if result.force_closure {
+        format!(
+            "synth: Q = {:.4} (proven bound {:.4})",
+            result.quality, result.upper_bound
+        )
+    } else {
+        "synth: no force-closure grasp".to_string()
+    };
+    let caption = match import {
+        Some(i) => format!("{grasp}; {i}"),
+        None => grasp,
+    };
+    let svg = render_part(&PartPlot {
+        title: &title,
+        caption: &caption,
+        polygon: &loaded.problem.polygon,
+        holes: &holes,
+        center: Some(loaded.problem.center),
+        contacts: &contacts,
+    });
+    Ok((svg, result.force_closure))
 }
 
 /// A drawing given to a command that needs fingers: say how to get there.

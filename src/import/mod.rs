@@ -130,6 +130,58 @@ pub struct Outline {
     pub layer: Option<String>,
 }
 
+/// The mass properties of a part with holes (a uniform plate): the outer contour minus the
+/// holes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassProperties {
+    /// Area, holes subtracted.
+    pub area: f64,
+    /// Centre of mass.
+    pub center: [f64; 2],
+    /// Radius of gyration about the centre of mass, `√(J / A)`: the default λ of the paper's
+    /// torque normalisation for this part.
+    pub radius_of_gyration: f64,
+}
+
+impl Outline {
+    /// The area, centre of mass and radius of gyration of the part with its holes removed.
+    /// ([`Polygon::centroid`](crate::Polygon::centroid) of [`Outline::vertices`] alone would
+    /// ignore the holes.)
+    ///
+    /// # Errors
+    /// A contour is not a valid polygon (cannot happen for an outline this module returned).
+    pub fn mass_properties(
+        &self,
+    ) -> Result<MassProperties, crate::geometry::polygon::PolygonError> {
+        let outer = crate::Polygon::new(self.vertices.clone())?;
+        let holes = self
+            .holes
+            .iter()
+            .map(|h| crate::Polygon::new(h.clone()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let parts = std::iter::once((1.0, &outer)).chain(holes.iter().map(|h| (-1.0, h)));
+        let (mut a, mut mx, mut my) = (0.0, 0.0, 0.0);
+        for (sign, p) in parts.clone() {
+            a += sign * p.area();
+            mx += sign * p.area() * p.centroid()[0];
+            my += sign * p.area() * p.centroid()[1];
+        }
+        let c = [mx / a, my / a];
+        // Parallel-axis theorem: J about c of each contour, signed.
+        let mut j = 0.0;
+        for (sign, p) in parts {
+            let d = [p.centroid()[0] - c[0], p.centroid()[1] - c[1]];
+            let rg = p.radius_of_gyration();
+            j += sign * p.area() * (rg * rg + d[0] * d[0] + d[1] * d[1]);
+        }
+        Ok(MassProperties {
+            area: a,
+            center: c,
+            radius_of_gyration: (j / a).max(0.0).sqrt(),
+        })
+    }
+}
+
 /// Why a drawing gives no outline.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]

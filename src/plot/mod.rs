@@ -45,7 +45,10 @@ pub const SAMPLES: usize = 400;
 /// Plot area of the curve panel, pixels.
 mod layout;
 mod panels;
+mod part;
 mod writer;
+
+pub use part::{PART_HEIGHT, PART_WIDTH, PartContact, PartPlot, render_part};
 
 use layout::*;
 use panels::*;
@@ -97,6 +100,9 @@ pub struct PolygonPlot<'a> {
     pub contacts: [Contact; 3],
     /// The fourth edge's torque map (`at` ↔ τ4).
     pub fourth: EdgeTorque,
+    /// Holes of an imported outline (closed polylines inside the polygon), drawn white and not
+    /// grasped; empty for a typed-in polygon.
+    pub holes: &'a [Vec<[f64; 2]>],
 }
 
 /// The data → pixel mapping of the curve panel (Figs. 4a and 5a): τ4 on the horizontal axis,

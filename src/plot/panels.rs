@@ -515,6 +515,24 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
         "<polygon id=\"object\" points=\"{pts}\" fill=\"#e2e2e2\" stroke=\"#333333\" \
          stroke-width=\"1.5\" stroke-linejoin=\"round\"/>"
     );
+    for (k, h) in pp.holes.iter().enumerate() {
+        let mut pts = String::new();
+        for (j, v) in h.iter().enumerate() {
+            let p = tr.map(*v);
+            let _ = write!(
+                pts,
+                "{}{},{}",
+                if j == 0 { "" } else { " " },
+                px(p[0]),
+                px(p[1])
+            );
+        }
+        let _ = writeln!(
+            s.out,
+            "<polygon id=\"hole-{k}\" points=\"{pts}\" fill=\"#ffffff\" stroke=\"#333333\" \
+             stroke-width=\"1.2\" stroke-linejoin=\"round\"/>"
+        );
+    }
     // The fourth edge (its usable part) and the feasible segment on it.
     let e4 = pp.fourth.edge;
     let a0 = tr.map(poly.point_at(e4, pp.fourth.at_min));

@@ -121,8 +121,18 @@ fn a_smaller_tolerance_gives_more_vertices_and_a_closer_area() {
     }
 }
 
-/// Solves one problem on the bracket with fingers given by points (in nominal mm × s).
+/// Solves one problem on the bracket with fingers given by points (in nominal mm × s), with
+/// the outer contour's own centre and λ.
 fn bracket_q(o: &Outline, s: f64) -> (f64, [f64; 2]) {
+    bracket_q_with(o, s, Lambda::Gyration, None)
+}
+
+fn bracket_q_with(
+    o: &Outline,
+    s: f64,
+    lambda: Lambda,
+    center: Option<[f64; 2]>,
+) -> (f64, [f64; 2]) {
     let polygon = Polygon::new(o.vertices.clone()).unwrap();
     let fourth_edge = polygon
         .locate([40.0 * s, 20.0 * s], None)
@@ -130,8 +140,8 @@ fn bracket_q(o: &Outline, s: f64) -> (f64, [f64; 2]) {
         .0;
     let problem = PolygonProblem {
         polygon: polygon.clone(),
-        lambda: Lambda::Gyration,
-        center: None,
+        lambda,
+        center,
         fingers: [
             ContactSpec::Point {
                 edge: None,
@@ -826,7 +836,15 @@ fn from_a_drawing_to_outline_to_solve_and_synth() {
     assert_eq!(rec["name"], "by reference");
     // The same fourth-finger problem in the library: the any-edge optimum is at least the
     // optimum of the edge on the top of the bottom bar.
-    let (q_lib, _) = bracket_q(&direct, 1.0);
+    // The problem files carry the centre and λ of the part with its holes.
+    let m = direct.mass_properties().unwrap();
+    assert_eq!(rec["center"][0].as_f64(), Some(m.center[0]), "{rec}");
+    let (q_lib, _) = bracket_q_with(
+        &direct,
+        1.0,
+        Lambda::Value(m.radius_of_gyration),
+        Some(m.center),
+    );
     assert!(q_file >= q_lib - 1e-12, "{q_file} < {q_lib}");
 
     // `grasp4 synth` on the drawing itself.
@@ -911,4 +929,118 @@ fn drawing_errors_exit_2_and_name_the_file() {
     );
     let t = stdout(grasp4().args(["outline", "--part", "1"]).arg(&two));
     assert!(t.contains("Part 1 of 2"), "{t}");
+}
+
+#[test]
+fn mass_properties_subtract_the_holes() {
+    // A 2 × 2 square with a 0.5 × 0.5 hole at [0.5, 1]²: area 3.75, the centre moves away from
+    // the hole, J by the parallel-axis theorem.
+    let mut ents = square(0.0, 0.0, 2.0);
+    ents.extend(square(0.5, 0.5, 0.5));
+    let o = read(&dxf_of(Units::Millimeters, ents));
+    let m = o.mass_properties().unwrap();
+    assert!((m.area - 3.75).abs() < 1e-12);
+    let cx = (4.0 * 1.0 - 0.25 * 0.75) / 3.75;
+    assert!(
+        (m.center[0] - cx).abs() < 1e-12 && (m.center[1] - cx).abs() < 1e-12,
+        "{:?}",
+        m.center
+    );
+    // J about the origin of a w × h rectangle at (x0, y0): ∫∫ x² + y².
+    let j0 = |x0: f64, y0: f64, w: f64, h: f64| {
+        let ix = ((x0 + w).powi(3) - x0.powi(3)) / 3.0 * h;
+        let iy = ((y0 + h).powi(3) - y0.powi(3)) / 3.0 * w;
+        ix + iy
+    };
+    let j_origin = j0(0.0, 0.0, 2.0, 2.0) - j0(0.5, 0.5, 0.5, 0.5);
+    let j_c = j_origin - 3.75 * (m.center[0].powi(2) + m.center[1].powi(2));
+    assert!((m.radius_of_gyration - (j_c / 3.75).sqrt()).abs() < 1e-12);
+    // Without holes: the polygon's own.
+    let o = read(&dxf_of(Units::Millimeters, square(0.0, 0.0, 2.0)));
+    let p = Polygon::new(o.vertices.clone()).unwrap();
+    let m = o.mass_properties().unwrap();
+    assert!((m.radius_of_gyration - p.radius_of_gyration()).abs() < 1e-15);
+}
+
+#[test]
+fn plot_draws_a_drawing_with_its_holes_and_the_synth_fingers_in_any_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    let mm = dir.path().join("bracket-mm.dxf");
+    let inch = dir.path().join("bracket-in.dxf");
+    std::fs::write(&mm, dxf_of(Units::Millimeters, bracket(1.0))).unwrap();
+    std::fs::write(&inch, dxf_of(Units::Inches, bracket(1.0 / 25.4))).unwrap();
+    let out = dir.path().join("bracket.svg");
+    let status = grasp4()
+        .arg("plot")
+        .arg(&mm)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let id = |s: &str| doc.descendants().any(|n| n.attribute("id") == Some(s));
+    for k in [
+        "object",
+        "hole-0",
+        "hole-1",
+        "center",
+        "contact-1",
+        "contact-4",
+        "force-4",
+    ] {
+        assert!(id(k), "no {k}");
+    }
+    assert!(!id("hole-2") && !id("contact-5"));
+    let caption = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("caption"))
+        .and_then(|n| n.text())
+        .unwrap()
+        .to_string();
+    assert!(
+        caption.contains("millimeters") && caption.contains("synth: Q = "),
+        "{caption}"
+    );
+    // The same picture from the inch drawing (same pixels: the fit removes the unit), and the
+    // same synthesised Q.
+    let out_in = dir.path().join("bracket-in.svg");
+    assert!(
+        grasp4()
+            .arg("plot")
+            .arg(&inch)
+            .arg("-o")
+            .arg(&out_in)
+            .output()
+            .unwrap()
+            .status
+            .success()
+    );
+    let svg_in = std::fs::read_to_string(&out_in).unwrap();
+    let polys = |s: &str| {
+        let d = roxmltree::Document::parse(s).unwrap();
+        let pts = d
+            .descendants()
+            .filter(|n| {
+                n.has_tag_name("polygon")
+                    && n.attribute("id")
+                        .is_some_and(|i| i == "object" || i.starts_with("hole"))
+            })
+            .map(|n| n.attribute("points").unwrap().to_string())
+            .collect::<Vec<_>>();
+        pts
+    };
+    assert_eq!(polys(&svg), polys(&svg_in));
+    let q = |f: &std::path::Path| -> f64 {
+        let r: serde_json::Value =
+            serde_json::from_str(&stdout(grasp4().arg("synth").arg(f))).unwrap();
+        r["quality"].as_f64().unwrap()
+    };
+    let (qm, qi) = (q(&mm), q(&inch));
+    assert!((qm - qi).abs() <= 2e-9, "{qm} vs {qi}");
 }
