@@ -1024,16 +1024,14 @@ fn plot_draws_a_drawing_with_its_holes_and_the_synth_fingers_in_any_unit() {
     let svg_in = std::fs::read_to_string(&out_in).unwrap();
     let polys = |s: &str| {
         let d = roxmltree::Document::parse(s).unwrap();
-        let pts = d
-            .descendants()
+        d.descendants()
             .filter(|n| {
                 n.has_tag_name("polygon")
                     && n.attribute("id")
                         .is_some_and(|i| i == "object" || i.starts_with("hole"))
             })
             .map(|n| n.attribute("points").unwrap().to_string())
-            .collect::<Vec<_>>();
-        pts
+            .collect::<Vec<_>>()
     };
     assert_eq!(polys(&svg), polys(&svg_in));
     let q = |f: &std::path::Path| -> f64 {
