@@ -1,10 +1,13 @@
 //! Regenerates the gallery of docs/gallery.md: one SVG (`grasp4::plot::render`, after the
-//! paper's Figs. 4 and 5) per shipped problem in polygons/, written to docs/gallery/<stem>.svg.
+//! paper's Figs. 4 and 5) per shipped problem in polygons/, written to docs/gallery/<stem>.svg,
+//! and one (`grasp4::plot::render_part`) per drawing of `drawings.rs` (a filleted bracket, a
+//! plate with holes), imported and with its four fingers synthesised.
 //!
 //! ```sh
 //! cargo run --example gallery
 //! ```
 
+mod drawings;
 mod load;
 
 use std::path::Path;
@@ -28,6 +31,14 @@ fn main() {
             .file_stem()
             .and_then(|s| s.to_str())
             .expect("file stem");
+        let file = out.join(format!("{stem}.svg"));
+        std::fs::write(&file, svg).expect("write the svg");
+        println!(
+            "wrote {}",
+            file.strip_prefix(root).unwrap_or(&file).display()
+        );
+    }
+    for (stem, svg) in drawings::pictures() {
         let file = out.join(format!("{stem}.svg"));
         std::fs::write(&file, svg).expect("write the svg");
         println!(

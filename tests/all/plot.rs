@@ -578,6 +578,27 @@ fn gallery_is_up_to_date() {
     }
 }
 
+/// docs/gallery/drawing-*.svg are what the drawings of examples/gallery/drawings.rs give now:
+/// imported, synthesised, drawn with their holes.
+#[test]
+fn gallery_drawings_are_up_to_date() {
+    let md = std::fs::read_to_string(root().join("docs/gallery.md")).expect("gallery.md");
+    for (stem, svg) in crate::drawings::pictures() {
+        let file = root().join(format!("docs/gallery/{stem}.svg"));
+        let shipped = std::fs::read_to_string(&file).unwrap_or_default();
+        assert!(
+            shipped == svg,
+            "{} is stale: run `cargo run --example gallery`",
+            file.display()
+        );
+        assert!(md.contains(&format!("(gallery/{stem}.svg)")), "gallery.md lacks {stem}");
+        let doc = Document::parse(&svg).expect("well-formed");
+        for id in ["object", "hole-0", "contact-4", "force-4"] {
+            assert!(doc.descendants().any(|n| n.attribute("id") == Some(id)), "{stem}: {id}");
+        }
+    }
+}
+
 /// Random wrench-mode problems (with and without force closure, wide and degenerate edge
 /// ranges) always give well-formed pictures with finite coordinates and the marker on the axes.
 #[test]
