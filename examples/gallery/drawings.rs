@@ -147,8 +147,8 @@ pub fn pictures() -> Vec<(&'static str, String)> {
         &ImportOptions::default(),
     )
     .expect("the bracket imports");
-    let plate =
-        grasp4::import::svg::read(&plate_svg(), &ImportOptions::default()).expect("the plate imports");
+    let plate = grasp4::import::svg::read(&plate_svg(), &ImportOptions::default())
+        .expect("the plate imports");
     let draw = |title: &str, source: &str, o: &Outline| {
         let m = o.mass_properties().expect("valid contours");
         let polygon = grasp4::Polygon::new(o.vertices.clone()).expect("a valid outline");

@@ -194,6 +194,9 @@ struct RawProblem {
     /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it); not used.
     #[allow(dead_code)]
     import: Option<IgnoredAny>,
+    /// `outline = "part.dxf"` is replaced by `vertices` when a problem *file* is read; here it
+    /// is an error (standard input, `--lines`: no file to be relative to).
+    outline: Option<IgnoredAny>,
 }
 
 /// `grasp4 quality`: the same keys, any number of fingers, `[fourth]` ignored.
@@ -214,6 +217,9 @@ struct RawGrasp {
     /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it); not used.
     #[allow(dead_code)]
     import: Option<IgnoredAny>,
+    /// `outline = "part.dxf"` is replaced by `vertices` when a problem *file* is read; here it
+    /// is an error (standard input, `--lines`: no file to be relative to).
+    outline: Option<IgnoredAny>,
 }
 
 /// A problem ready to solve.
@@ -347,6 +353,9 @@ pub fn load_at(
     opts: LoadOptions,
 ) -> Result<Loaded> {
     let raw: RawProblem = parse(text, format, first_line)?;
+    if raw.outline.is_some() {
+        return Err(outline_not_here());
+    }
     let kind = build(
         raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
         raw.lambda,
@@ -365,6 +374,9 @@ pub fn load_at(
 /// Parses and validates one grasp (`grasp4 quality`), starting at line `first_line`.
 pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedGrasp> {
     let raw: RawGrasp = parse(text, format, first_line)?;
+    if raw.outline.is_some() {
+        return Err(outline_not_here());
+    }
     let polygon = raw.vertices.is_some();
     let fingers = build_grasp(
         raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
@@ -378,6 +390,15 @@ pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Resu
         polygon,
         fingers,
     })
+}
+
+/// `outline` where no problem file is read (standard input, `--lines`).
+fn outline_not_here() -> anyhow::Error {
+    anyhow!(
+        "invalid problem: outline: a drawing is read only from a problem file (its path is \
+         relative to the file), not from standard input or --lines; run `grasp4 outline \
+         DRAWING` and use its `vertices`"
+    )
 }
 
 fn invalid(field: &str, msg: &str) -> Error {
@@ -639,6 +660,8 @@ struct RawSynthProblem {
     /// What `outline = "part.dxf"` imported; not used.
     #[allow(dead_code)]
     import: Option<IgnoredAny>,
+    /// See [`RawProblem`]'s `outline`.
+    outline: Option<IgnoredAny>,
 }
 
 /// A loaded synthesis problem.
@@ -655,6 +678,9 @@ pub struct LoadedSynth {
 /// Parses and validates one synthesis problem, starting at line `first_line`.
 pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedSynth> {
     let raw: RawSynthProblem = parse(text, format, first_line)?;
+    if raw.outline.is_some() {
+        return Err(outline_not_here());
+    }
     let build = || -> Result<LoadedSynth, Error> {
         let vertices = raw.vertices.ok_or_else(|| {
             invalid(

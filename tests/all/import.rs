@@ -915,6 +915,14 @@ fn drawing_errors_exit_2_and_name_the_file() {
     let out = grasp4().arg("synth").arg(&p).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("either `vertices` or `outline`"));
+    // `outline` from standard input has no file to be relative to.
+    let out = grasp4()
+        .args(["solve", "-"])
+        .write_stdin("outline = \"good.svg\"\n")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("only from a problem file"));
     // Several parts without `part`: listed.
     let two = dir.path().join("two.dxf");
     let mut ents = square(0.0, 0.0, 10.0);

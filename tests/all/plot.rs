@@ -591,10 +591,16 @@ fn gallery_drawings_are_up_to_date() {
             "{} is stale: run `cargo run --example gallery`",
             file.display()
         );
-        assert!(md.contains(&format!("(gallery/{stem}.svg)")), "gallery.md lacks {stem}");
+        assert!(
+            md.contains(&format!("(gallery/{stem}.svg)")),
+            "gallery.md lacks {stem}"
+        );
         let doc = Document::parse(&svg).expect("well-formed");
         for id in ["object", "hole-0", "contact-4", "force-4"] {
-            assert!(doc.descendants().any(|n| n.attribute("id") == Some(id)), "{stem}: {id}");
+            assert!(
+                doc.descendants().any(|n| n.attribute("id") == Some(id)),
+                "{stem}: {id}"
+            );
         }
     }
 }
