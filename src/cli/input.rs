@@ -191,9 +191,8 @@ struct RawProblem {
     /// Settings of `grasp4 synth`; accepted and not used by `solve`.
     #[allow(dead_code)]
     synth: Option<IgnoredAny>,
-    /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it); not used.
-    #[allow(dead_code)]
-    import: Option<IgnoredAny>,
+    /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it): stated in the record.
+    import: Option<serde_json::Value>,
     /// `outline = "part.dxf"` is replaced by `vertices` when a problem *file* is read; here it
     /// is an error (standard input, `--lines`: no file to be relative to).
     outline: Option<IgnoredAny>,
@@ -250,6 +249,21 @@ pub struct Loaded {
     pub name: Option<String>,
     /// The problem.
     pub kind: Kind,
+    /// The `[import]` table of an imported outline (units, tolerances, part; the holes as a
+    /// count), stated in the record as `outline`.
+    pub outline: Option<serde_json::Value>,
+}
+
+/// The `[import]` table as the record's `outline`: everything but the holes' vertices, which
+/// become a count.
+fn outline_note(import: Option<serde_json::Value>) -> Option<serde_json::Value> {
+    let mut v = import?;
+    if let Some(m) = v.as_object_mut()
+        && let Some(h) = m.get("holes").and_then(|h| h.as_array()).map(Vec::len)
+    {
+        m.insert("holes".into(), serde_json::Value::from(h));
+    }
+    Some(v)
 }
 
 /// Settings of the command line that change how a problem is read.
@@ -368,6 +382,7 @@ pub fn load_at(
     Ok(Loaded {
         name: raw.name,
         kind,
+        outline: outline_note(raw.import),
     })
 }
 
@@ -657,9 +672,8 @@ struct RawSynthProblem {
     #[allow(dead_code)]
     fourth: Option<IgnoredAny>,
     synth: Option<RawSynth>,
-    /// What `outline = "part.dxf"` imported; not used.
-    #[allow(dead_code)]
-    import: Option<IgnoredAny>,
+    /// What `outline = "part.dxf"` imported: stated in the record.
+    import: Option<serde_json::Value>,
     /// See [`RawProblem`]'s `outline`.
     outline: Option<IgnoredAny>,
 }
@@ -673,6 +687,8 @@ pub struct LoadedSynth {
     pub problem: grasp4::synth::SynthProblem,
     /// `synth.tol`, if given.
     pub tol: Option<f64>,
+    /// The imported outline's note (see [`Loaded::outline`]).
+    pub outline: Option<serde_json::Value>,
 }
 
 /// Parses and validates one synthesis problem, starting at line `first_line`.
@@ -724,6 +740,7 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
             name: raw.name.clone(),
             problem,
             tol,
+            outline: outline_note(raw.import.clone()),
         })
     };
     build().map_err(|e| anyhow!("invalid problem: {e}"))

@@ -64,6 +64,9 @@ struct SynthJson<'a> {
     margin: Num,
     #[serde(skip_serializing_if = "Option::is_none")]
     seconds: Option<f64>,
+    /// An imported outline's source, units, tolerances and part.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    outline: Option<&'a serde_json::Value>,
 }
 
 /// One synthesised input.
@@ -133,6 +136,7 @@ impl SynthReport<'_> {
             center: p.point(self.loaded.problem.center),
             margin: p.num(self.loaded.problem.margin),
             seconds: timings.then_some(self.seconds),
+            outline: self.loaded.outline.as_ref(),
         };
         // Writing into a Vec cannot fail.
         let _ = serde_json::to_writer(&mut *out, &rec);

@@ -707,6 +707,13 @@ fn summary_box(b: &Bbox) -> [[f64; 2]; 2] {
 
 /// Two pieces trace the same curve (either direction), within `gap`.
 fn same_piece(a: &Piece, b: &Piece, gap: f64) -> bool {
+    // Cheap first: the ends must match, one way or the other.
+    let (a0, a1, b0, b1) = (a.start(), a.end(), b.start(), b.end());
+    if !((dist(a0, b0) <= gap && dist(a1, b1) <= gap)
+        || (dist(a0, b1) <= gap && dist(a1, b0) <= gap))
+    {
+        return false;
+    }
     let pa: Vec<[f64; 2]> = a.segs.iter().flat_map(Seg::samples).collect();
     let mut b = b.clone();
     for _ in 0..2 {

@@ -834,6 +834,14 @@ fn from_a_drawing_to_outline_to_solve_and_synth() {
     .unwrap();
     assert_eq!(rec["quality"].as_f64().unwrap(), q_file, "{rec}");
     assert_eq!(rec["name"], "by reference");
+    // The record states what was imported: units, tolerances, part, holes.
+    let note = &rec["outline"];
+    assert_eq!(note["units"], "millimeters", "{rec}");
+    assert_eq!(note["layer"], "cut", "{rec}");
+    assert_eq!(note["tolerance"].as_f64(), Some(direct.tolerance), "{rec}");
+    assert_eq!(note["gap"].as_f64(), Some(direct.gap_tolerance), "{rec}");
+    assert_eq!(note["holes"], 2, "{rec}");
+    assert_eq!(note["skipped"], "1 DIMENSION, 1 TEXT", "{rec}");
     // The same fourth-finger problem in the library: the any-edge optimum is at least the
     // optimum of the edge on the top of the bottom bar.
     // The problem files carry the centre and λ of the part with its holes.
@@ -851,6 +859,8 @@ fn from_a_drawing_to_outline_to_solve_and_synth() {
     let rec: serde_json::Value =
         serde_json::from_str(&stdout(grasp4().arg("synth").arg(&dxf))).unwrap();
     assert_eq!(rec["force_closure"], true, "{rec}");
+    assert_eq!(rec["outline"]["units"], "millimeters", "{rec}");
+    assert_eq!(rec["outline"]["tolerance_default"], true, "{rec}");
     assert!(rec["quality"].as_f64().unwrap() >= q_file - 1e-9);
 }
 

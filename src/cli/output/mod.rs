@@ -357,6 +357,9 @@ struct SolveJson<'r> {
     paper: Option<PaperJson<'r>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     ranking: Option<RankingJson<'r>>,
+    /// An imported outline's source, units, tolerances and part (`outline = "part.dxf"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    outline: Option<&'r serde_json::Value>,
 }
 
 /// The record of a bad input in a batch.
@@ -447,6 +450,7 @@ pub struct Report<'a> {
     ctx: Ctx<'a>,
     sol: &'a Solution,
     ranking: Option<&'a [Ranked]>,
+    outline: Option<&'a serde_json::Value>,
 }
 
 impl<'a> Report<'a> {
@@ -464,6 +468,7 @@ impl<'a> Report<'a> {
             ctx,
             sol: &solved.solution,
             ranking: solved.any.as_ref().map(|a| a.ranking.as_slice()),
+            outline: loaded.outline.as_ref(),
         }
     }
 
@@ -599,6 +604,7 @@ impl<'a> Report<'a> {
                 _ => None,
             },
             ranking: self.ranking.map(|r| RankingJson(r, p)),
+            outline: self.outline,
         };
         let _ = serde_json::to_writer(&mut *out, &rec);
         out.push(b'\n');
