@@ -1060,3 +1060,198 @@ fn plot_draws_a_drawing_with_its_holes_and_the_synth_fingers_in_any_unit() {
     let (qm, qi) = (q(&mm), q(&inch));
     assert!((qm - qi).abs() <= 2e-9, "{qm} vs {qi}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// Seeded random drawings against what they were drawn from.
+
+/// The cyclic vertex sequence `got` is `want`, starting anywhere, in either direction.
+fn same_cycle(got: &[[f64; 2]], want: &[[f64; 2]], tol: f64) -> bool {
+    let n = want.len();
+    if got.len() != n {
+        return false;
+    }
+    let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol;
+    (0..n).any(|s| {
+        (0..n).all(|i| close(got[i], want[(s + i) % n]))
+            || (0..n).all(|i| close(got[i], want[(s + n - i) % n]))
+    })
+}
+
+#[test]
+fn random_polygons_drawn_as_shuffled_lines_come_back_exactly() {
+    let mut rng = crate::rng::Rng::new(0x1a9e5);
+    let count = if cfg!(debug_assertions) { 60 } else { 400 };
+    let mut done = 0;
+    for k in 0..count {
+        let n = 3 + rng.below(30);
+        let size = 10f64.powf(rng.range(-3.0, 4.0));
+        let offset = [
+            rng.range(-100.0, 100.0) * size,
+            rng.range(-100.0, 100.0) * size,
+        ];
+        let v = crate::draw::star(&mut rng, n, size, offset);
+        if Polygon::new(v.clone()).is_err() {
+            continue;
+        }
+        // Each edge a LINE, some split in two collinear halves, some reversed, all shuffled;
+        // every fifth drawing has one edge drawn twice.
+        let mut ents: Vec<Entity> = Vec::new();
+        for i in 0..n {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            // (Edge 0 stays whole: it is the one drawn twice.)
+            let pieces = if i > 0 && rng.below(4) == 0 {
+                let m = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+                vec![(a, m), (m, b)]
+            } else {
+                vec![(a, b)]
+            };
+            for (p, q) in pieces {
+                let e = if rng.below(2) == 0 {
+                    line(p, q)
+                } else {
+                    line(q, p)
+                };
+                ents.push(Entity::new(e));
+            }
+        }
+        if k % 5 == 0 {
+            ents.push(Entity::new(line(v[1], v[0])));
+        }
+        for i in (1..ents.len()).rev() {
+            ents.swap(i, rng.below(i + 1));
+        }
+        let o = read(&dxf_of(Units::Millimeters, ents));
+        // The midpoints of split edges are collinear and merged away (their deviation is
+        // rounding, far below the merge threshold); what is left is the polygon.
+        assert!(
+            same_cycle(&o.vertices, &v, 1e-9 * size),
+            "case {k}: {:?} vs {v:?}",
+            o.vertices
+        );
+        if k % 5 == 0 {
+            assert_eq!(o.skipped.get("duplicate LINE"), Some(&1));
+        }
+        done += 1;
+    }
+    assert!(done > count / 2, "{done} of {count}");
+}
+
+#[test]
+fn random_bulged_polylines_have_the_exact_area_within_the_chord_tolerance() {
+    let mut rng = crate::rng::Rng::new(0xb01e);
+    let count = if cfg!(debug_assertions) { 80 } else { 600 };
+    let (mut done, mut crossed) = (0, 0);
+    for k in 0..count {
+        let n = 3 + rng.below(12);
+        let size = 10f64.powf(rng.range(-2.0, 3.0));
+        let mut v = crate::draw::star(&mut rng, n, size, [0.0, 0.0]);
+        let Ok(p) = Polygon::new(v.clone()) else {
+            continue;
+        };
+        if !p.is_ccw() {
+            v.reverse();
+        }
+        // Bulges of either sign: a positive one (counter-clockwise arc) bulges out of a
+        // counter-clockwise polygon and adds its circular segment, a negative one removes it.
+        let bulges: Vec<f64> = (0..n)
+            .map(|_| {
+                if rng.below(3) == 0 {
+                    0.0
+                } else {
+                    rng.range(-0.6, 0.6)
+                }
+            })
+            .collect();
+        let mut exact = area(&v);
+        for i in 0..n {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            let d = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let theta = 4.0 * bulges[i].abs().atan();
+            if theta > 0.0 {
+                let r = d / (2.0 * (theta / 2.0).sin());
+                exact += bulges[i].signum() * 0.5 * r * r * (theta - theta.sin());
+            }
+        }
+        let pl: Vec<[f64; 3]> = (0..n).map(|i| [v[i][0], v[i][1], bulges[i]]).collect();
+        let tol = if k % 2 == 0 {
+            None
+        } else {
+            Some(size * 10f64.powf(rng.range(-5.0, -2.0)))
+        };
+        let got = idxf::read(
+            &dxf_of(Units::Millimeters, vec![Entity::new(lwpolyline(&pl))]),
+            &ImportOptions {
+                tolerance: tol,
+                ..Default::default()
+            },
+        );
+        match got {
+            Ok(o) => {
+                // (Large negative bulges can turn the outline inside out: compare magnitudes.)
+                let (a, exact) = (area(&o.vertices), exact.abs());
+                let slack = perimeter(&o.vertices) * o.tolerance * (1.0 + 1e-9) + 1e-12 * exact;
+                assert!(
+                    (a - exact).abs() <= slack,
+                    "case {k}: area {a}, exact {exact}, slack {slack}"
+                );
+                if let Some(t) = tol {
+                    assert_eq!(o.tolerance, t);
+                }
+                done += 1;
+            }
+            // A bulge may make the outline cross itself: that must be the error, and it must be
+            // one (the flattened outline really is not simple).
+            Err(ImportError::BadContour { .. }) => crossed += 1,
+            Err(e) => panic!("case {k}: {e}"),
+        }
+    }
+    assert!(
+        done > count / 2,
+        "{done} read, {crossed} self-crossing of {count}"
+    );
+}
+
+#[test]
+fn random_scales_and_offsets_give_the_same_outline_scaled() {
+    let mut rng = crate::rng::Rng::new(0x5ca1e);
+    let base = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    for _ in 0..if cfg!(debug_assertions) { 6 } else { 40 } {
+        let s = 10f64.powf(rng.range(-4.0, 4.0));
+        let (dx, dy) = (rng.range(-1e3, 1e3) * s, rng.range(-1e3, 1e3) * s);
+        let ents: Vec<Entity> = bracket(1.0)
+            .into_iter()
+            .map(|e| e.specific)
+            .filter_map(|e| match e {
+                EntityType::Line(mut l) => {
+                    l.p1 = Point::new(l.p1.x * s + dx, l.p1.y * s + dy, 0.0);
+                    l.p2 = Point::new(l.p2.x * s + dx, l.p2.y * s + dy, 0.0);
+                    Some(EntityType::Line(l))
+                }
+                EntityType::Arc(mut a) => {
+                    a.center = Point::new(a.center.x * s + dx, a.center.y * s + dy, 0.0);
+                    a.radius *= s;
+                    Some(EntityType::Arc(a))
+                }
+                EntityType::Circle(mut c) => {
+                    c.center = Point::new(c.center.x * s + dx, c.center.y * s + dy, 0.0);
+                    c.radius *= s;
+                    Some(EntityType::Circle(c))
+                }
+                _ => None,
+            })
+            .map(Entity::new)
+            .collect();
+        let o = read(&dxf_of(Units::Unitless, ents));
+        assert_eq!(o.vertices.len(), base.vertices.len(), "scale {s}");
+        let far = (dx.abs() + dy.abs()).max(100.0 * s);
+        for (a, b) in o.vertices.iter().zip(&base.vertices) {
+            let want = [b[0] * s + dx, b[1] * s + dy];
+            assert!(
+                (a[0] - want[0]).abs() <= 1e-12 * far && (a[1] - want[1]).abs() <= 1e-12 * far,
+                "scale {s}: {a:?} vs {want:?}"
+            );
+        }
+        assert!((o.tolerance / s - base.tolerance).abs() <= 1e-9 * base.tolerance);
+        assert_eq!(o.holes.len(), 2);
+    }
+}
