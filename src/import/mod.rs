@@ -15,7 +15,9 @@
 //!    contour's diagonal) of the curve; collinear joints are merged;
 //! 4. the contours must be simple and must not cross or touch; the *parts* are the contours that
 //!    no other contains, and a part's *holes* are the contours directly inside it. One part is
-//!    chosen ([`ImportOptions::part`], needed when there are several).
+//!    chosen ([`ImportOptions::part`], needed when there are several). A contour inside a hole
+//!    (an island) is counted in [`Outline::skipped`] as `contour inside a hole`, not offered
+//!    as a part.
 //!
 //! Every default is relative to the drawing's size, never an absolute length, so the same part
 //! drawn in millimetres or in inches gives the same polygon, scaled, and the same grasp quality.

@@ -1255,3 +1255,36 @@ fn random_scales_and_offsets_give_the_same_outline_scaled() {
         assert_eq!(o.holes.len(), 2);
     }
 }
+
+#[test]
+fn a_mirrored_insert_mirrors_arcs_and_islands_in_holes_are_counted() {
+    // The bracket block inserted with x scale −1 (a mirror): arcs turn the other way.
+    let mut d = drawings::drawing(Units::Millimeters);
+    let mut b = Block::default();
+    b.name = "B".into();
+    b.entities = bracket(1.0);
+    d.add_block(b);
+    let mut ins = Insert::default();
+    ins.name = "B".into();
+    ins.x_scale_factor = -1.0;
+    d.add_entity(Entity::new(EntityType::Insert(ins)));
+    let o = read(&drawings::bytes(&d));
+    let direct = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    let mirrored: Vec<[f64; 2]> = direct.vertices.iter().map(|p| [-p[0], p[1]]).collect();
+    assert!(same_cycle(&o.vertices, &mirrored, 1e-9), "{:?}", o.vertices);
+    assert_area(&o, bracket_area());
+
+    // A washer with a square island inside its hole: the island is a separate solid that
+    // the outer part does not hold; it is counted, not taken as a hole.
+    let ents = vec![
+        Entity::new(circle([0.0, 0.0], 20.0)),
+        Entity::new(circle([0.0, 0.0], 10.0)),
+    ]
+    .into_iter()
+    .chain(square(-2.0, -2.0, 4.0))
+    .collect();
+    let o = read(&dxf_of(Units::Millimeters, ents));
+    assert_eq!(o.holes.len(), 1);
+    assert_eq!(o.skipped.get("contour inside a hole"), Some(&1));
+    assert_eq!(o.parts.len(), 1);
+}
