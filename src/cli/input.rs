@@ -191,6 +191,11 @@ struct RawProblem {
     /// Settings of `grasp4 synth`; accepted and not used by `solve`.
     #[allow(dead_code)]
     synth: Option<IgnoredAny>,
+    /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it): stated in the record.
+    import: Option<serde_json::Value>,
+    /// `outline = "part.dxf"` is replaced by `vertices` when a problem *file* is read; here it
+    /// is an error (standard input, `--lines`: no file to be relative to).
+    outline: Option<IgnoredAny>,
 }
 
 /// `grasp4 quality`: the same keys, any number of fingers, `[fourth]` ignored.
@@ -208,6 +213,12 @@ struct RawGrasp {
     /// Settings of `grasp4 synth`; ignored.
     #[allow(dead_code)]
     synth: Option<IgnoredAny>,
+    /// What `outline = "part.dxf"` imported (`grasp4 outline` writes it); not used.
+    #[allow(dead_code)]
+    import: Option<IgnoredAny>,
+    /// `outline = "part.dxf"` is replaced by `vertices` when a problem *file* is read; here it
+    /// is an error (standard input, `--lines`: no file to be relative to).
+    outline: Option<IgnoredAny>,
 }
 
 /// A problem ready to solve.
@@ -238,6 +249,21 @@ pub struct Loaded {
     pub name: Option<String>,
     /// The problem.
     pub kind: Kind,
+    /// The `[import]` table of an imported outline (units, tolerances, part; the holes as a
+    /// count), stated in the record as `outline`.
+    pub outline: Option<serde_json::Value>,
+}
+
+/// The `[import]` table as the record's `outline`: everything but the holes' vertices, which
+/// become a count.
+fn outline_note(import: Option<serde_json::Value>) -> Option<serde_json::Value> {
+    let mut v = import?;
+    if let Some(m) = v.as_object_mut()
+        && let Some(h) = m.get("holes").and_then(|h| h.as_array()).map(Vec::len)
+    {
+        m.insert("holes".into(), serde_json::Value::from(h));
+    }
+    Some(v)
 }
 
 /// Settings of the command line that change how a problem is read.
@@ -341,6 +367,9 @@ pub fn load_at(
     opts: LoadOptions,
 ) -> Result<Loaded> {
     let raw: RawProblem = parse(text, format, first_line)?;
+    if raw.outline.is_some() {
+        return Err(outline_not_here());
+    }
     let kind = build(
         raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
         raw.lambda,
@@ -353,12 +382,16 @@ pub fn load_at(
     Ok(Loaded {
         name: raw.name,
         kind,
+        outline: outline_note(raw.import),
     })
 }
 
 /// Parses and validates one grasp (`grasp4 quality`), starting at line `first_line`.
 pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedGrasp> {
     let raw: RawGrasp = parse(text, format, first_line)?;
+    if raw.outline.is_some() {
+        return Err(outline_not_here());
+    }
     let polygon = raw.vertices.is_some();
     let fingers = build_grasp(
         raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
@@ -372,6 +405,15 @@ pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Resu
         polygon,
         fingers,
     })
+}
+
+/// `outline` where no problem file is read (standard input, `--lines`).
+fn outline_not_here() -> anyhow::Error {
+    anyhow!(
+        "invalid problem: outline: a drawing is read only from a problem file (its path is \
+         relative to the file), not from standard input or --lines; run `grasp4 outline \
+         DRAWING` and use its `vertices`"
+    )
 }
 
 fn invalid(field: &str, msg: &str) -> Error {
@@ -630,6 +672,10 @@ struct RawSynthProblem {
     #[allow(dead_code)]
     fourth: Option<IgnoredAny>,
     synth: Option<RawSynth>,
+    /// What `outline = "part.dxf"` imported: stated in the record.
+    import: Option<serde_json::Value>,
+    /// See [`RawProblem`]'s `outline`.
+    outline: Option<IgnoredAny>,
 }
 
 /// A loaded synthesis problem.
@@ -641,11 +687,16 @@ pub struct LoadedSynth {
     pub problem: grasp4::synth::SynthProblem,
     /// `synth.tol`, if given.
     pub tol: Option<f64>,
+    /// The imported outline's note (see [`Loaded::outline`]).
+    pub outline: Option<serde_json::Value>,
 }
 
 /// Parses and validates one synthesis problem, starting at line `first_line`.
 pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedSynth> {
     let raw: RawSynthProblem = parse(text, format, first_line)?;
+    if raw.outline.is_some() {
+        return Err(outline_not_here());
+    }
     let build = || -> Result<LoadedSynth, Error> {
         let vertices = raw.vertices.ok_or_else(|| {
             invalid(
@@ -689,6 +740,7 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
             name: raw.name.clone(),
             problem,
             tol,
+            outline: outline_note(raw.import.clone()),
         })
     };
     build().map_err(|e| anyhow!("invalid problem: {e}"))

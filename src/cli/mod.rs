@@ -5,6 +5,7 @@
 //! wins).
 
 pub mod batch;
+pub mod drawing;
 pub mod input;
 pub mod output;
 pub mod synth_out;
@@ -36,6 +37,41 @@ enum Command {
     Synth(SynthArgs),
     /// Draw the grasp and its quality curves (the paper's Figs. 4 and 5) as SVG.
     Plot(PlotArgs),
+    /// The polygon of a DXF or SVG drawing, printed as a ready problem file.
+    Outline(OutlineArgs),
+}
+
+/// `grasp4 outline --format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum OutlineFormat {
+    /// A TOML problem file with comments and a `[[fingers]]` template.
+    Toml,
+    /// A JSON problem file.
+    Json,
+}
+
+#[derive(clap::Args, Debug)]
+struct OutlineArgs {
+    /// The drawing (.dxf or .svg).
+    #[arg(value_name = "FILE")]
+    file: PathBuf,
+    /// Only this layer (DXF) or the element with this id (SVG).
+    #[arg(long, value_name = "NAME")]
+    layer: Option<String>,
+    /// Which part (0 = the largest) when the drawing holds several.
+    #[arg(long, value_name = "N")]
+    part: Option<usize>,
+    /// Chord tolerance for flattening curves, in drawing units (default: 1e-3 of the part's
+    /// size).
+    #[arg(long, value_name = "T")]
+    tolerance: Option<f64>,
+    /// Gap tolerance for joining pieces, in drawing units (default: 1e-6 of the drawing's
+    /// size).
+    #[arg(long, value_name = "G")]
+    gap: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = OutlineFormat::Toml)]
+    format: OutlineFormat,
 }
 
 /// Inputs, output and batch flags shared by the commands.
@@ -143,6 +179,10 @@ struct PlotArgs {
     /// Format of standard input (`-`).
     #[arg(long, value_enum, default_value_t = InputFormat::Toml)]
     input_format: InputFormat,
+    /// Draw the four fingers `grasp4 synth` places instead of the `solve` result (the default
+    /// for a drawing or a polygon without fingers).
+    #[arg(long)]
+    synth: bool,
 }
 
 /// Parses the flags and runs the command.
@@ -178,6 +218,7 @@ pub fn run() -> Result<ExitCode> {
         }
         Command::Synth(args) => synth_command(args),
         Command::Plot(args) => plot_command(args),
+        Command::Outline(args) => outline_command(args),
     };
     // Report failures here rather than in `main`, whose `eprintln!` panics when stderr is a
     // closed pipe. A broken stdout pipe (e.g. `grasp4 solve … | head`) ends quietly.
@@ -257,10 +298,12 @@ impl Task for SolveTask {
 
     fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
         let (file, line) = (input.file, input.line);
+        no_fingers_in_a_drawing(file, "solve")?;
         let loaded = input::load_at(input.text, input.format, input.first_line(), self.opts)?;
         let solved = output::Solved::new(&loaded);
         if let Some((path, format)) = &self.plot {
-            write_picture(path, *format, &render_plot(file, &solved))?;
+            let (holes, _) = drawing::import_info(input.text, input.format);
+            write_picture(path, *format, &render_plot(file, &solved, &holes))?;
         }
         Ok(self
             .emit
@@ -280,6 +323,7 @@ impl Task for QualityTask {
 
     fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
         let (file, line) = (input.file, input.line);
+        no_fingers_in_a_drawing(file, "quality")?;
         let loaded = input::load_grasp_at(input.text, input.format, input.first_line())?;
         Ok(self
             .emit
@@ -365,7 +409,7 @@ impl Task for SynthTask {
 
 /// The SVG of one solved `solve` problem (single fourth edge; with `"any"`, the winning edge).
 /// It draws the solution it is given: rendering never solves.
-fn render_plot(file: &str, solved: &output::Solved) -> String {
+fn render_plot(file: &str, solved: &output::Solved, holes: &[Vec<[f64; 2]>]) -> String {
     use grasp4::plot::{PlotInput, PolygonPlot, render};
     let loaded = solved.loaded;
     let title = loaded.name.clone().unwrap_or_else(|| {
@@ -385,6 +429,7 @@ fn render_plot(file: &str, solved: &output::Solved) -> String {
                 center: prep.center,
                 contacts: prep.contacts,
                 fourth: prep.fourth,
+                holes,
             }),
         }),
         (None, input::Kind::Wrench(p)) => render(&PlotInput {
@@ -511,32 +556,157 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
             return Ok(ExitCode::from(2));
         }
     };
-    let loaded = (|| -> Result<input::Loaded> {
+    let loaded = (|| -> Result<(String, InputFormat)> {
         let (text, format) = if args.file.as_os_str() == "-" {
             let mut s = String::new();
             std::io::stdin().read_to_string(&mut s)?;
             (s, args.input_format)
         } else {
-            let format = InputFormat::from_path(&args.file)?;
-            (
-                std::fs::read_to_string(&args.file)
-                    .map_err(|e| anyhow::anyhow!("cannot read file: {e}"))?,
-                format,
-            )
+            batch::read_source(&args.file, args.input_format)?
         };
-        input::load_at(&text, format, 1, LoadOptions::default())
-    })();
-    let loaded = match loaded {
-        Ok(l) => l,
+        Ok((text, format))
+    })()
+    .and_then(|(text, format)| {
+        let info = drawing::import_info(&text, format);
+        // A polygon without fingers (a drawing, say), or `--synth`: the four fingers that
+        // `grasp4 synth` places.
+        if args.synth || !drawing::has_fingers(&text, format) {
+            return Ok(Err((text, format, info)));
+        }
+        Ok(Ok((
+            input::load_at(&text, format, 1, LoadOptions::default())?,
+            info,
+        )))
+    });
+    let (loaded, (holes, _)) = match loaded {
+        Ok(Ok(l)) => l,
+        Ok(Err((text, format, info))) => match plot_synth(&name, &text, format, info) {
+            Ok((svg, fc)) => {
+                write_picture(&args.output, picture, &svg)?;
+                return Ok(ExitCode::from(if fc { 0 } else { 1 }));
+            }
+            Err(e) => {
+                let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
+                return Ok(ExitCode::from(2));
+            }
+        },
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
             return Ok(ExitCode::from(2));
         }
     };
     let solved = output::Solved::new(&loaded);
-    let svg = render_plot(&name, &solved);
+    let svg = render_plot(&name, &solved, &holes);
     write_picture(&args.output, picture, &svg)?;
     // The winning edge has force closure iff some edge has (the ranking puts those first).
     let fc = solved.solution.force_closure();
     Ok(ExitCode::from(if fc { 0 } else { 1 }))
+}
+
+/// `grasp4 plot` of a polygon without fingers: synthesise the four (as `grasp4 synth` does,
+/// with the file's `synth.tol`) and draw them on the part with its holes. Returns the SVG and
+/// whether the grasp is force closure.
+fn plot_synth(
+    file: &str,
+    text: &str,
+    format: InputFormat,
+    (holes, import): (Vec<Vec<[f64; 2]>>, Option<String>),
+) -> Result<(String, bool)> {
+    use grasp4::plot::{PartContact, PartPlot, render_part};
+    let loaded = input::load_synth_at(text, format, 1)?;
+    let opts = grasp4::synth::SynthOptions {
+        tol: loaded
+            .tol
+            .unwrap_or(grasp4::synth::SynthOptions::default().tol),
+        ..Default::default()
+    };
+    let result = grasp4::synth::synthesize(&loaded.problem, &opts)
+        .map_err(|e| anyhow::anyhow!("invalid problem: {e}"))?;
+    let contacts: Vec<PartContact> = result
+        .contacts
+        .iter()
+        .map(|c| PartContact {
+            point: c.point,
+            normal: [c.alpha.cos(), c.alpha.sin()],
+        })
+        .collect();
+    let title = loaded.name.clone().unwrap_or_else(|| {
+        std::path::Path::new(file)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or(file)
+            .to_string()
+    });
+    let grasp = if result.force_closure {
+        format!(
+            "synth: Q = {:.4} (proven bound {:.4})",
+            result.quality, result.upper_bound
+        )
+    } else {
+        "synth: no force-closure grasp".to_string()
+    };
+    let caption = match import {
+        Some(i) => format!("{grasp}; {i}"),
+        None => grasp,
+    };
+    let svg = render_part(&PartPlot {
+        title: &title,
+        caption: &caption,
+        polygon: &loaded.problem.polygon,
+        holes: &holes,
+        center: Some(loaded.problem.center),
+        contacts: &contacts,
+    });
+    Ok((svg, result.force_closure))
+}
+
+/// A drawing given to a command that needs fingers: say how to get there.
+fn no_fingers_in_a_drawing(file: &str, command: &str) -> Result<()> {
+    if drawing::is_drawing(std::path::Path::new(file)) {
+        anyhow::bail!(
+            "a drawing is a polygon without fingers, and `grasp4 {command}` needs three of them: \
+             write a problem file with `grasp4 outline {file} > part.toml`, give three \
+             [[fingers]] (by `point`) and a [fourth] edge, then `grasp4 {command} part.toml`; \
+             `grasp4 synth {file}` places all four fingers itself"
+        );
+    }
+    Ok(())
+}
+
+/// `grasp4 outline`: the drawing's polygon as a problem file on stdout.
+fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
+    let name = args.file.display().to_string();
+    let opts = grasp4::import::ImportOptions {
+        layer: args.layer.clone(),
+        part: args.part,
+        tolerance: args.tolerance,
+        gap: args.gap,
+    };
+    let result = (|| -> Result<String> {
+        if !drawing::is_drawing(&args.file) {
+            anyhow::bail!("expected a .dxf or .svg drawing");
+        }
+        let o = drawing::read_outline(&args.file, &opts)?;
+        let stem = args
+            .file
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("outline");
+        Ok(match args.format {
+            OutlineFormat::Toml => drawing::outline_toml(&name, stem, &o),
+            OutlineFormat::Json => drawing::outline_json(&name, stem, &o),
+        })
+    })();
+    match result {
+        Ok(text) => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())?;
+            out.flush()?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
+            Ok(ExitCode::from(2))
+        }
+    }
 }

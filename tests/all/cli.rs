@@ -3152,7 +3152,8 @@ fn picture_format_follows_the_extension() {
         svg.to_str().unwrap(),
     ]));
     assert_eq!(r.code, Some(0), "{}", r.stderr);
-    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.trim_end().ends_with("</svg>"));
     for bad in ["x.pdf", "x", "x.svgz"] {
         let out = dir.path().join(bad);
         let o = out.to_str().unwrap();

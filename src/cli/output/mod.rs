@@ -366,6 +366,9 @@ struct SolveJson<'r> {
     paper: Option<PaperJson<'r>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     ranking: Option<SeqJson<'r, Ranked>>,
+    /// An imported outline's source, units, tolerances and part (`outline = "part.dxf"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    outline: Option<&'r serde_json::Value>,
 }
 
 /// The record of a bad input in a batch.
@@ -495,6 +498,7 @@ pub struct Report<'a> {
     ctx: Ctx<'a>,
     sol: &'a Solution,
     ranking: Option<&'a [Ranked]>,
+    outline: Option<&'a serde_json::Value>,
 }
 
 impl<'a> Report<'a> {
@@ -512,6 +516,7 @@ impl<'a> Report<'a> {
             ctx,
             sol: &solved.solution,
             ranking: solved.any.as_ref().map(|a| a.ranking.as_slice()),
+            outline: loaded.outline.as_ref(),
         }
     }
 
@@ -642,6 +647,7 @@ impl<'a> Report<'a> {
                 _ => None,
             },
             ranking: self.ranking.map(|r| SeqJson(r, p)),
+            outline: self.outline,
         };
         let _ = serde_json::to_writer(&mut *out, &rec);
         out.push(b'\n');
