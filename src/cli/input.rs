@@ -11,8 +11,10 @@ use grasp4::method::any_edge;
 use grasp4::method::wrench::Wrench;
 use grasp4::problem::FourthFinger;
 use grasp4::problem::{self, Contact, ContactSpec, Lambda, PolygonProblem, Prepared};
+use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
 use serde::Deserialize;
 use serde::de::{self, Deserializer, IgnoredAny, Visitor};
+use std::borrow::Cow;
 use std::fmt;
 use std::path::Path;
 
@@ -69,6 +71,20 @@ impl<'de> Deserialize<'de> for RawLambda {
     }
 }
 
+/// The schema of what [`RawLambda`]'s hand-written `Deserialize` accepts.
+impl JsonSchema for RawLambda {
+    fn schema_name() -> Cow<'static, str> {
+        "Lambda".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "The length λ that divides torques (paper §II-A): a number > 0, or \"gyration\" (the default: the polygon's radius of gyration about its centroid).",
+            "anyOf": [{ "type": "number" }, { "const": "gyration" }]
+        })
+    }
+}
+
 /// `[x, y]`: exactly two numbers. (`[f64; 2]` would do for JSON, but the TOML parser lets it
 /// silently drop a third element, so `[1, 0, 5]` was read as `[1, 0]`.)
 #[derive(Debug, Clone, Copy)]
@@ -100,6 +116,22 @@ impl<'de> Deserialize<'de> for Pair {
             }
         }
         d.deserialize_seq(V)
+    }
+}
+
+/// The schema of what [`Pair`]'s hand-written `Deserialize` accepts.
+impl JsonSchema for Pair {
+    fn schema_name() -> Cow<'static, str> {
+        "Pair".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "type": "array",
+            "items": { "type": "number" },
+            "minItems": 2,
+            "maxItems": 2
+        })
     }
 }
 
@@ -160,36 +192,76 @@ impl<'de> Deserialize<'de> for EdgeSel {
     }
 }
 
-#[derive(Debug, Deserialize)]
+/// The schema of what [`EdgeSel`]'s hand-written `Deserialize` accepts.
+impl JsonSchema for EdgeSel {
+    fn schema_name() -> Cow<'static, str> {
+        "EdgeSel".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "An edge index (edge i joins vertex i to vertex i+1), or \"any\": try every edge and report the best.",
+            "anyOf": [{ "type": "integer", "minimum": 0 }, { "const": "any" }]
+        })
+    }
+}
+
+/// One fixed finger: in polygon mode `edge` and `at`, or `point`; in wrench mode `alpha` and
+/// `tau`.
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Finger")]
 struct RawFinger {
+    /// Polygon mode: the edge touched (edge i joins vertex i to vertex i+1).
     edge: Option<usize>,
+    /// Polygon mode: the position along `edge`, a fraction in [0, 1] from its first vertex.
     at: Option<f64>,
+    /// Polygon mode: the contact point [x, y] on the boundary (instead of `at`).
     point: Option<Pair>,
+    /// Wrench mode: the angle of the contact force, in radians.
     alpha: Option<f64>,
+    /// Wrench mode: the torque of the contact force (divided by λ).
     tau: Option<f64>,
 }
 
-#[derive(Debug, Default, Deserialize)]
+/// The fourth finger: in polygon mode its `edge` (and `margin`), in wrench mode its `alpha`
+/// and `tau_range`.
+#[derive(Debug, Default, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Fourth")]
 struct RawFourth {
+    /// Polygon mode: the edge for the fourth finger, or "any".
     edge: Option<EdgeSel>,
+    /// Polygon mode: the security distance kept free at both ends of the edge (object units).
     margin: Option<f64>,
+    /// Wrench mode: the angle of the fourth contact force, in radians.
     alpha: Option<f64>,
+    /// Wrench mode: the range [min, max] of the fourth finger's torque (R_edge).
     tau_range: Option<Pair>,
 }
 
-#[derive(Debug, Deserialize)]
+/// A problem file, as `solve`, `quality`, `synth` and `plot` read it (TOML, or JSON with the
+/// same keys). Polygon mode gives `vertices`; wrench mode gives the fingers' wrenches instead.
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Problem")]
 struct RawProblem {
+    /// A name for the outputs.
     name: Option<String>,
+    /// Polygon mode: the vertices [x, y] in order (either orientation).
     vertices: Option<Vec<Pair>>,
+    /// Polygon mode: λ (default "gyration").
     lambda: Option<RawLambda>,
+    /// Polygon mode: the centre of mass [x, y] that torques are taken about (default: the
+    /// area centroid).
     center: Option<Pair>,
+    /// The fixed fingers: exactly 3 for `solve`, any number for `quality`.
     fingers: Option<Vec<RawFinger>>,
+    /// The fourth finger (`solve`).
     fourth: Option<RawFourth>,
     /// Settings of `grasp4 synth`; accepted and not used by `solve`.
     #[allow(dead_code)]
+    #[schemars(with = "Option<RawSynth>")]
     synth: Option<IgnoredAny>,
 }
 
@@ -610,10 +682,13 @@ fn build_grasp(
 }
 
 /// `[synth]`: settings of `grasp4 synth`.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "Synth")]
 struct RawSynth {
+    /// The distance kept free at both ends of every edge (object units).
     margin: Option<f64>,
+    /// Absolute tolerance on Q of the certificate (default 1e-9).
     tol: Option<f64>,
 }
 
@@ -692,4 +767,11 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
         })
     };
     build().map_err(|e| anyhow!("invalid problem: {e}"))
+}
+
+/// The JSON Schema of a problem file (`grasp4 schema input`): generated from the type that
+/// `solve` reads, with `[synth]` as `synth` reads it (the other commands read a subset of the
+/// same keys).
+pub fn schema(generator: &mut SchemaGenerator) -> Schema {
+    generator.root_schema_for::<RawProblem>()
 }

@@ -7,11 +7,12 @@
 pub mod batch;
 pub mod input;
 pub mod output;
+pub mod schema;
 pub mod synth_out;
 
 use anyhow::Result;
 use batch::{Good, Input, Settings, Task};
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use input::{EdgeSel, InputFormat, LoadOptions};
 use output::{Format, Precision, Record};
 use std::io::{BufWriter, Write};
@@ -20,22 +21,141 @@ use std::process::ExitCode;
 
 /// Optimal four-finger frictionless grasps of planar polygons (Cornellà & Suárez).
 #[derive(Parser, Debug)]
-#[command(name = "grasp4", version, about, long_about = None)]
+#[command(name = "grasp4", version, about, long_about = None, after_help = TOP_HELP)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
+// The text after each command's `--help`: examples (run by tests/all/shell.rs from a copy of
+// polygons/) and the exit codes.
+
+const TOP_HELP: &str = "\
+Examples:
+  $ grasp4 solve polygons/square.toml
+  $ grasp4 help solve
+
+Exit codes:
+  0  every input has a force-closure grasp (or the command succeeded)
+  1  some valid input has no force-closure grasp
+  2  bad input or usage (the worst code of a batch wins)";
+
+const SOLVE_HELP: &str = "\
+Examples:
+  $ grasp4 solve polygons/square.toml
+  $ grasp4 solve polygons/l-bracket.toml --fourth-edge any --format table
+  $ grasp4 solve polygons/square.toml polygons/l-bracket.toml --precision 4 --summary
+
+Exit codes:
+  0  every input has an optimum (force closure)
+  1  some valid input has no force-closure position of the fourth finger
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+
+const QUALITY_HELP: &str = "\
+Examples:
+  $ grasp4 quality polygons/square.toml
+  $ grasp4 quality polygons/u-channel-slot-no-closure.toml --format table
+
+Exit codes:
+  0  every grasp is force closure
+  1  some valid grasp is not force closure (Q = 0)
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+
+const SYNTH_HELP: &str = "\
+Examples:
+  $ grasp4 synth polygons/square.toml
+  $ grasp4 synth polygons/l-bracket.toml --regions 0.9 --top 2 --precision 4
+
+Exit codes:
+  0  every input has a force-closure grasp (certified optimum in the record)
+  1  some valid input has no force-closure grasp on its usable edges
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+
+const PLOT_HELP: &str = "\
+Examples:
+  $ grasp4 plot polygons/paper-case3.toml -o case3.svg
+  $ grasp4 plot polygons/square.toml -o square.png
+
+Exit codes:
+  0  the picture is written and the grasp is force closure
+  1  the picture is written; no force-closure position of the fourth finger
+  2  bad input or usage, or the picture could not be written";
+
+const COMPLETIONS_HELP: &str = "\
+Examples:
+  $ grasp4 completions bash
+  $ grasp4 completions zsh
+  $ grasp4 completions fish
+  $ grasp4 completions powershell
+
+Install (bash): grasp4 completions bash > ~/.local/share/bash-completion/completions/grasp4
+Install (zsh):  grasp4 completions zsh > ~/.zfunc/_grasp4  (with ~/.zfunc in fpath)
+Install (fish): grasp4 completions fish > ~/.config/fish/completions/grasp4.fish
+
+Exit codes:
+  0  the script is printed
+  2  usage error";
+
+const MAN_HELP: &str = "\
+Examples:
+  $ grasp4 man
+  $ grasp4 man solve
+
+Install: grasp4 man > ~/.local/share/man/man1/grasp4.1 (then `man grasp4`), and likewise
+grasp4 man solve > …/grasp4-solve.1 for each command; the same pages are docs/man/ in the
+repository.
+
+Exit codes:
+  0  the page is printed
+  2  usage error";
+
+const SCHEMA_HELP: &str = "\
+Examples:
+  $ grasp4 schema input
+  $ grasp4 schema output
+  $ grasp4 schema solve
+
+The same schemas are docs/schema/*.json in the repository.
+
+Exit codes:
+  0  the schema is printed
+  2  usage error";
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Optimal position of the fourth finger, given three fingers and its edge.
+    #[command(after_help = SOLVE_HELP)]
     Solve(SolveArgs),
     /// Ferrari–Canny quality Q of a given grasp (any number of fingers).
+    #[command(after_help = QUALITY_HELP)]
     Quality(QualityArgs),
     /// The best place for all four fingers, with a proven upper bound (beyond the paper).
+    #[command(after_help = SYNTH_HELP)]
     Synth(SynthArgs),
     /// Draw the grasp and its quality curves (the paper's Figs. 4 and 5) as SVG.
+    #[command(after_help = PLOT_HELP)]
     Plot(PlotArgs),
+    /// Print a shell completion script (bash, zsh, fish, powershell or elvish).
+    #[command(after_help = COMPLETIONS_HELP)]
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page grasp4(1), or grasp4-COMMAND(1) of a command (roff).
+    #[command(after_help = MAN_HELP)]
+    Man {
+        /// The command whose page to print (default: grasp4(1) itself).
+        #[arg(value_name = "COMMAND")]
+        command: Option<String>,
+    },
+    /// Print the JSON Schema (draft 2020-12) of a problem file or of the JSON records.
+    #[command(after_help = SCHEMA_HELP)]
+    Schema {
+        /// Which schema.
+        #[arg(value_enum)]
+        which: schema::Which,
+    },
 }
 
 /// Inputs, output and batch flags shared by the commands.
@@ -167,6 +287,31 @@ pub fn run() -> Result<ExitCode> {
         }
         Command::Synth(args) => synth_command(args),
         Command::Plot(args) => plot_command(args),
+        Command::Completions { shell } => print_bytes(&completions(shell)),
+        Command::Man { command } => {
+            let pages = man_pages();
+            let want = match &command {
+                None => "grasp4.1".to_string(),
+                Some(c) => format!("grasp4-{c}.1"),
+            };
+            match pages.iter().find(|(name, _)| *name == want) {
+                Some((_, page)) => print_bytes(page),
+                None => {
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "grasp4 man: no command {:?}; the pages are: {}",
+                        command.unwrap_or_default(),
+                        pages
+                            .iter()
+                            .map(|(n, _)| n.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    );
+                    Ok(ExitCode::from(2))
+                }
+            }
+        }
+        Command::Schema { which } => print_bytes(schema::text(which).as_bytes()),
     };
     // Report failures here rather than in `main`, whose `eprintln!` panics when stderr is a
     // closed pipe. A broken stdout pipe (e.g. `grasp4 solve … | head`) ends quietly.
@@ -179,6 +324,42 @@ pub fn run() -> Result<ExitCode> {
         let _ = writeln!(std::io::stderr(), "grasp4: {err:#}");
         Ok(ExitCode::from(2))
     })
+}
+
+/// The completion script for `shell`.
+pub fn completions(shell: clap_complete::Shell) -> Vec<u8> {
+    let mut out = Vec::new();
+    clap_complete::generate(shell, &mut Cli::command(), "grasp4", &mut out);
+    out
+}
+
+/// The man pages, roff, by file name: grasp4.1 and grasp4-COMMAND.1 for each command (as
+/// `clap_mangen::generate_to` writes them; docs/man/ holds copies).
+pub fn man_pages() -> Vec<(String, Vec<u8>)> {
+    fn add(cmd: clap::Command, pages: &mut Vec<(String, Vec<u8>)>) {
+        let man = clap_mangen::Man::new(cmd.clone())
+            .source(concat!("grasp4 ", env!("CARGO_PKG_VERSION")));
+        let mut page = Vec::new();
+        // Rendering into a Vec cannot fail.
+        let _ = man.render(&mut page);
+        pages.push((man.get_filename(), page));
+        for sub in cmd.get_subcommands().filter(|s| !s.is_hide_set()) {
+            add(sub.clone(), pages);
+        }
+    }
+    // `grasp4 help` is not a page of its own.
+    let mut cmd = Cli::command().disable_help_subcommand(true);
+    cmd.build();
+    let mut pages = Vec::new();
+    add(cmd, &mut pages);
+    pages
+}
+
+fn print_bytes(bytes: &[u8]) -> Result<ExitCode> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(bytes)?;
+    out.flush()?;
+    Ok(ExitCode::from(0))
 }
 
 fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {

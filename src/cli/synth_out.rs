@@ -5,10 +5,12 @@ use crate::cli::batch::Good;
 use crate::cli::input::LoadedSynth;
 use crate::cli::output::{Num, Precision, Record};
 use grasp4::synth::SynthResult;
+use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::Serialize;
 use std::fmt::Write as _;
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields, rename = "SynthContactJson")]
 struct ContactJson {
     edge: usize,
     at: Num,
@@ -17,37 +19,45 @@ struct ContactJson {
     tau: Num,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct EdgeSetsJson {
     total: usize,
     examined: usize,
     pruned: usize,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct TopJson {
     edges: [usize; 4],
     quality: Num,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct SegmentJson {
     edge: usize,
     at_min: Num,
     at_max: Num,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct RegionsJson {
     fraction: Num,
     min_quality: Num,
     segments: Vec<SegmentJson>,
 }
 
-#[derive(Serialize)]
+/// The `synth` record, fields in the documented order.
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields, rename = "SynthRecord")]
 struct SynthJson<'a> {
     file: &'a str,
+    /// With `--lines` only: the input's line (1-based).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "u64", range(min = 1))]
     line: Option<u64>,
     name: Option<&'a str>,
     force_closure: bool,
@@ -63,7 +73,9 @@ struct SynthJson<'a> {
     lambda: Num,
     center: [Num; 2],
     margin: Num,
+    /// With `--timings` only.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     seconds: Option<f64>,
 }
 
@@ -219,4 +231,9 @@ impl Record for SynthReport<'_> {
         let _ = writeln!(o);
         o
     }
+}
+
+/// The `synth` record's JSON Schema.
+pub fn schema(g: &mut SchemaGenerator) -> Schema {
+    g.root_schema_for::<SynthJson<'static>>()
 }

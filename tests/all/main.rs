@@ -12,6 +12,7 @@ mod plot;
 mod props;
 mod rng;
 mod scale;
+mod shell;
 mod synth;
 mod synth_cross;
 mod synth_oracle;

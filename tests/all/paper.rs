@@ -84,8 +84,8 @@ fn paper_example_case3() {
 
 /// The fixed face w1 w2 w3 that the paper's D1–D3 leave out is far in both examples: its
 /// distance D0 matches the one computed here independently (|det(w1, w2, w3)| over the
-/// normal's length, in double-double) and the reading notes' values (0.378 and 0.585,
-/// `../shared/paper/NOTES.md`, from an independent brute force), and it is well above the
+/// normal's length, in double-double) and the values 0.378 and 0.585 found for the paper's two
+/// worked examples (§IV) by an independent brute force, and it is well above the
 /// optimal Q, so it does not bind.
 #[test]
 fn paper_examples_fixed_face_is_far() {

@@ -18,8 +18,10 @@ use grasp4::method::solver::{self, Candidate, Outcome, Solution, Source};
 use grasp4::method::wrench::Wrench;
 use grasp4::problem::FourthFinger;
 use grasp4::problem::{Contact, PolygonProblem, Prepared};
+use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
 use serde::Serialize;
 use serde::ser::{SerializeSeq, SerializeStruct, Serializer};
+use std::borrow::Cow;
 use std::fmt::{self, Write as _};
 
 /// Output formats.
@@ -83,27 +85,50 @@ impl Serialize for Num {
     }
 }
 
-#[derive(Serialize)]
+/// As [`Num`] serialises: a number, or null when not finite.
+impl JsonSchema for Num {
+    fn schema_name() -> Cow<'static, str> {
+        "Num".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "A number (rounded to --precision), or null when not finite.",
+            "type": ["number", "null"]
+        })
+    }
+}
+
+/// The `mode` of a record.
+fn mode_schema(_: &mut SchemaGenerator) -> Schema {
+    json_schema!({ "enum": ["polygon", "wrench"] })
+}
+
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct Iv {
     min: Num,
     max: Num,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct ContactJson {
     edge: usize,
     at: Num,
     point: [Num; 2],
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct BoundJson {
     value: Num,
     pair: [usize; 2],
     opposite: usize,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct DistancesJson {
     d1: Num,
     d2: Num,
@@ -133,6 +158,37 @@ impl Serialize for FingerJson {
         st.serialize_field("alpha", &self.alpha)?;
         st.serialize_field("tau", &self.tau)?;
         st.end()
+    }
+}
+
+/// As [`FingerJson`] serialises: `edge`, `at` and `point` together (polygon mode) or none.
+impl JsonSchema for FingerJson {
+    fn schema_name() -> Cow<'static, str> {
+        "FingerJson".into()
+    }
+
+    fn json_schema(g: &mut SchemaGenerator) -> Schema {
+        let num = g.subschema_for::<Num>();
+        let point = g.subschema_for::<[Num; 2]>();
+        json_schema!({
+            "description": "One finger (numbered from 1): in polygon mode its contact `edge`, `at` and `point` (null when unknown), then `alpha` and `tau` (null when unknown).",
+            "type": "object",
+            "properties": {
+                "finger": { "type": "integer", "minimum": 1 },
+                "edge": { "type": "integer", "minimum": 0 },
+                "at": { "anyOf": [num.clone(), { "type": "null" }] },
+                "point": { "anyOf": [point, { "type": "null" }] },
+                "alpha": num.clone(),
+                "tau": { "anyOf": [num, { "type": "null" }] }
+            },
+            "required": ["finger", "alpha", "tau"],
+            "dependentRequired": {
+                "edge": ["at", "point"],
+                "at": ["edge", "point"],
+                "point": ["edge", "at"]
+            },
+            "additionalProperties": false
+        })
     }
 }
 
@@ -240,11 +296,42 @@ impl<T: Name> Serialize for Named<T> {
     }
 }
 
+/// As `Named<Source>` serialises: `end`, `dDp/dtau4=0`, `Dp=Dq` or `Dp=plateau`.
+impl JsonSchema for Named<Source> {
+    fn schema_name() -> Cow<'static, str> {
+        "Source".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "Where a candidate comes from: an end of the range, a stationary point of Dp, a crossing Dp = Dq, or Dp meeting the plateau.",
+            "type": "string",
+            "pattern": "^(end|dD[1-9][0-9]*/dtau4=0|D[1-9][0-9]*=D[1-9][0-9]*|D[1-9][0-9]*=plateau)$"
+        })
+    }
+}
+
+/// As `Named<Step>` serialises: the steps of the paper's procedure (§IV).
+impl JsonSchema for Named<Step> {
+    fn schema_name() -> Cow<'static, str> {
+        "Step".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "A step of the paper's procedure: tau4' : Dj=Dk, tau4'': Di=Dj or tau4'''': dDk/dtau4=0.",
+            "type": "string",
+            "pattern": "^(tau4' : D[1-9][0-9]*=D[1-9][0-9]*|tau4'': D[1-9][0-9]*=D[1-9][0-9]*|tau4'''': dD[1-9][0-9]*/dtau4=0)$"
+        })
+    }
+}
+
 fn source(s: Source) -> String {
     Named(s).to_string()
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct CandidateJson {
     source: Named<Source>,
     tau: Num,
@@ -272,6 +359,24 @@ impl<T: ToJson> Serialize for SeqJson<'_, T> {
     }
 }
 
+/// As [`SeqJson`] serialises: an array of the elements' JSON form.
+impl<T: ToJson> JsonSchema for SeqJson<'_, T>
+where
+    T::Json: JsonSchema,
+{
+    fn schema_name() -> Cow<'static, str> {
+        format!("Array_of_{}", T::Json::schema_name()).into()
+    }
+
+    fn json_schema(g: &mut SchemaGenerator) -> Schema {
+        Vec::<T::Json>::json_schema(g)
+    }
+
+    fn inline_schema() -> bool {
+        true
+    }
+}
+
 impl ToJson for Candidate {
     type Json = CandidateJson;
     fn to_json(&self, p: Precision) -> CandidateJson {
@@ -283,7 +388,8 @@ impl ToJson for Candidate {
     }
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct StepJson {
     step: Named<Step>,
     tau: Num,
@@ -303,7 +409,8 @@ impl ToJson for PaperCandidate {
     }
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct PaperJson<'r> {
     tau: Num,
     quality: Num,
@@ -311,7 +418,8 @@ struct PaperJson<'r> {
     steps: SeqJson<'r, PaperCandidate>,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 struct RankedJson {
     edge: usize,
     force_closure: bool,
@@ -332,15 +440,20 @@ impl ToJson for Ranked {
 }
 
 /// The `solve` record, fields in the documented order.
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields, rename = "SolveRecord")]
 struct SolveJson<'r> {
     file: &'r str,
+    /// With `--lines` only: the input's line (1-based).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "u64", range(min = 1))]
     line: Option<u64>,
     name: Option<&'r str>,
+    #[schemars(schema_with = "mode_schema")]
     mode: &'static str,
     force_closure: bool,
     reason: Option<&'static str>,
+    #[schemars(range(min = 1, max = 4))]
     case: Option<u8>,
     tau: Option<Num>,
     quality: Num,
@@ -355,21 +468,30 @@ struct SolveJson<'r> {
     fixed_face: Option<Num>,
     distances: Option<DistancesJson>,
     fingers: [FingerJson; 4],
+    /// Polygon mode only.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Num")]
     lambda: Option<Num>,
+    /// Polygon mode only.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "[Num; 2]")]
     center: Option<[Num; 2]>,
     candidates: SeqJson<'r, Candidate>,
     paper: Option<PaperJson<'r>>,
+    /// With `fourth.edge = "any"` only.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Vec<RankedJson>")]
     ranking: Option<SeqJson<'r, Ranked>>,
 }
 
 /// The record of a bad input in a batch.
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields, rename = "ErrorRecord")]
 struct ErrorJson<'r> {
     file: &'r str,
+    /// With `--lines` only: the input's line (1-based).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "u64", range(min = 1))]
     line: Option<u64>,
     error: &'r str,
 }
@@ -653,12 +775,16 @@ pub struct GraspReport<'a> {
 }
 
 /// The `quality` record, fields in the documented order.
-#[derive(Serialize)]
+#[derive(Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields, rename = "QualityRecord")]
 struct GraspJson<'r> {
     file: &'r str,
+    /// With `--lines` only: the input's line (1-based).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "u64", range(min = 1))]
     line: Option<u64>,
     name: Option<&'r str>,
+    #[schemars(schema_with = "mode_schema")]
     mode: &'static str,
     force_closure: bool,
     quality: Num,
@@ -707,4 +833,19 @@ impl<'a> GraspReport<'a> {
         let _ = serde_json::to_writer(&mut *out, &rec);
         out.push(b'\n');
     }
+}
+
+/// The `solve` record's JSON Schema.
+pub fn schema_solve(g: &mut SchemaGenerator) -> Schema {
+    g.root_schema_for::<SolveJson<'static>>()
+}
+
+/// The `quality` record's JSON Schema.
+pub fn schema_quality(g: &mut SchemaGenerator) -> Schema {
+    g.root_schema_for::<GraspJson<'static>>()
+}
+
+/// The JSON Schema of a bad input's error record.
+pub fn schema_error(g: &mut SchemaGenerator) -> Schema {
+    g.root_schema_for::<ErrorJson<'static>>()
 }
