@@ -189,3 +189,31 @@ pub fn pictures() -> Vec<(&'static str, String)> {
         ("drawing-plate", draw("plate with holes", "SVG", &plate)),
     ]
 }
+
+/// The drawings shipped in `drawings/` for users to try (`grasp4 outline drawings/bracket.dxf`):
+/// `(file name, bytes)`, written by the gallery example and kept current by a test.
+pub fn shipped() -> Vec<(&'static str, Vec<u8>)> {
+    vec![
+        (
+            "bracket.dxf",
+            fixed_stamps(&dxf_of(Units::Millimeters, bracket(1.0))),
+        ),
+        ("plate.svg", plate_svg().into_bytes()),
+    ]
+}
+
+/// The DXF writer stamps each file with the time and two random GUIDs: fixed values here, so
+/// that a shipped drawing is the same bytes on every run (the values do not affect the outline).
+fn fixed_stamps(dxf: &[u8]) -> Vec<u8> {
+    let text = String::from_utf8(dxf.to_vec()).expect("ASCII DXF");
+    let mut lines: Vec<String> = text.split("\r\n").map(str::to_string).collect();
+    for i in 0..lines.len().saturating_sub(2) {
+        let fixed = match lines[i].trim() {
+            "$TDCREATE" | "$TDUCREATE" | "$TDUPDATE" | "$TDUUPDATE" => "2461390.5",
+            "$FINGERPRINTGUID" | "$VERSIONGUID" => "00000000-0000-0000-0000-000000000000",
+            _ => continue,
+        };
+        lines[i + 2] = fixed.to_string();
+    }
+    lines.join("\r\n").into_bytes()
+}

@@ -38,6 +38,16 @@ fn main() {
             file.strip_prefix(root).unwrap_or(&file).display()
         );
     }
+    let shipped = root.join("drawings");
+    std::fs::create_dir_all(&shipped).expect("drawings/");
+    for (name, bytes) in drawings::shipped() {
+        let file = shipped.join(name);
+        std::fs::write(&file, bytes).expect("write the drawing");
+        println!(
+            "wrote {}",
+            file.strip_prefix(root).unwrap_or(&file).display()
+        );
+    }
     for (stem, svg) in drawings::pictures() {
         let file = out.join(format!("{stem}.svg"));
         std::fs::write(&file, svg).expect("write the svg");

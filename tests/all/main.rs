@@ -14,6 +14,7 @@ mod plot;
 mod props;
 mod rng;
 mod scale;
+mod shell;
 mod synth;
 mod synth_cross;
 mod synth_oracle;

@@ -578,6 +578,21 @@ fn gallery_is_up_to_date() {
     }
 }
 
+/// The drawings shipped in drawings/ (for users and the `--help` examples) are what
+/// examples/gallery/drawings.rs writes now, and they import.
+#[test]
+fn shipped_drawings_are_up_to_date() {
+    for (name, bytes) in crate::drawings::shipped() {
+        let file = root().join("drawings").join(name);
+        let shipped = std::fs::read(&file).unwrap_or_default();
+        assert!(
+            shipped == bytes,
+            "{} is stale: run `cargo run --example gallery`",
+            file.display()
+        );
+    }
+}
+
 /// docs/gallery/drawing-*.svg are what the drawings of examples/gallery/drawings.rs give now:
 /// imported, synthesised, drawn with their holes.
 #[test]
