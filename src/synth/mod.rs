@@ -27,25 +27,22 @@
 //!    `docs/synthesis.md`). This makes independent contact regions exactly checkable.
 
 mod lp;
+mod tree;
 use lp::maxmin_affine;
+use tree::{Arc, Node, Tree, arcs_force_bound};
 pub use lp::{LP_MAX_PIVOTS, LpStatus};
 
 use crate::error::{Error, ErrorKind};
 use crate::geometry::polygon::Polygon;
 use crate::interval::Interval;
-use crate::method::force::ForceSpace;
+use crate::math::{cross3, norm3, sub3};
 use crate::method::quality::quality_value;
 use crate::method::solver::solve_optimum;
 use crate::method::wrench::Wrench;
 use crate::problem::FourthFinger;
 use crate::problem::{EdgeTorque, edge_torque};
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
-
-/// The largest number of usable edges [`synthesize`] is meant for: it enumerates the
-/// C(m+3, 4) edge multisets of m usable edges (3.8 million at 96 edges: about 145 MB and 2 s
-/// in docs/performance.md); the command line refuses larger polygons.
-pub const MAX_EDGES: usize = 96;
+use std::collections::{BinaryHeap, HashMap};
 
 /// Slack allowed before the linear relaxation declares a box empty (the relaxation's values are
 /// face-normal lengths times distances, of order 1).
@@ -204,12 +201,19 @@ pub fn box_min_quality(alphas: &[f64; 4], boxes: &[Interval; 4]) -> f64 {
     quality_value(&lo).min(quality_value(&hi))
 }
 
+/// One finger's part of a box: a run of edges (a tree node) and, on a single edge, the
+/// τ-interval of the box (on a run of several edges, the run's torque interval).
+#[derive(Debug, Clone, Copy)]
+struct Part {
+    node: u32,
+    iv: Interval,
+}
+
 #[derive(Debug, Clone, Copy)]
 struct BoxNode {
     ub: f64,
     seq: u64,
-    set: u32,
-    iv: [Interval; 4],
+    parts: [Part; 4],
 }
 
 impl PartialEq for BoxNode {
@@ -230,14 +234,26 @@ impl Ord for BoxNode {
     }
 }
 
+/// A placement: four (usable-edge index, τ), sorted by edge then τ.
+type Placement = ([usize; 4], [f64; 4]);
+
+fn sorted_placement(mut p: [(usize, f64); 4]) -> Placement {
+    p.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    (p.map(|x| x.0), p.map(|x| x.1))
+}
+
 struct Search<'a> {
     edges: &'a [UEdge],
-    sets: Vec<[usize; 4]>,
+    tree: Tree,
     best_q: f64,
-    best: Option<([usize; 4], [f64; 4])>,
-    per_set: Vec<f64>,
+    best: Option<Placement>,
+    /// The best Q found on each edge multiset that was examined (reached by an all-single-edge
+    /// box, or sampled).
+    per_set: HashMap<[usize; 4], f64>,
+    /// Multisets reached by an all-single-edge box.
+    examined: usize,
     boxes: usize,
-    /// The largest bound of any box or multiset dropped so far: every grasp in it has Q ≤ this.
+    /// The largest bound of any box dropped so far: every grasp in it has Q ≤ this.
     dropped_bound: f64,
     /// Boxes still to split, best bound first.
     heap: BinaryHeap<BoxNode>,
@@ -260,36 +276,118 @@ impl Search<'_> {
         quality_value(&w)
     }
 
-    fn offer(&mut self, s: usize, tau: [f64; 4], q: f64) {
-        if q > self.per_set[s] {
-            self.per_set[s] = q;
+    fn offer(&mut self, set: [usize; 4], tau: [f64; 4], q: f64) {
+        let e = self.per_set.entry(set).or_insert(0.0);
+        if q > *e {
+            *e = q;
         }
         if q > self.best_q {
             self.best_q = q;
-            self.best = Some((self.sets[s], tau));
+            self.best = Some((set, tau));
         }
     }
 
+    fn node(&self, p: &Part) -> &Node {
+        &self.tree.nodes[p.node as usize]
+    }
+
+    /// Whether the box holds no placement sorted by (edge, τ): some finger's part lies
+    /// entirely after the next finger's. Every placement is a relabelling of a sorted one and Q
+    /// does not depend on the labels, so these boxes are skipped.
+    fn is_mirror(&self, parts: &[Part; 4]) -> bool {
+        (0..3).any(|i| {
+            let (a, b) = (self.node(&parts[i]), self.node(&parts[i + 1]));
+            a.lo > b.hi
+                || (a.is_leaf() && b.is_leaf() && a.lo == b.lo && parts[i].iv.min > parts[i + 1].iv.max)
+        })
+    }
+
+    /// The bound of a box (docs/synthesis.md, B1 over arcs and B2 over runs):
+    /// `min(Lemma 1 over the four arcs, min over candidate directions u of max_i h_i(u))`,
+    /// where `h_i` is the exact support function of the prism `arc_i × τ-interval_i` that
+    /// contains every wrench finger i can produce in the box. Any u gives a bound (the largest
+    /// ball about the origin in the polytope of any grasp of the box has radius ≤ h(u)); the
+    /// candidates are the normals of the triples of the 8 points "arc middle × interval end",
+    /// which on single edges are exactly the segment ends, so that on an all-single-edge box
+    /// this is `box_upper_bound`.
+    fn bound(&self, parts: &[Part; 4]) -> f64 {
+        let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
+        let lemma1 = arcs_force_bound(&arcs);
+        if lemma1 <= 0.0 {
+            return 0.0;
+        }
+        let mut pts = [[0.0f64; 3]; 8];
+        for i in 0..4 {
+            let m = arcs[i].mid;
+            pts[2 * i] = [m[0], m[1], parts[i].iv.min];
+            pts[2 * i + 1] = [m[0], m[1], parts[i].iv.max];
+        }
+        let support = |u: [f64; 3]| -> f64 {
+            let mut h = f64::NEG_INFINITY;
+            for i in 0..4 {
+                let t = (u[2] * parts[i].iv.min).max(u[2] * parts[i].iv.max);
+                h = h.max(arcs[i].support(u[0], u[1]) + t);
+            }
+            h
+        };
+        let mut best = lemma1;
+        for a in 0..8 {
+            for b in a + 1..8 {
+                let ab = sub3(pts[b], pts[a]);
+                for c in b + 1..8 {
+                    let ac = sub3(pts[c], pts[a]);
+                    let nrm = cross3(ab, ac);
+                    let len = norm3(nrm);
+                    if len <= 1e-14 * norm3(ab) * norm3(ac) || len == 0.0 {
+                        continue;
+                    }
+                    let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
+                    best = best.min(support(u)).min(support([-u[0], -u[1], -u[2]]));
+                }
+            }
+        }
+        best.max(0.0)
+    }
+
+    /// The box's centre placement: on a single edge the middle of its interval, on a run the
+    /// middle of its middle edge.
+    fn centre(&self, parts: &[Part; 4]) -> Placement {
+        sorted_placement(std::array::from_fn(|i| {
+            let n = self.node(&parts[i]);
+            if n.is_leaf() {
+                (n.lo as usize, 0.5 * (parts[i].iv.min + parts[i].iv.max))
+            } else {
+                let e = ((n.lo + n.hi) / 2) as usize;
+                let r = self.edges[e].range;
+                (e, 0.5 * (r.min + r.max))
+            }
+        }))
+    }
+
     /// Queues the box (bound `ub`) unless it is proven unable to beat the incumbent by more
-    /// than `tol`, by its bound or by the relaxation; a dropped box's bound is remembered.
-    fn queue(&mut self, s: usize, iv: [Interval; 4], ub: f64, tol: f64) {
+    /// than `tol`, by its bound or (on single edges) by the relaxation; a dropped box's bound is
+    /// remembered.
+    fn queue(&mut self, parts: [Part; 4], ub: f64, tol: f64) {
         if ub <= self.best_q + tol {
             self.dropped_bound = self.dropped_bound.max(ub);
             return;
         }
-        if !self.relaxation_alive(s, &iv, tol) {
-            return;
-        }
-        // The relaxation's point may have raised the incumbent.
-        if ub <= self.best_q + tol {
-            self.dropped_bound = self.dropped_bound.max(ub);
-            return;
+        if parts.iter().all(|p| self.node(p).is_leaf()) {
+            let set = parts.map(|p| self.node(&p).lo as usize);
+            let iv = parts.map(|p| p.iv);
+            if !self.relaxation_alive(&set, &iv, tol) {
+                return;
+            }
+            // The relaxation's point may have raised the incumbent.
+            if ub <= self.best_q + tol {
+                self.dropped_bound = self.dropped_bound.max(ub);
+                return;
+            }
         }
         self.heap.push(BoxNode {
             ub,
             seq: self.seq,
-            set: s as u32,
-            iv,
+            parts,
         });
         self.seq += 1;
     }
@@ -297,9 +395,9 @@ impl Search<'_> {
     /// Whether the box may still hold a grasp with Q > best + tol, by the second-order tight
     /// linear relaxation of [`Faces::relaxation`] (for both orientations). A relaxation that is
     /// feasible also proposes a point, which is evaluated as an incumbent.
-    fn relaxation_alive(&mut self, s: usize, iv: &[Interval; 4], tol: f64) -> bool {
+    fn relaxation_alive(&mut self, set: &[usize; 4], iv: &[Interval; 4], tol: f64) -> bool {
         let t = self.best_q + tol;
-        let alive = self.relaxation_feasible(s, iv, t);
+        let alive = self.relaxation_feasible(set, iv, t);
         if !alive {
             // Proven: no grasp in this box reaches t.
             self.dropped_bound = self.dropped_bound.max(t);
@@ -307,9 +405,8 @@ impl Search<'_> {
         alive
     }
 
-    fn relaxation_feasible(&mut self, s: usize, iv: &[Interval; 4], t: f64) -> bool {
-        let set = self.sets[s];
-        let faces = Faces::new(&self.alphas(&set));
+    fn relaxation_feasible(&mut self, set: &[usize; 4], iv: &[Interval; 4], t: f64) -> bool {
+        let faces = Faces::new(&self.alphas(set));
         let c = iv.map(|i| 0.5 * (i.min + i.max));
         let mut alive = false;
         for sigma in [1.0, -1.0] {
@@ -323,18 +420,17 @@ impl Search<'_> {
             }
             if v >= -RELAX_EPS {
                 alive = true;
-                let q = self.q_at(&set, &tau);
+                let q = self.q_at(set, &tau);
                 if q > self.best_q {
-                    self.ascend(s, tau);
+                    self.ascend(*set, tau);
                 }
             }
         }
         alive
     }
 
-    /// Coordinate ascent with the one-finger analytic solver from `tau`.
-    fn ascend(&mut self, s: usize, mut tau: [f64; 4]) {
-        let set = self.sets[s];
+    /// Coordinate ascent with the one-finger analytic solver from `tau`, on the edges `set`.
+    fn ascend(&mut self, set: [usize; 4], mut tau: [f64; 4]) {
         let mut q = self.q_at(&set, &tau);
         for _ in 0..12 {
             let mut improved = false;
@@ -365,7 +461,75 @@ impl Search<'_> {
                 break;
             }
         }
-        self.offer(s, tau, q);
+        self.offer(set, tau, q);
+    }
+
+    /// Splits the box's widest part: a run into its two halves, a single edge's interval in
+    /// the middle. The width of a run is its arc's width plus its torque interval's length
+    /// (both in units of the wrench space).
+    fn split(&self, parts: &[Part; 4]) -> [[Part; 4]; 2] {
+        let width = |p: &Part| {
+            let n = self.node(p);
+            if n.is_leaf() {
+                p.iv.len()
+            } else {
+                n.arc.width.min(2.0) + n.tau.len()
+            }
+        };
+        let k = (0..4)
+            .max_by(|&a, &b| width(&parts[a]).total_cmp(&width(&parts[b])).then(b.cmp(&a)))
+            .unwrap_or(0);
+        let mut l = *parts;
+        let mut r = *parts;
+        match self.node(&parts[k]).kids {
+            Some((a, b)) => {
+                l[k] = Part {
+                    node: a,
+                    iv: self.tree.nodes[a as usize].tau,
+                };
+                r[k] = Part {
+                    node: b,
+                    iv: self.tree.nodes[b as usize].tau,
+                };
+            }
+            None => {
+                let iv = parts[k].iv;
+                let mid = 0.5 * (iv.min + iv.max);
+                l[k].iv = Interval::new(iv.min, mid);
+                r[k].iv = Interval::new(mid, iv.max);
+            }
+        }
+        [l, r]
+    }
+}
+
+impl Search<'_> {
+    /// Bounds a new box (a child of a box with bound `parent_ub`), samples its centre and
+    /// queues it unless it is a mirror box or proven unable to beat the incumbent.
+    fn consider(&mut self, parts: [Part; 4], parent_ub: f64, tol: f64) {
+        if self.is_mirror(&parts) {
+            return;
+        }
+        let all_leaves = parts.iter().all(|p| self.node(p).is_leaf());
+        if all_leaves {
+            let set = parts.map(|p| self.node(&p).lo as usize);
+            if !self.per_set.contains_key(&set) {
+                self.per_set.insert(set, 0.0);
+                self.examined += 1;
+            }
+        }
+        let ub = self.bound(&parts).min(parent_ub);
+        self.boxes += 1;
+        let (set, tau) = self.centre(&parts);
+        let q = self.q_at(&set, &tau);
+        if q > self.best_q {
+            // A new incumbent: polish it with the analytic one-finger solver, so that the bound
+            // only has to come down to the true optimum, not to a sample.
+            self.ascend(set, tau);
+        } else if all_leaves {
+            self.offer(set, tau, q);
+        }
+        self.queue(parts, ub, tol);
     }
 }
 
@@ -375,7 +539,7 @@ impl SynthProblem {
     /// # Errors
     /// An [`Error`] naming the field in the library's terms: `lambda` (not finite, ≤ 0, or so
     /// small that the torques overflow), `center` (not finite), `margin` (not finite, < 0, or
-    /// leaving nothing of any edge), `polygon` (more than [`MAX_EDGES`] usable edges), `tol`
+    /// leaving nothing of any edge), `tol`
     /// (not finite or ≤ 0), `regions` (not in (0, 1]).
     pub fn validate(&self, opts: &SynthOptions) -> Result<(), Error> {
         let polygon = &self.polygon;
@@ -415,16 +579,6 @@ impl SynthProblem {
         let usable = (0..polygon.len())
             .filter(|&e| polygon.edge_length(e) >= 2.0 * margin)
             .count();
-        if usable > MAX_EDGES {
-            return Err(Error::new(
-                "polygon",
-                ErrorKind::Invalid(format!(
-                    "{usable} usable edges: `grasp4 synth` enumerates the C(n+3, 4) edge \
-                     multisets and handles up to {MAX_EDGES} usable edges (simplify the polygon \
-                     or raise synth.margin)"
-                )),
-            ));
-        }
         if usable == 0 {
             return Err(Error::new(
                 "margin",
@@ -480,33 +634,22 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
         }
     }
     let m = edges.len();
-    // Every multiset of four usable edges (indices into `edges`, non-decreasing).
-    let mut all: Vec<([usize; 4], f64)> = Vec::new();
-    let mut total = 0usize;
-    for a in 0..m {
-        for b in a..m {
-            for c in b..m {
-                for d in c..m {
-                    total += 1;
-                    let set = [a, b, c, d];
-                    let qf = ForceSpace::new(&set.map(|e| edges[e].map.alpha)).q_f;
-                    if qf > 0.0 {
-                        all.push((set, qf));
-                    }
-                }
-            }
-        }
-    }
-    all.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
-    let sets: Vec<[usize; 4]> = all.iter().map(|x| x.0).collect();
-    let qfs: Vec<f64> = all.iter().map(|x| x.1).collect();
-    let n_sets = sets.len();
+    // C(m+3, 4) multisets of four usable edges (saturating: only reported).
+    let total = {
+        let m = m as u128;
+        let c = (m + 3) * (m + 2) * (m + 1) * m / 24;
+        usize::try_from(c).unwrap_or(usize::MAX)
+    };
+    let alphas: Vec<f64> = edges.iter().map(|e| e.map.alpha).collect();
+    let ranges: Vec<Interval> = edges.iter().map(|e| e.range).collect();
+    let tree = Tree::new(&alphas, &ranges);
     let mut search = Search {
         edges: &edges,
-        sets,
+        tree,
         best_q: 0.0,
         best: None,
-        per_set: vec![0.0; n_sets],
+        per_set: HashMap::new(),
+        examined: 0,
         boxes: 0,
         dropped_bound: 0.0,
         heap: BinaryHeap::new(),
@@ -516,88 +659,34 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
     };
     // Prune at half the tolerance, so that the proven gap stays within `tol` after rounding.
     let tol = 0.5 * opts.tol;
-    let mut next = 0usize;
-    let mut examined = 0usize;
+    let root = Part {
+        node: 0,
+        iv: search.tree.nodes[0].tau,
+    };
     let mut capped = false;
+    search.consider([root; 4], f64::INFINITY, tol);
     loop {
-        let next_qf = if next < n_sets { qfs[next] } else { 0.0 };
         let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
-        if next_qf.max(top_ub) <= search.best_q + tol {
+        if top_ub <= search.best_q + tol {
             break;
         }
         if search.boxes >= opts.max_boxes {
             capped = true;
             break;
         }
-        if next_qf >= top_ub {
-            // Open the next multiset.
-            let s = next;
-            next += 1;
-            examined += 1;
-            let set = search.sets[s];
-            let iv = set.map(|e| edges[e].range);
-            let ub = box_upper_bound(&search.alphas(&set), &iv).min(qfs[s]);
-            search.boxes += 1;
-            let centre = iv.map(|i| 0.5 * (i.min + i.max));
-            if ub <= search.best_q + tol {
-                // Its bound cannot beat the incumbent: no need for an incumbent from it.
-                search.dropped_bound = search.dropped_bound.max(ub);
-            } else {
-                search.ascend(s, centre);
-                search.queue(s, iv, ub, tol);
-            }
-        } else {
-            let Some(node) = search.heap.pop() else { break };
-            let s = node.set as usize;
-            let set = search.sets[s];
-            let alphas = search.alphas(&set);
-            // Split the widest interval.
-            let k = (0..4)
-                .max_by(|&a, &b| {
-                    node.iv[a]
-                        .len()
-                        .total_cmp(&node.iv[b].len())
-                        .then(b.cmp(&a))
-                })
-                .unwrap_or(0);
-            let mid = 0.5 * (node.iv[k].min + node.iv[k].max);
-            for half in [
-                Interval::new(node.iv[k].min, mid),
-                Interval::new(mid, node.iv[k].max),
-            ] {
-                let mut iv = node.iv;
-                iv[k] = half;
-                // Two fingers on one edge: keep them ordered (τ_i ≤ τ_j) to skip mirror boxes.
-                if (0..3).any(|i| set[i] == set[i + 1] && iv[i].min > iv[i + 1].max) {
-                    continue;
-                }
-                let ub = box_upper_bound(&alphas, &iv).min(node.ub);
-                search.boxes += 1;
-                let centre = iv.map(|i| 0.5 * (i.min + i.max));
-                let q = search.q_at(&set, &centre);
-                if q > search.best_q {
-                    // A new incumbent: polish it with the analytic one-finger solver, so that
-                    // the bound only has to come down to the true optimum, not to a sample.
-                    search.ascend(s, centre);
-                } else {
-                    search.offer(s, centre, q);
-                }
-                search.queue(s, iv, ub, tol);
-            }
+        let Some(node) = search.heap.pop() else { break };
+        for child in search.split(&node.parts) {
+            search.consider(child, node.ub, tol);
         }
     }
-    let next_qf = if next < n_sets { qfs[next] } else { 0.0 };
     let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
-    // Every placement lies in an unopened multiset (Q ≤ its Q_f), a box still queued (Q ≤ its
-    // bound) or a box dropped on the way (Q ≤ dropped_bound).
-    let upper_bound = next_qf
-        .max(top_ub)
-        .max(search.dropped_bound)
-        .max(search.best_q);
+    // Every sorted placement lies in a box still queued (Q ≤ its bound) or a box dropped on the
+    // way (Q ≤ dropped_bound); every placement is a relabelling of a sorted one.
+    let upper_bound = top_ub.max(search.dropped_bound).max(search.best_q);
     let quality = search.best_q;
     let mut contacts: Vec<SynthContact> = Vec::new();
-    let mut best_set = None;
-    if let Some((set, tau)) = search.best {
+    let best_set = search.best;
+    if let Some((set, tau)) = best_set {
         for i in 0..4 {
             let e = &edges[set[i]];
             let at = e.map.at(tau[i]);
@@ -609,7 +698,6 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
                 tau: tau[i],
             });
         }
-        best_set = Some((set, tau));
     }
     let mut order: Vec<usize> = (0..4.min(contacts.len())).collect();
     order.sort_by(|&a, &b| {
@@ -619,9 +707,11 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
             .then(contacts[a].at.total_cmp(&contacts[b].at))
     });
     let contacts_sorted: Vec<SynthContact> = order.iter().map(|&i| contacts[i]).collect();
-    let mut top: Vec<([usize; 4], f64)> = (0..n_sets)
-        .filter(|&s| search.per_set[s] > 0.0)
-        .map(|s| (search.sets[s].map(|e| edge_ids[e]), search.per_set[s]))
+    let mut top: Vec<([usize; 4], f64)> = search
+        .per_set
+        .iter()
+        .filter(|(_, q)| **q > 0.0)
+        .map(|(s, q)| (s.map(|e| edge_ids[e]), *q))
         .collect();
     top.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
     top.truncate(opts.top);
@@ -649,6 +739,7 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
         }
         _ => None,
     };
+    let examined = search.examined;
     Ok(SynthResult {
         // quality_value is 0 unless the grasp is force closure (its threshold is relative).
         force_closure: quality > 0.0,
@@ -660,7 +751,7 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
         edge_sets: EdgeSets {
             total,
             examined,
-            pruned: total - examined,
+            pruned: total - examined.min(total),
         },
         boxes: search.boxes,
         top,

@@ -364,14 +364,6 @@ fn synthesize_rejects_invalid_problems() {
         };
         assert_eq!(field(problem(sq.clone(), 1.0, 0.0), o), "regions");
     }
-    // More usable edges than the enumeration is meant for.
-    let many: Vec<[f64; 2]> = (0..97)
-        .map(|i| {
-            let a = TAU * i as f64 / 97.0;
-            [a.cos(), a.sin()]
-        })
-        .collect();
-    assert_eq!(field(problem(many, 1.0, 0.0), d()), "polygon");
 }
 
 /// A relaxation LP that stops at its pivot limit never prunes its box: with a limit of 0 pivots

@@ -1,0 +1,269 @@
+//! The hierarchy over the edge sequence (docs/synthesis.md, "The hierarchy"): a balanced binary
+//! tree whose nodes are runs of consecutive usable edges, each with an arc of the unit circle
+//! that contains its edges' force directions and the interval of their torques, so that a
+//! search box can hold a whole run of edges per finger and be bounded at once.
+//!
+//! | docs/synthesis.md | code |
+//! |---|---|
+//! | the arc A of a run (unwrapped angles) | [`Arc`] |
+//! | `h_A(u_x, u_y) = max over α ∈ A of u·(cos α, sin α)` | [`Arc::support`] |
+//! | the run's torque interval T | [`Node::tau`] |
+
+use crate::interval::Interval;
+use std::f64::consts::{PI, TAU};
+
+/// An arc of the unit circle from angle `start` counter-clockwise over `width` radians (a full
+/// circle when `width ≥ 2π`), with its end points precomputed.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Arc {
+    /// The unwrapped start angle.
+    pub start: f64,
+    /// The width (≥ 0).
+    pub width: f64,
+    a: [f64; 2],
+    b: [f64; 2],
+    /// The unit vector at the arc's middle.
+    pub mid: [f64; 2],
+}
+
+impl Arc {
+    pub fn new(start: f64, width: f64) -> Self {
+        let end = start + width;
+        let m = start + 0.5 * width;
+        Arc {
+            start,
+            width,
+            a: [start.cos(), start.sin()],
+            b: [end.cos(), end.sin()],
+            mid: [m.cos(), m.sin()],
+        }
+    }
+
+    /// `max over α in the arc of u_x cos α + u_y sin α`: `|u|` when the direction of u lies in
+    /// the arc, otherwise the larger value at the two ends (the function `cos(α − φ)` has a
+    /// single maximum on the circle, at α = φ, and decreases away from it).
+    ///
+    /// The membership test is by the signs of two cross products; near the arc's ends its
+    /// rounding can only answer "inside" for a direction just outside (returning `|u|`, an upper
+    /// bound still) or "outside" for one just inside, where the end values are within rounding
+    /// of `|u|` (the cosine is flat at its maximum).
+    #[inline]
+    pub fn support(&self, ux: f64, uy: f64) -> f64 {
+        let at_a = self.a[0] * ux + self.a[1] * uy;
+        if self.width == 0.0 {
+            return at_a;
+        }
+        let norm = ux.hypot(uy);
+        if self.width >= TAU {
+            return norm;
+        }
+        let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
+        let u = [ux, uy];
+        let inside = if self.width <= PI {
+            cross(self.a, u) >= 0.0 && cross(u, self.b) >= 0.0
+        } else {
+            // The complement, from b to a, is narrower than π.
+            !(cross(self.b, u) > 0.0 && cross(u, self.a) > 0.0)
+        };
+        if inside {
+            norm
+        } else {
+            at_a.max(self.b[0] * ux + self.b[1] * uy)
+        }
+    }
+}
+
+/// A run `lo..=hi` of consecutive usable edges.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Node {
+    pub lo: u32,
+    pub hi: u32,
+    /// Children (both or none).
+    pub kids: Option<(u32, u32)>,
+    /// Contains the force direction of every edge of the run.
+    pub arc: Arc,
+    /// Contains every torque the run's usable parts produce.
+    pub tau: Interval,
+}
+
+impl Node {
+    pub fn is_leaf(&self) -> bool {
+        self.lo == self.hi
+    }
+}
+
+/// The tree over `m` usable edges: node 0 is the root (all edges); a node of more than one edge
+/// has two children splitting its run in the middle. `2m − 1` nodes.
+pub(super) struct Tree {
+    pub nodes: Vec<Node>,
+}
+
+impl Tree {
+    /// `alphas[j]`, `ranges[j]`: force direction and torque range of usable edge j (in boundary
+    /// order).
+    pub fn new(alphas: &[f64], ranges: &[Interval]) -> Self {
+        let m = alphas.len();
+        // Unwrapped directions: each step is the turn in (−π, π] between consecutive edges, so
+        // that every unwrapped angle is its edge's direction modulo 2π (all an arc needs).
+        let mut unwrapped = Vec::with_capacity(m);
+        for (j, &a) in alphas.iter().enumerate() {
+            if j == 0 {
+                unwrapped.push(a);
+            } else {
+                let prev: f64 = unwrapped[j - 1];
+                let mut d = (a - prev).rem_euclid(TAU);
+                if d > PI {
+                    d -= TAU;
+                }
+                unwrapped.push(prev + d);
+            }
+        }
+        let mut tree = Tree {
+            nodes: Vec::with_capacity(2 * m),
+        };
+        if m > 0 {
+            tree.build(0, m - 1, alphas, &unwrapped, ranges);
+        }
+        tree
+    }
+
+    fn build(
+        &mut self,
+        lo: usize,
+        hi: usize,
+        alphas: &[f64],
+        unwrapped: &[f64],
+        ranges: &[Interval],
+    ) -> u32 {
+        let id = self.nodes.len();
+        if lo == hi {
+            self.nodes.push(Node {
+                lo: lo as u32,
+                hi: hi as u32,
+                kids: None,
+                arc: Arc::new(alphas[lo], 0.0),
+                tau: ranges[lo],
+            });
+            return id as u32;
+        }
+        // Placeholder, filled after the children.
+        self.nodes.push(Node {
+            lo: lo as u32,
+            hi: hi as u32,
+            kids: None,
+            arc: Arc::new(0.0, 0.0),
+            tau: ranges[lo],
+        });
+        let mid = lo + (hi - lo) / 2;
+        let l = self.build(lo, mid, alphas, unwrapped, ranges);
+        let r = self.build(mid + 1, hi, alphas, unwrapped, ranges);
+        let (mut umin, mut umax) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &u in &unwrapped[lo..=hi] {
+            umin = umin.min(u);
+            umax = umax.max(u);
+        }
+        let (tl, tr) = (self.nodes[l as usize].tau, self.nodes[r as usize].tau);
+        let node = &mut self.nodes[id];
+        node.kids = Some((l, r));
+        node.arc = Arc::new(umin, umax - umin);
+        node.tau = Interval::new(tl.min.min(tr.min), tl.max.max(tr.max));
+        id as u32
+    }
+}
+
+/// Lemma 1 over arcs: Q of any grasp whose force directions lie in the given arcs is at most
+/// the distance from the origin to the boundary of the convex hull of the arcs' union,
+/// `cos(g/2)` for the widest angular gap g the arcs leave uncovered (0 when g ≥ π: the forces
+/// cannot positively span the plane).
+pub(super) fn arcs_force_bound(arcs: &[Arc; 4]) -> f64 {
+    let mut iv: [(f64, f64); 4] = arcs.map(|a| (a.start.rem_euclid(TAU), a.width));
+    if iv.iter().any(|&(_, w)| w >= TAU) {
+        return 1.0;
+    }
+    iv.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // Sweep [0, 2π) from 0: an arc running past 2π also covers [0, s + w − 2π).
+    let wrapped = iv.iter().fold(0.0f64, |r, &(s, w)| r.max(s + w - TAU));
+    let mut reach = wrapped;
+    let mut gap = 0.0f64;
+    for &(s, w) in &iv {
+        gap = gap.max(s - reach);
+        reach = reach.max(s + w);
+    }
+    // The gap that runs through 2π: from the last coverage to the first (at 0 if wrapped).
+    let first = if wrapped > 0.0 { 0.0 } else { iv[0].0 };
+    gap = gap.max(first + TAU - reach);
+    if gap >= PI {
+        0.0
+    } else if gap <= 0.0 {
+        1.0
+    } else {
+        (0.5 * gap).cos()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::Rng;
+
+    #[test]
+    fn arc_support_is_the_maximum_over_the_arc() {
+        let mut s = Rng::new(77);
+        for _ in 0..3000 {
+            let start = s.unit() * 20.0 - 10.0;
+            let width = if s.unit() < 0.2 {
+                0.0
+            } else {
+                s.unit() * 7.0
+            };
+            let arc = Arc::new(start, width);
+            let phi = s.unit() * TAU;
+            let r = 0.1 + s.unit() * 3.0;
+            let (ux, uy) = (r * phi.cos(), r * phi.sin());
+            let h = arc.support(ux, uy);
+            let mut sampled = f64::NEG_INFINITY;
+            for k in 0..=400 {
+                let a = start + width.min(TAU) * k as f64 / 400.0;
+                sampled = sampled.max(ux * a.cos() + uy * a.sin());
+            }
+            // Never below any point of the arc, and close to the sampled maximum.
+            assert!(h >= sampled - 1e-12, "{h} < {sampled}");
+            assert!(h <= sampled + r * 1e-4, "{h} vs {sampled}");
+        }
+    }
+
+    #[test]
+    fn arcs_force_bound_matches_points() {
+        // Four single directions: the bound is Q_f of eq. (12).
+        let mut s = Rng::new(78);
+        for _ in 0..2000 {
+            let alphas: [f64; 4] = std::array::from_fn(|_| s.unit() * TAU);
+            let arcs = alphas.map(|a| Arc::new(a, 0.0));
+            let qf = crate::method::force::ForceSpace::new(&alphas).q_f;
+            assert!((arcs_force_bound(&arcs) - qf).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn tree_nodes_contain_their_edges() {
+        let mut s = Rng::new(79);
+        let m = 37;
+        let alphas: Vec<f64> = (0..m).map(|_| s.unit() * TAU).collect();
+        let ranges: Vec<Interval> = (0..m)
+            .map(|_| {
+                let a = s.unit() - 0.5;
+                Interval::new(a, a + s.unit())
+            })
+            .collect();
+        let t = Tree::new(&alphas, &ranges);
+        assert_eq!(t.nodes.len(), 2 * m - 1);
+        for n in &t.nodes {
+            for j in n.lo..=n.hi {
+                let j = j as usize;
+                let a = alphas[j];
+                assert!(n.arc.support(a.cos(), a.sin()) >= 1.0 - 1e-12);
+                assert!(n.tau.min <= ranges[j].min && ranges[j].max <= n.tau.max);
+            }
+        }
+    }
+}
