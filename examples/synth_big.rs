@@ -23,7 +23,9 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![100, 1000, 10000];
     }
-    println!("| outline | edges | runs | median time (s) | max time (s) | median boxes | Q (first run) | certified |");
+    println!(
+        "| outline | edges | runs | median time (s) | max time (s) | median boxes | Q (first run) | certified |"
+    );
     println!("|---|---:|---:|---:|---:|---:|---:|---:|");
     for n in sizes {
         for kind in common::OUTLINES {

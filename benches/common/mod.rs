@@ -59,7 +59,9 @@ pub fn outline(kind: &str, n: usize, seed: u64) -> SynthProblem {
     let mut rng = SplitMix::new(seed);
     let tau = std::f64::consts::TAU;
     let v = match kind {
-        "cam" => flatten(&mut rng, n, |a| 1.0 + 0.25 * a.cos() + 0.05 * (2.0 * a).sin()),
+        "cam" => flatten(&mut rng, n, |a| {
+            1.0 + 0.25 * a.cos() + 0.05 * (2.0 * a).sin()
+        }),
         "gear" => flatten(&mut rng, n, |a| 1.0 + 0.06 * (12.0 * a).cos()),
         "star" => flatten(&mut rng, n, |a| 1.0 + 0.3 * (5.0 * a).cos()),
         _ => fillet(n),

@@ -105,7 +105,7 @@ pub fn quality_value(wrenches: &[Wrench]) -> f64 {
 
 /// `min over triple normals ±u of h(u)` and the minimising unit normal; `(0, None)` when no
 /// triple spans a plane.
-fn min_support(pts: &[[f64; 3]]) -> (f64, Option<[f64; 3]>) {
+pub(crate) fn min_support(pts: &[[f64; 3]]) -> (f64, Option<[f64; 3]>) {
     let n = pts.len();
     let mut best = f64::INFINITY;
     let mut best_u = None;

@@ -5,21 +5,22 @@
 //! This module solves it globally, by branch and bound, and proves the answer to a tolerance.
 //! The method and its proofs are in `docs/synthesis.md`; in short:
 //!
-//! 1. **Edge multisets, ordered by Q_f.** Q_f (eq. (12)) depends only on the four edges'
-//!    normals, and Q ≤ Q_f (Lemma 1). The multisets of four usable edges (an edge may be used
-//!    twice) are sorted by Q_f; once the best Q found is ≥ the next Q_f, no further multiset can
-//!    win.
-//! 2. **Boxes of positions.** As a contact slides along its edge its wrench moves on a vertical
-//!    segment of (cos α, sin α, τ) space; a box is one τ-interval per finger. Over a box, every
-//!    grasp's polytope lies in the convex hull of the 8 segment ends, so
-//!    `max over the box of Q ≤ Q(conv of the 8 ends)` — an upper bound that tightens as boxes
-//!    shrink ([`box_upper_bound`]).
-//! 3. **Best-first search.** One priority queue holds the boxes of every multiset opened so far,
-//!    by upper bound; the best one is split in two along its widest interval; a box whose bound
-//!    is within `tol` of the best grasp found is dropped. The search stops when neither the queue
-//!    nor the next unopened multiset can beat the best grasp by more than `tol`: then
-//!    `upper_bound − quality ≤ tol` is proven (in floating-point arithmetic).
-//! 4. **Incumbents.** Each box's centre is evaluated, and each multiset's first box is improved
+//! 1. **A hierarchy over the edge sequence.** The usable edges, in boundary order, are the
+//!    leaves of a balanced binary tree whose nodes are runs of consecutive edges, each with an
+//!    arc of normal directions and a (sheared) torque interval that contain all its wrenches
+//!    (`tree.rs`). A box holds, per finger, a run or a τ-interval on one edge; the search
+//!    starts from the whole boundary for every finger and refines to single edges only where
+//!    the bound says a better grasp may be — it never enumerates the C(m+3, 4) edge multisets.
+//! 2. **Bounds.** Over a box, Q ≤ Q_f ≤ the distance from the origin to the hull of the four
+//!    arcs (Lemma 1 over arcs), and Q ≤ max_i h_i(u) for any unit u, with h_i the exact support
+//!    function of a set containing finger i's wrenches. On four single edges this is
+//!    `max over the box of Q ≤ Q(conv of the 8 segment ends)` ([`box_upper_bound`]), and a
+//!    second-order tight linear relaxation (an LP) prunes further.
+//! 3. **Best-first search.** One priority queue holds the boxes by upper bound; the best one
+//!    is split in two across its widest part; a box whose bound is within `tol` of the best
+//!    grasp found is dropped. The search stops when the queue cannot beat the best grasp by more
+//!    than `tol`: then `upper_bound − quality ≤ tol` is proven (in floating-point arithmetic).
+//! 4. **Incumbents.** Each box's centre is evaluated, and every new best is improved
 //!    by coordinate ascent with the paper's one-finger analytic solver ([`crate::method::solver::solve_optimum`]);
 //!    coordinate ascent alone stalls at kinks, which is why it is only a source of incumbents.
 //! 5. **Regions.** Over a box, the *smallest* Q is attained at one of two corners: all fingers at
@@ -29,20 +30,20 @@
 mod lp;
 mod tree;
 use lp::maxmin_affine;
-use tree::{Arc, Node, Tree, arcs_force_bound};
 pub use lp::{LP_MAX_PIVOTS, LpStatus};
+use tree::{Arc, Node, Tree, arcs_force_bound};
 
 use crate::error::{Error, ErrorKind};
 use crate::geometry::polygon::Polygon;
 use crate::interval::Interval;
-use crate::math::{cross3, norm3, sub3};
-use crate::method::quality::quality_value;
+use crate::math::{cross3, force_closure_eps, norm3, sub3, torque_scale};
+use crate::method::quality::{min_support, quality_value};
 use crate::method::solver::solve_optimum;
 use crate::method::wrench::Wrench;
 use crate::problem::FourthFinger;
 use crate::problem::{EdgeTorque, edge_torque};
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 
 /// Slack allowed before the linear relaxation declares a box empty (the relaxation's values are
 /// face-normal lengths times distances, of order 1).
@@ -158,7 +159,8 @@ pub struct SynthResult {
     pub edge_sets: EdgeSets,
     /// Boxes bounded.
     pub boxes: usize,
-    /// The best multisets examined, with the best Q found on each (best first).
+    /// The best edge multisets the search evaluated, with the best Q found on each (best
+    /// first; a multiset's entry is its optimum only if its boxes were refined).
     pub top: Vec<([usize; 4], f64)>,
     /// Independent contact regions, when asked for.
     pub regions: Option<Regions>,
@@ -172,6 +174,8 @@ pub struct SynthResult {
 struct UEdge {
     map: EdgeTorque,
     range: Interval,
+    /// `(cos α, sin α)`, as `Wrench::vector` computes it.
+    force: [f64; 2],
 }
 
 /// `max over the box of Q ≤ Q(conv of the 8 segment ends)`: every grasp in the box has its four
@@ -247,10 +251,12 @@ struct Search<'a> {
     tree: Tree,
     best_q: f64,
     best: Option<Placement>,
-    /// The best Q found on each edge multiset that was examined (reached by an all-single-edge
-    /// box, or sampled).
+    /// The best Q found on each edge multiset the search evaluated a placement of (a box
+    /// centre, a relaxation point or an ascent).
     per_set: HashMap<[usize; 4], f64>,
     /// Multisets reached by an all-single-edge box.
+    visited: HashSet<[usize; 4]>,
+    /// `visited.len()`.
     examined: usize,
     boxes: usize,
     /// The largest bound of any box dropped so far: every grasp in it has Q ≤ this.
@@ -270,10 +276,19 @@ impl Search<'_> {
         set.map(|e| self.edges[e].map.alpha)
     }
 
+    /// Q of a placement: `quality_value` on the edges' precomputed force vectors (the same
+    /// numbers, without recomputing the cosines).
     fn q_at(&self, set: &[usize; 4], tau: &[f64; 4]) -> f64 {
-        let w: [Wrench; 4] =
-            std::array::from_fn(|i| Wrench::new(self.edges[set[i]].map.alpha, tau[i]));
-        quality_value(&w)
+        let pts: [[f64; 3]; 4] = std::array::from_fn(|i| {
+            let f = self.edges[set[i]].force;
+            [f[0], f[1], tau[i]]
+        });
+        let (h, n) = min_support(&pts);
+        if n.is_some() && h > force_closure_eps(torque_scale(tau.iter().copied())) {
+            h
+        } else {
+            0.0
+        }
     }
 
     fn offer(&mut self, set: [usize; 4], tau: [f64; 4], q: f64) {
@@ -298,7 +313,10 @@ impl Search<'_> {
         (0..3).any(|i| {
             let (a, b) = (self.node(&parts[i]), self.node(&parts[i + 1]));
             a.lo > b.hi
-                || (a.is_leaf() && b.is_leaf() && a.lo == b.lo && parts[i].iv.min > parts[i + 1].iv.max)
+                || (a.is_leaf()
+                    && b.is_leaf()
+                    && a.lo == b.lo
+                    && parts[i].iv.min > parts[i + 1].iv.max)
         })
     }
 
@@ -316,21 +334,37 @@ impl Search<'_> {
         if lemma1 <= 0.0 {
             return 0.0;
         }
+        let nodes: [&Node; 4] = std::array::from_fn(|i| self.node(&parts[i]));
         let mut pts = [[0.0f64; 3]; 8];
         for i in 0..4 {
-            let m = arcs[i].mid;
-            pts[2 * i] = [m[0], m[1], parts[i].iv.min];
-            pts[2 * i + 1] = [m[0], m[1], parts[i].iv.max];
+            if nodes[i].is_leaf() {
+                let m = arcs[i].mid;
+                pts[2 * i] = [m[0], m[1], parts[i].iv.min];
+                pts[2 * i + 1] = [m[0], m[1], parts[i].iv.max];
+            } else {
+                pts[2 * i] = nodes[i].samples[0];
+                pts[2 * i + 1] = nodes[i].samples[1];
+            }
         }
         let support = |u: [f64; 3]| -> f64 {
             let mut h = f64::NEG_INFINITY;
             for i in 0..4 {
-                let t = (u[2] * parts[i].iv.min).max(u[2] * parts[i].iv.max);
-                h = h.max(arcs[i].support(u[0], u[1]) + t);
+                let v = if nodes[i].is_leaf() {
+                    let t = (u[2] * parts[i].iv.min).max(u[2] * parts[i].iv.max);
+                    arcs[i].support(u[0], u[1]) + t
+                } else {
+                    nodes[i].support(u)
+                };
+                h = h.max(v);
             }
             h
         };
-        let mut best = lemma1;
+        // The candidate directions: triple normals of the 8 points, ranked by their support
+        // over those points; the exact enclosing support is evaluated for the best few only
+        // (any direction gives a bound; on single edges the 8 points are the whole set, and the
+        // best candidate gives B2 exactly).
+        const KEEP: usize = 6;
+        let mut cand: [([f64; 3], f64); KEEP] = [([0.0; 3], f64::INFINITY); KEEP];
         for a in 0..8 {
             for b in a + 1..8 {
                 let ab = sub3(pts[b], pts[a]);
@@ -341,9 +375,28 @@ impl Search<'_> {
                     if len <= 1e-14 * norm3(ab) * norm3(ac) || len == 0.0 {
                         continue;
                     }
-                    let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
-                    best = best.min(support(u)).min(support([-u[0], -u[1], -u[2]]));
+                    for sg in [1.0, -1.0] {
+                        let u = [sg * nrm[0] / len, sg * nrm[1] / len, sg * nrm[2] / len];
+                        let h = pts
+                            .iter()
+                            .map(|p| u[0] * p[0] + u[1] * p[1] + u[2] * p[2])
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        if h < cand[KEEP - 1].1 {
+                            let mut k = KEEP - 1;
+                            while k > 0 && cand[k - 1].1 > h {
+                                cand[k] = cand[k - 1];
+                                k -= 1;
+                            }
+                            cand[k] = (u, h);
+                        }
+                    }
                 }
+            }
+        }
+        let mut best = lemma1;
+        for (u, h) in cand {
+            if h.is_finite() {
+                best = best.min(support(u));
             }
         }
         best.max(0.0)
@@ -477,7 +530,11 @@ impl Search<'_> {
             }
         };
         let k = (0..4)
-            .max_by(|&a, &b| width(&parts[a]).total_cmp(&width(&parts[b])).then(b.cmp(&a)))
+            .max_by(|&a, &b| {
+                width(&parts[a])
+                    .total_cmp(&width(&parts[b]))
+                    .then(b.cmp(&a))
+            })
             .unwrap_or(0);
         let mut l = *parts;
         let mut r = *parts;
@@ -511,18 +568,18 @@ impl Search<'_> {
             return;
         }
         let all_leaves = parts.iter().all(|p| self.node(p).is_leaf());
-        if all_leaves {
-            let set = parts.map(|p| self.node(&p).lo as usize);
-            if !self.per_set.contains_key(&set) {
-                self.per_set.insert(set, 0.0);
-                self.examined += 1;
-            }
-        }
         let ub = self.bound(&parts).min(parent_ub);
         self.boxes += 1;
         let (set, tau) = self.centre(&parts);
+        let mut first_visit = false;
+        if all_leaves && self.visited.insert(set) {
+            self.examined += 1;
+            first_visit = true;
+        }
         let q = self.q_at(&set, &tau);
-        if q > self.best_q {
+        if q > self.best_q || first_visit {
+            // (A multiset's first box is polished even when it cannot win, so that `top` lists
+            // the best Q found on each multiset examined.)
             // A new incumbent: polish it with the analytic one-finger solver, so that the bound
             // only has to come down to the true optimum, not to a sample.
             self.ascend(set, tau);
@@ -629,6 +686,7 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
             edges.push(UEdge {
                 map,
                 range: map.range(),
+                force: [map.alpha.cos(), map.alpha.sin()],
             });
             edge_ids.push(e);
         }
@@ -649,6 +707,7 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
         best_q: 0.0,
         best: None,
         per_set: HashMap::new(),
+        visited: HashSet::new(),
         examined: 0,
         boxes: 0,
         dropped_bound: 0.0,

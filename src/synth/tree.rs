@@ -20,8 +20,8 @@ pub(super) struct Arc {
     pub start: f64,
     /// The width (≥ 0).
     pub width: f64,
-    a: [f64; 2],
-    b: [f64; 2],
+    pub a: [f64; 2],
+    pub b: [f64; 2],
     /// The unit vector at the arc's middle.
     pub mid: [f64; 2],
 }
@@ -53,7 +53,7 @@ impl Arc {
         if self.width == 0.0 {
             return at_a;
         }
-        let norm = ux.hypot(uy);
+        let norm = (ux * ux + uy * uy).sqrt();
         if self.width >= TAU {
             return norm;
         }
@@ -84,9 +84,55 @@ pub(super) struct Node {
     pub arc: Arc,
     /// Contains every torque the run's usable parts produce.
     pub tau: Interval,
+    /// The shear b: every wrench of the run is `(cos α, sin α, τ' + b (α − c))` with α in the
+    /// arc (unwrapped), c the arc's middle and τ' in [`Node::sheared`].
+    pub shear: f64,
+    /// The range of `τ' = τ − b (α − c)` over the run's segment ends.
+    pub sheared: Interval,
+    /// Two sample wrenches of the run (its first and last edges at their middles), from which
+    /// the bound takes candidate directions.
+    pub samples: [[f64; 3]; 2],
 }
 
 impl Node {
+    /// The exact support function of the sheared prism
+    /// `{(cos α, sin α, τ' + b (α − c)) : α ∈ arc, τ' ∈ sheared}`, which contains every wrench
+    /// of the run: `max over α of [r cos(α − φ) + u_z b (α − c)] + max(u_z τ'_lo, u_z τ'_hi)`,
+    /// where the maximum over the arc is at an end or where `sin(α − φ) = u_z b / r` with
+    /// `cos(α − φ) > 0` (the function's local maxima).
+    pub fn support(&self, u: [f64; 3]) -> f64 {
+        let t = (u[2] * self.sheared.min).max(u[2] * self.sheared.max);
+        // The plain prism arc × tau contains the run too: the smaller support is still a bound.
+        let plain = self.arc.support(u[0], u[1]) + (u[2] * self.tau.min).max(u[2] * self.tau.max);
+        if self.shear == 0.0 {
+            return plain;
+        }
+        // (A shear is only set on arcs narrower than π.)
+        let (a0, a1) = (self.arc.start, self.arc.start + self.arc.width);
+        let c = self.arc.start + 0.5 * self.arc.width;
+        let k = u[2] * self.shear;
+        let (ea, eb) = (self.arc.a, self.arc.b);
+        let mut best = (u[0] * ea[0] + u[1] * ea[1] + k * (a0 - c))
+            .max(u[0] * eb[0] + u[1] * eb[1] + k * (a1 - c));
+        let r2 = u[0] * u[0] + u[1] * u[1];
+        if r2 > k * k {
+            // The stationary direction d = u_xy/r turned by β, sin β = k/r, cos β > 0; the
+            // value there is r cos β + k (α_d − c).
+            let r = r2.sqrt();
+            let (sb, cb) = (k / r, (r2 - k * k).sqrt() / r);
+            let d = [(cb * u[0] - sb * u[1]) / r, (sb * u[0] + cb * u[1]) / r];
+            let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
+            if cross(ea, d) >= 0.0 && cross(d, eb) >= 0.0 {
+                let off = cross(ea, d).atan2(ea[0] * d[0] + ea[1] * d[1]);
+                best = best.max(r * cb + k * (a0 + off - c));
+            }
+        }
+        (best + t).min(plain)
+    }
+}
+
+impl Node {
+    /// One edge.
     pub fn is_leaf(&self) -> bool {
         self.lo == self.hi
     }
@@ -143,6 +189,9 @@ impl Tree {
                 kids: None,
                 arc: Arc::new(alphas[lo], 0.0),
                 tau: ranges[lo],
+                shear: 0.0,
+                sheared: ranges[lo],
+                samples: [[0.0; 3]; 2],
             });
             return id as u32;
         }
@@ -153,6 +202,9 @@ impl Tree {
             kids: None,
             arc: Arc::new(0.0, 0.0),
             tau: ranges[lo],
+            shear: 0.0,
+            sheared: ranges[lo],
+            samples: [[0.0; 3]; 2],
         });
         let mid = lo + (hi - lo) / 2;
         let l = self.build(lo, mid, alphas, unwrapped, ranges);
@@ -163,10 +215,29 @@ impl Tree {
             umax = umax.max(u);
         }
         let (tl, tr) = (self.nodes[l as usize].tau, self.nodes[r as usize].tau);
+        // The shear: the secant slope of τ against the unwrapped direction from the run's
+        // first edge to its last (any slope is valid; this one follows a curve's wrenches).
+        let du = unwrapped[hi] - unwrapped[lo];
+        let mid_tau = |j: usize| 0.5 * (ranges[j].min + ranges[j].max);
+        let shear = if du.abs() > 1e-9 && umax - umin < PI {
+            (mid_tau(hi) - mid_tau(lo)) / du
+        } else {
+            0.0
+        };
+        let c = 0.5 * (umin + umax);
+        let (mut smin, mut smax) = (f64::INFINITY, f64::NEG_INFINITY);
+        for j in lo..=hi {
+            let off = shear * (unwrapped[j] - c);
+            smin = smin.min(ranges[j].min - off);
+            smax = smax.max(ranges[j].max - off);
+        }
         let node = &mut self.nodes[id];
         node.kids = Some((l, r));
         node.arc = Arc::new(umin, umax - umin);
         node.tau = Interval::new(tl.min.min(tr.min), tl.max.max(tr.max));
+        node.shear = shear;
+        node.sheared = Interval::new(smin, smax);
+        node.samples = [lo, hi].map(|j| [alphas[j].cos(), alphas[j].sin(), mid_tau(j)]);
         id as u32
     }
 }
@@ -211,11 +282,7 @@ mod tests {
         let mut s = Rng::new(77);
         for _ in 0..3000 {
             let start = s.unit() * 20.0 - 10.0;
-            let width = if s.unit() < 0.2 {
-                0.0
-            } else {
-                s.unit() * 7.0
-            };
+            let width = if s.unit() < 0.2 { 0.0 } else { s.unit() * 7.0 };
             let arc = Arc::new(start, width);
             let phi = s.unit() * TAU;
             let r = 0.1 + s.unit() * 3.0;
@@ -229,6 +296,53 @@ mod tests {
             // Never below any point of the arc, and close to the sampled maximum.
             assert!(h >= sampled - 1e-12, "{h} < {sampled}");
             assert!(h <= sampled + r * 1e-4, "{h} vs {sampled}");
+        }
+    }
+
+    /// The sheared prism's support is never below any wrench of the run (all segment ends, and
+    /// points inside the segments).
+    #[test]
+    fn node_support_contains_the_run() {
+        let mut s = Rng::new(80);
+        for trial in 0..40 {
+            let m = 64;
+            // A curve-like run (directions turning steadily, torques drifting) or random.
+            let curve = trial % 2 == 0;
+            let alphas: Vec<f64> = (0..m)
+                .map(|j| {
+                    if curve {
+                        (0.05 * j as f64 + 0.01 * s.unit()).rem_euclid(TAU)
+                    } else {
+                        s.unit() * TAU
+                    }
+                })
+                .collect();
+            let ranges: Vec<Interval> = (0..m)
+                .map(|j| {
+                    let a = if curve {
+                        0.02 * j as f64
+                    } else {
+                        s.unit() - 0.5
+                    };
+                    Interval::new(a, a + 0.02 * s.unit())
+                })
+                .collect();
+            let t = Tree::new(&alphas, &ranges);
+            for _ in 0..200 {
+                let u: [f64; 3] = std::array::from_fn(|_| s.unit() * 2.0 - 1.0);
+                for n in &t.nodes {
+                    let h = n.support(u);
+                    for j in n.lo..=n.hi {
+                        let j = j as usize;
+                        let r = ranges[j];
+                        let tau = r.min + s.unit() * r.len();
+                        for tt in [r.min, r.max, tau] {
+                            let v = u[0] * alphas[j].cos() + u[1] * alphas[j].sin() + u[2] * tt;
+                            assert!(v <= h + 1e-12, "{v} > {h}");
+                        }
+                    }
+                }
+            }
         }
     }
 

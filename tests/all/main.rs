@@ -13,5 +13,6 @@ mod props;
 mod rng;
 mod scale;
 mod synth;
+mod synth_big;
 mod synth_cross;
 mod synth_oracle;

@@ -1,0 +1,35 @@
+//! One large outline, for profiling: `cargo run --release --example synth_one -- KIND EDGES [TOL]`
+//! (KIND: cam, gear, star, fillet); prints the result's figures and the time.
+
+use grasp4::synth::{SynthOptions, synthesize};
+use std::time::Instant;
+
+#[path = "../benches/common/mod.rs"]
+mod common;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let kind = a.get(1).map(String::as_str).unwrap_or("cam");
+    let n: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
+    let tol: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(1e-9);
+    let p = common::outline(kind, n, 0xB16_0000);
+    let t = Instant::now();
+    let r = synthesize(
+        &p,
+        &SynthOptions {
+            tol,
+            ..SynthOptions::default()
+        },
+    )
+    .expect("valid problem");
+    println!(
+        "{kind} {n}: Q = {:.12} ub = {:.12} certified = {} boxes = {} examined = {} lp_not_converged = {} in {:.3} s",
+        r.quality,
+        r.upper_bound,
+        r.certified,
+        r.boxes,
+        r.edge_sets.examined,
+        r.lp_not_converged,
+        t.elapsed().as_secs_f64()
+    );
+}
