@@ -470,6 +470,9 @@ pub(super) fn finger(s: &mut Svg, g: &FingerGeometry, label: &str, id: &str, opt
     s.raw("</g>\n");
 }
 
+/// Outlines with more edges than this get labels only on the edges that carry a finger.
+const LABEL_ALL_MAX_EDGES: usize = 100;
+
 pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
     let sol = input.solution;
     let tr = object_fit(pp);
@@ -560,8 +563,22 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
     }
     let pix: Vec<[f64; 2]> = poly.vertices().iter().map(|v| tr.map(*v)).collect();
     // Vertex labels outside, along the outward bisector or turned away from what is there.
-    let mut vertex_pos = Vec::with_capacity(n);
-    for i in 0..n {
+    // On a large outline (a flattened curve) every vertex and edge cannot be labelled legibly,
+    // and placing 2n labels clear of each other is quadratic: label only the edges that carry a
+    // finger, and no vertices.
+    let large = n > LABEL_ALL_MAX_EDGES;
+    let labelled_edges: Vec<usize> = if large {
+        let mut v: Vec<usize> = pp.contacts.iter().map(|ct| ct.edge).collect();
+        v.push(e4);
+        v.sort_unstable();
+        v.dedup();
+        v
+    } else {
+        (0..n).collect()
+    };
+    let labelled_vertices = if large { 0 } else { n };
+    let mut vertex_pos = Vec::with_capacity(labelled_vertices);
+    for i in 0..labelled_vertices {
         let prev = (i + n - 1) % n;
         let ni = poly.inward_normal(i);
         let np = poly.inward_normal(prev);
@@ -584,8 +601,8 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
         vertex_pos.push(q);
     }
     // Edge labels inside the object, at the midpoint or slid along the edge to keep clear.
-    let mut edge_pos = Vec::with_capacity(n);
-    for i in 0..n {
+    let mut edge_pos = Vec::with_capacity(labelled_edges.len());
+    for &i in &labelled_edges {
         let nrm = pdir(poly.inward_normal(i));
         let cands: Vec<[f64; 2]> = [0.5, 0.35, 0.65, 0.2, 0.8]
             .iter()
@@ -593,10 +610,10 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
             .collect();
         let q = obs.place(&cands, 14.0);
         obs.points.push((q, 8.0));
-        edge_pos.push(q);
+        edge_pos.push((i, q));
     }
     s.raw("<g id=\"edge-labels\" font-size=\"13\" fill=\"#555555\" text-anchor=\"middle\">\n");
-    for (i, q) in edge_pos.iter().enumerate() {
+    for (i, q) in &edge_pos {
         s.text(q[0], q[1] + 4.5, "", &format!("e{i}"));
     }
     s.raw("</g>\n");
