@@ -16,5 +16,6 @@ mod rng;
 mod scale;
 mod shell;
 mod synth;
+mod synth_big;
 mod synth_cross;
 mod synth_oracle;
