@@ -251,6 +251,10 @@ struct SolveArgs {
     /// or `.png`, by its extension.
     #[arg(long, value_name = "OUT")]
     plot: Option<PathBuf>,
+    /// Prove the optimum: interval bisection over the whole edge range shows that no τ4 beats
+    /// the reported one by more than eps (adds `verified` to the record).
+    #[arg(long)]
+    verify: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -337,6 +341,7 @@ pub fn run() -> Result<ExitCode> {
                     fourth_edge: args.fourth_edge,
                 },
                 plot: None,
+                verify: args.verify,
             };
             match &args.plot {
                 None => run_task(&task, &args.common),
@@ -479,6 +484,8 @@ struct SolveTask {
     opts: LoadOptions,
     /// `--plot OUT`: the picture of the solution, drawn from the same solve as the record.
     plot: Option<(PathBuf, PictureFormat)>,
+    /// `--verify`: prove the optimum ([`grasp4::method::verify`]).
+    verify: bool,
 }
 
 impl Task for SolveTask {
@@ -499,9 +506,11 @@ impl Task for SolveTask {
             let (holes, _) = drawing::import_info(input.text, input.format);
             write_picture(path, *format, &render_plot(file, &solved, &holes))?;
         }
-        Ok(self
-            .emit
-            .record(out, line, &output::Report::new(file, &solved)))
+        let mut report = output::Report::new(file, &solved);
+        if self.verify {
+            report.verify();
+        }
+        Ok(self.emit.record(out, line, &report))
     }
 }
 

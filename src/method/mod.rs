@@ -8,6 +8,7 @@
 //! | [`cases`] | §III-B, §III-D, Prop. 3 | the four cases and the paper's efficient procedure |
 //! | [`solver`] | §III-B, §III-C | the true global optimum of the fourth finger |
 //! | [`quality`] | eq. (2) | the Ferrari–Canny Q of any set of frictionless wrenches |
+//! | [`verify`] | eq. (2), §III-A | a proof by interval bisection that a fourth finger is optimal |
 //! | [`any_edge`] | §III (re-grasping) | the fourth finger on every edge, ranked |
 
 pub mod any_edge;
@@ -16,4 +17,5 @@ pub mod force;
 pub mod quality;
 pub mod range;
 pub mod solver;
+pub mod verify;
 pub mod wrench;

@@ -3351,3 +3351,30 @@ fn solve_plot_draws_the_solved_record() {
         std::fs::read_to_string(&d).unwrap()
     );
 }
+
+/// `solve --verify` proves every shipped example's optimum (interval bisection over the edge
+/// range: `upper_bound ≤ q_lo + eps`), the record's Q lies in the proven enclosure, τ4 in the
+/// edge range; without `--verify` the record has no `verified` (the goldens above).
+#[test]
+fn solve_verify_proves_every_example() {
+    for p in examples() {
+        let file = rel(&p);
+        let r = run(grasp4().args(["solve", &file, "--verify"]));
+        assert!(matches!(r.code, Some(0 | 1)), "{file}: {}", r.stderr);
+        let v = json(&r.stdout);
+        let ver = &v["verified"];
+        assert_eq!(ver["verified"], true, "{file}: {ver}");
+        let (lo, hi) = (f(&ver["q_enclosure"][0]), f(&ver["q_enclosure"][1]));
+        let q = f(&v["quality"]);
+        assert!(lo <= q && q <= hi, "{file}: {q} not in [{lo}, {hi}]");
+        assert!(
+            f(&ver["upper_bound"]) <= lo + f(&ver["eps"]),
+            "{file}: {ver}"
+        );
+        if v["force_closure"] == true {
+            assert_eq!(ver["tau_in_range"], true, "{file}");
+        }
+        let plain = run(grasp4().args(["solve", &file]));
+        assert!(json(&plain.stdout).get("verified").is_none(), "{file}");
+    }
+}

@@ -15,6 +15,7 @@ use grasp4::method::any_edge::{self, Ranked};
 use grasp4::method::cases::{PaperCandidate, Step};
 use grasp4::method::quality::{self, QualityReport};
 use grasp4::method::solver::{self, Candidate, Outcome, Solution, Source};
+use grasp4::method::verify::{self, Verification};
 use grasp4::method::wrench::Wrench;
 use grasp4::problem::FourthFinger;
 use grasp4::problem::{Contact, PolygonProblem, Prepared};
@@ -488,6 +489,22 @@ struct SolveJson<'r> {
     /// An imported outline's source, units, tolerances and part (`outline = "part.dxf"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     outline: Option<&'r serde_json::Value>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    verified: Option<VerifiedJson>,
+}
+
+/// `verified` (with `--verify`): what the interval bisection proved. Not rounded by
+/// `--precision` (the bounds are the proof's own doubles).
+#[derive(Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+struct VerifiedJson {
+    verified: bool,
+    eps: f64,
+    q_enclosure: [f64; 2],
+    upper_bound: f64,
+    boxes: usize,
+    tau_in_range: Option<bool>,
+    better: Option<f64>,
 }
 
 /// The record of a bad input in a batch.
@@ -621,6 +638,7 @@ pub struct Report<'a> {
     sol: &'a Solution,
     ranking: Option<&'a [Ranked]>,
     outline: Option<&'a serde_json::Value>,
+    verified: Option<Verification>,
 }
 
 impl<'a> Report<'a> {
@@ -639,7 +657,18 @@ impl<'a> Report<'a> {
             sol: &solved.solution,
             ranking: solved.any.as_ref().map(|a| a.ranking.as_slice()),
             outline: loaded.outline.as_ref(),
+            verified: None,
         }
+    }
+
+    /// `--verify`: proves the reported optimum over the whole edge range (the record gains
+    /// `verified`).
+    pub fn verify(&mut self) {
+        self.verified = Some(verify::verify(
+            self.fixed(),
+            self.sol.tau(),
+            self.sol.quality(),
+        ));
     }
 
     /// Proposition 3's case of the optimum (with force closure only).
@@ -770,6 +799,15 @@ impl<'a> Report<'a> {
             },
             ranking: self.ranking.map(|r| SeqJson(r, p)),
             outline: self.outline,
+            verified: self.verified.as_ref().map(|v| VerifiedJson {
+                verified: v.verified,
+                eps: v.eps,
+                q_enclosure: v.q_enclosure,
+                upper_bound: v.upper_bound,
+                boxes: v.boxes,
+                tau_in_range: v.tau_in_range,
+                better: v.better,
+            }),
         };
         let _ = serde_json::to_writer(&mut *out, &rec);
         out.push(b'\n');
