@@ -5,17 +5,27 @@
 //! `h(u) = max_i u·w_i`, `Q = max(0, min over unit u of h(u))`: for every unit `u`,
 //! `h(u) ≥ r` (the inscribed ball lies in the polytope), with equality at facet normals.
 //!
-//! The evaluator below uses that identity without building a hull: it takes the normals of all
-//! non-degenerate triples of wrenches (every facet normal is among them), both signs, and
-//! returns the smallest support value. A triple that is not a facet only yields a larger value,
-//! so no orientation or visibility test is needed, and coplanar or collinear sets, repeated
-//! contacts and flat polytopes give a correct 0 rather than a hull error: if all wrenches lie in
-//! one plane, one of the two normals of that plane has `h ≤ 0`.
+//! The evaluator builds the exact convex hull of the wrenches ([`crate::method::hull`], exact
+//! predicates, expected O(n log n)) and takes the smallest signed distance of a facet plane
+//! from the origin. Which face is reported, and the doubles of Q, are those of the O(n⁴)
+//! evaluation that preceded it (the smallest support value `h(u)` over the normals of all
+//! non-degenerate triples, both signs; kept as the test oracle in `tests/all/quality_hull.rs`):
+//! only triples of points within the face tolerance of the nearest facet plane can bind up to
+//! rounding, and when they are few they are enumerated in the same order with the same
+//! arithmetic, so a tie between symmetric faces is broken the same way. Coplanar or collinear
+//! sets, repeated contacts and flat polytopes give a correct 0 rather than a hull error: a flat
+//! set reports its plane with the normal of smaller support (`h ≤ 0`).
 //!
-//! Cost: O(n⁴) for n wrenches (4 triples × 2 signs × 4 dot products for a four-finger grasp).
+//! Without force closure the reported face is a hull facet whose plane separates the origin
+//! from the polytope (or passes through it) — the facet with the smallest signed offset. (The
+//! triple enumeration could report a non-facet triple there, such as a single vertex; both
+//! give Q = 0.)
+//!
+//! Cost: O(n log n) expected for n wrenches (`docs/performance.md`: 10⁴ fingers in a few ms).
 
 use crate::math::{cross3, dot3, force_closure_eps, norm3, sub3, torque_scale};
 use crate::method::force::ForceSpace;
+use crate::method::hull::Hull;
 use crate::method::wrench::Wrench;
 
 /// Q and where it is attained.
@@ -59,9 +69,24 @@ pub struct QualityReport {
 /// ```
 #[must_use]
 pub fn quality(wrenches: &[Wrench]) -> QualityReport {
+    report(wrenches, min_support)
+}
+
+/// [`quality`] evaluated through the convex hull even for a few wrenches (where [`quality`]
+/// enumerates the triples): for the tests that check the hull against the enumeration.
+#[doc(hidden)]
+#[must_use]
+pub fn quality_by_hull(wrenches: &[Wrench]) -> QualityReport {
+    report(wrenches, min_support_hull)
+}
+
+type MinSupport = fn(&[[f64; 3]], f64) -> (f64, Option<[f64; 3]>);
+
+fn report(wrenches: &[Wrench], min_support: MinSupport) -> QualityReport {
     let pts: Vec<[f64; 3]> = wrenches.iter().map(|w| w.vector()).collect();
     let q_f = ForceSpace::new(&wrenches.iter().map(|w| w.alpha).collect::<Vec<_>>()).q_f;
-    let (h, normal) = min_support(&pts);
+    let eps = force_closure_eps(torque_scale(wrenches.iter().map(|w| w.tau)));
+    let (h, normal) = min_support(&pts, eps);
     let Some(u) = normal else {
         return QualityReport {
             quality: 0.0,
@@ -80,7 +105,6 @@ pub fn quality(wrenches: &[Wrench]) -> QualityReport {
         .filter(|(_, p)| dot3(u, **p) >= h - tol)
         .map(|(i, _)| i)
         .collect();
-    let eps = force_closure_eps(torque_scale(wrenches.iter().map(|w| w.tau)));
     let quality = if h > eps { h } else { 0.0 };
     QualityReport {
         quality,
@@ -92,54 +116,223 @@ pub fn quality(wrenches: &[Wrench]) -> QualityReport {
 }
 
 /// Just the number: `quality(w).quality`.
+///
+/// # Performance
+/// Expected O(n log n) for n wrenches (the hull); four wrenches cost a few orientation tests.
 #[must_use]
 pub fn quality_value(wrenches: &[Wrench]) -> f64 {
     let pts: Vec<[f64; 3]> = wrenches.iter().map(|w| w.vector()).collect();
-    let (h, n) = min_support(&pts);
-    if n.is_some() && h > force_closure_eps(torque_scale(wrenches.iter().map(|w| w.tau))) {
-        h
-    } else {
-        0.0
-    }
+    let eps = force_closure_eps(torque_scale(wrenches.iter().map(|w| w.tau)));
+    let (h, n) = min_support(&pts, eps);
+    if n.is_some() && h > eps { h } else { 0.0 }
 }
 
-/// `min over triple normals ±u of h(u)` and the minimising unit normal; `(0, None)` when no
-/// triple spans a plane.
-pub(crate) fn min_support(pts: &[[f64; 3]]) -> (f64, Option<[f64; 3]>) {
-    let n = pts.len();
-    let mut best = f64::INFINITY;
-    let mut best_u = None;
-    for a in 0..n {
-        for b in a + 1..n {
-            let ab = sub3(pts[b], pts[a]);
-            for c in b + 1..n {
-                let nrm = cross3(ab, sub3(pts[c], pts[a]));
-                let len = norm3(nrm);
-                // A degenerate (collinear) triple spans no plane; relative test on the edge sizes.
-                let size = norm3(ab) * norm3(sub3(pts[c], pts[a]));
-                if len <= 1e-14 * size || len == 0.0 {
-                    continue;
-                }
-                let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
-                for sgn in [1.0, -1.0] {
-                    let v = [sgn * u[0], sgn * u[1], sgn * u[2]];
-                    let h = pts
-                        .iter()
-                        .map(|p| dot3(v, *p))
-                        .fold(f64::NEG_INFINITY, f64::max);
-                    if h < best {
-                        best = h;
-                        best_u = Some(v);
-                    }
+/// The old-style support value of the triple `a < b < c` (indices ascending): the unit normal of
+/// `(p_b − p_a) × (p_c − p_a)` with both signs, each with `h(u) = max_i u·p_i` over all points,
+/// the smaller first (`+` on a tie); `None` for a (nearly) collinear triple. This is the exact
+/// arithmetic of the O(n⁴) enumeration that preceded the hull, so that on the triples that can
+/// bind the two give the same doubles.
+fn triple_support(pts: &[[f64; 3]], a: usize, b: usize, c: usize) -> Option<(f64, [f64; 3])> {
+    let ab = sub3(pts[b], pts[a]);
+    let nrm = cross3(ab, sub3(pts[c], pts[a]));
+    let len = norm3(nrm);
+    // A degenerate (collinear) triple spans no plane; relative test on the edge sizes.
+    let size = norm3(ab) * norm3(sub3(pts[c], pts[a]));
+    if len <= 1e-14 * size || len == 0.0 || !len.is_finite() {
+        return None;
+    }
+    let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
+    let mut best: Option<(f64, [f64; 3])> = None;
+    for sgn in [1.0, -1.0] {
+        let v = [sgn * u[0], sgn * u[1], sgn * u[2]];
+        let h = support(pts, v);
+        if best.is_none_or(|(b, _)| h < b) {
+            best = Some((h, v));
+        }
+    }
+    best
+}
+
+/// `h(u) = max_i u·p_i`.
+fn support(pts: &[[f64; 3]], u: [f64; 3]) -> f64 {
+    pts.iter()
+        .map(|p| dot3(u, *p))
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The smallest [`triple_support`] over the triples of `idx` (ascending), lexicographically
+/// first on a tie.
+fn min_over_triples(pts: &[[f64; 3]], idx: &[usize]) -> Option<(f64, [f64; 3])> {
+    let mut best: Option<(f64, [f64; 3])> = None;
+    for (i, &a) in idx.iter().enumerate() {
+        for (j, &b) in idx.iter().enumerate().skip(i + 1) {
+            for &c in &idx[j + 1..] {
+                if let Some((h, v)) = triple_support(pts, a, b, c)
+                    && best.is_none_or(|(b, _)| h < b)
+                {
+                    best = Some((h, v));
                 }
             }
         }
     }
-    if best_u.is_none() {
-        (0.0, None)
+    best
+}
+
+/// Up to this many wrenches [`min_support`] enumerates all triples instead of building the hull
+/// (4 fingers: 4 triples; 12: 220).
+const SMALL: usize = 12;
+
+/// Work (dot products) below which the binding face is settled by enumerating the triples of
+/// the points near it, as the O(n⁴) evaluation did over all triples.
+const ENUMERATION_WORK: usize = 2_000_000;
+
+/// `min over facet planes of the signed distance` of the exact hull (Q when the origin is
+/// inside), and the outward unit normal of the minimising face; `(0, None)` when the points
+/// span no plane. `eps` is the force-closure threshold on Q.
+///
+/// Which facet: the hull's facets with an offset within the face tolerance of the smallest are
+/// candidates; the points within that tolerance of the nearest plane, and the candidates'
+/// vertices, are the only ones whose triples can bind up to rounding, and when they are few
+/// they are enumerated as [`triple_support`] does (so a tie between symmetric faces is broken
+/// as before: the lexicographically first triple). A flat set (all points on one plane) gives
+/// the plane's normal with the sign of smaller support (`h ≤ 0`: no force closure).
+pub(crate) fn min_support(pts: &[[f64; 3]], eps: f64) -> (f64, Option<[f64; 3]>) {
+    // Up to SMALL points the exact enumeration of every triple (O(n⁴), the evaluation that
+    // preceded the hull) is cheap and has no failure mode of its own: the hull serves the
+    // grasps with many fingers, which the enumeration could not evaluate in reasonable time.
+    if pts.len() <= SMALL {
+        let all: Vec<usize> = (0..pts.len()).collect();
+        match min_over_triples(pts, &all) {
+            Some((h, u)) => (h, Some(u)),
+            None => (0.0, None),
+        }
     } else {
-        (best, best_u)
+        min_support_hull(pts, eps)
     }
+}
+
+/// [`min_support`] through the hull, whatever the number of points.
+fn min_support_hull(pts: &[[f64; 3]], eps: f64) -> (f64, Option<[f64; 3]>) {
+    let n = pts.len();
+    let size = pts.iter().map(|p| norm3(*p)).fold(1.0, f64::max);
+    let found = match Hull::new(pts) {
+        Hull::Degenerate => None,
+        Hull::Unreliable => {
+            // Non-finite or astronomically scaled coordinates: the enumeration when it is
+            // affordable (it needs no exact predicate), else no face.
+            let all: Vec<usize> = (0..n).collect();
+            let triples = n * n.saturating_sub(1) * n.saturating_sub(2) / 6;
+            if triples.saturating_mul(n) <= ENUMERATION_WORK
+                && pts.iter().flatten().all(|x| x.is_finite())
+            {
+                min_over_triples(pts, &all)
+            } else {
+                None
+            }
+        }
+        Hull::Plane([a, b, c]) => {
+            let all: Vec<usize> = (0..n).collect();
+            let triples = n * n.saturating_sub(1) * n.saturating_sub(2) / 6;
+            if triples.saturating_mul(n) <= ENUMERATION_WORK {
+                min_over_triples(pts, &all)
+            } else {
+                let mut t = [a, b, c];
+                t.sort_unstable();
+                triple_support(pts, t[0], t[1], t[2]).or_else(|| plane_support(pts, a, b, c))
+            }
+        }
+        Hull::Solid(facets) => {
+            // Outward unit normals and offsets (from the facet's own vertices).
+            let faces: Vec<([usize; 3], [f64; 3], f64)> = facets
+                .iter()
+                .filter_map(|&f| {
+                    let (u, d) = facet_plane(pts, f)?;
+                    Some((f, u, d))
+                })
+                .collect();
+            let Some(&(_, u0, m)) = faces.iter().min_by(|x, y| x.2.total_cmp(&y.2)) else {
+                return (0.0, None);
+            };
+            let tol = 1e-9 * m.abs() + 64.0 * f64::EPSILON * size;
+            let cands: Vec<&([usize; 3], [f64; 3], f64)> =
+                faces.iter().filter(|x| x.2 <= m + tol).collect();
+            // The points on (within `tol` of) the candidate planes: the facets' vertices, and
+            // repeated or coplanar points that the hull did not need as vertices.
+            let mut near: Vec<usize> = if cands.len().saturating_mul(n) <= ENUMERATION_WORK {
+                (0..n)
+                    .filter(|&i| cands.iter().any(|x| dot3(x.1, pts[i]) >= x.2 - tol))
+                    .collect()
+            } else {
+                (0..n).filter(|&i| dot3(u0, pts[i]) >= m - tol).collect()
+            };
+            near.extend(cands.iter().flat_map(|x| x.0));
+            near.sort_unstable();
+            near.dedup();
+            let k = near.len();
+            let triples = k * k.saturating_sub(1) * k.saturating_sub(2) / 6;
+            if m > eps && triples.saturating_mul(n) <= ENUMERATION_WORK {
+                min_over_triples(pts, &near)
+            } else {
+                // No force closure (the face must be a facet, which separates the origin), or
+                // many faces tie (a symmetric grasp of many fingers): the candidate facets, by
+                // their sorted vertex triple, each with its support over all points when that
+                // is affordable.
+                let exact = cands.len().saturating_mul(n) <= ENUMERATION_WORK;
+                let mut best: Option<([usize; 3], f64, [f64; 3])> = None;
+                for &&(f, u, d) in &cands {
+                    let mut t = f;
+                    t.sort_unstable();
+                    let h = if exact { support(pts, u) } else { d };
+                    if best.is_none_or(|(bt, bh, _)| h < bh || (h == bh && t < bt)) {
+                        best = Some((t, h, u));
+                    }
+                }
+                best.map(|(_, h, u)| (h, u))
+            }
+        }
+    };
+    match found {
+        Some((h, u)) => (h, Some(u)),
+        None => (0.0, None),
+    }
+}
+
+/// The outward unit normal of a hull facet (vertices counter-clockwise from outside), computed
+/// from its vertices in ascending index order as [`triple_support`] does, and its offset (the
+/// largest of the vertices' dot products). `None` when the rounded normal vanishes.
+fn facet_plane(pts: &[[f64; 3]], f: [usize; 3]) -> Option<([f64; 3], f64)> {
+    let mut t = f;
+    t.sort_unstable();
+    // Sorting is an even permutation (a rotation) or odd (one swap) of the facet's order.
+    let even = (f[0] == t[0] && f[1] == t[1])
+        || (f[1] == t[0] && f[2] == t[1])
+        || (f[2] == t[0] && f[0] == t[1]);
+    let nrm = cross3(sub3(pts[t[1]], pts[t[0]]), sub3(pts[t[2]], pts[t[0]]));
+    let len = norm3(nrm);
+    if len == 0.0 || !len.is_finite() {
+        return None;
+    }
+    let s = if even { 1.0 } else { -1.0 } / len;
+    let u = [s * nrm[0], s * nrm[1], s * nrm[2]];
+    let d = t
+        .iter()
+        .map(|&i| dot3(u, pts[i]))
+        .fold(f64::NEG_INFINITY, f64::max);
+    Some((u, d))
+}
+
+/// A flat set's plane through `a, b, c` without the collinearity threshold of
+/// [`triple_support`] (the hull found the three exactly non-collinear).
+fn plane_support(pts: &[[f64; 3]], a: usize, b: usize, c: usize) -> Option<(f64, [f64; 3])> {
+    let nrm = cross3(sub3(pts[b], pts[a]), sub3(pts[c], pts[a]));
+    let len = norm3(nrm);
+    if len == 0.0 || !len.is_finite() {
+        return None;
+    }
+    let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
+    let neg = [-u[0], -u[1], -u[2]];
+    let (hp, hn) = (support(pts, u), support(pts, neg));
+    Some(if hn < hp { (hn, neg) } else { (hp, u) })
 }
 
 #[cfg(test)]

@@ -283,12 +283,9 @@ impl Search<'_> {
             let f = self.edges[set[i]].force;
             [f[0], f[1], tau[i]]
         });
-        let (h, n) = min_support(&pts);
-        if n.is_some() && h > force_closure_eps(torque_scale(tau.iter().copied())) {
-            h
-        } else {
-            0.0
-        }
+        let eps = force_closure_eps(torque_scale(tau.iter().copied()));
+        let (h, n) = min_support(&pts, eps);
+        if n.is_some() && h > eps { h } else { 0.0 }
     }
 
     fn offer(&mut self, set: [usize; 4], tau: [f64; 4], q: f64) {

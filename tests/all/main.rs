@@ -12,6 +12,7 @@ mod oracle;
 mod paper;
 mod plot;
 mod props;
+mod quality_hull;
 mod rng;
 mod scale;
 mod shell;
