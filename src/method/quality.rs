@@ -105,6 +105,25 @@ fn report(wrenches: &[Wrench], min_support: MinSupport) -> QualityReport {
         .filter(|(_, p)| dot3(u, **p) >= h - tol)
         .map(|(i, _)| i)
         .collect();
+    // Lemma 1 (Q ≤ Q_f) decides where the hull's rounding cannot: forces that do not
+    // positively span the plane give no force closure, whatever h says (found by fuzzing on
+    // slivers 1e-42 thick; `quality_value` does not compute Q_f and lacks this net).
+    let h = if q_f <= eps {
+        h.min(0.0)
+    } else if h > q_f * (1.0 + 1e-9) + eps {
+        // Lemma 1 violated: the hull's choice is wrong; the enumeration decides when it is
+        // affordable, else no force closure is claimed.
+        let n = pts.len();
+        let triples = n * n.saturating_sub(1) * n.saturating_sub(2) / 6;
+        if triples.saturating_mul(n) <= ENUMERATION_WORK {
+            let all: Vec<usize> = (0..n).collect();
+            min_over_triples(&pts, &all).map_or(0.0, |(h, _)| h.min(q_f))
+        } else {
+            0.0
+        }
+    } else {
+        h
+    };
     let quality = if h > eps { h } else { 0.0 };
     QualityReport {
         quality,
@@ -182,6 +201,10 @@ fn min_over_triples(pts: &[[f64; 3]], idx: &[usize]) -> Option<(f64, [f64; 3])> 
 /// (4 fingers: 4 triples; 12: 220).
 const SMALL: usize = 12;
 
+/// Coordinates smaller than this are taken as 0 and larger than its inverse leave the hull to
+/// the enumeration (see [`min_support`]).
+const SNAP: f64 = 1e-60;
+
 /// Work (dot products) below which the binding face is settled by enumerating the triples of
 /// the points near it, as the O(n⁴) evaluation did over all triples.
 const ENUMERATION_WORK: usize = 2_000_000;
@@ -213,9 +236,26 @@ pub(crate) fn min_support(pts: &[[f64; 3]], eps: f64) -> (f64, Option<[f64; 3]>)
 
 /// [`min_support`] through the hull, whatever the number of points.
 fn min_support_hull(pts: &[[f64; 3]], eps: f64) -> (f64, Option<[f64; 3]>) {
+    // The exact predicates are exact only while their products neither underflow nor
+    // overflow: coordinates below SNAP in magnitude are set to 0 (a move of at most
+    // √3·SNAP, and Q is 1-Lipschitz in the wrenches, far below EPS_Q_RESOLUTION), and
+    // coordinates above 1/SNAP make the hull unreliable (the enumeration takes over when it
+    // is affordable). Found by fuzzing: a sine of 1e-309 made the hull lose its flat faces
+    // and Q come out 0.21 for a set 4e-16 thick.
+    let snapped: Vec<[f64; 3]> = pts
+        .iter()
+        .map(|p| p.map(|x| if x.abs() < SNAP { 0.0 } else { x }))
+        .collect();
+    let pts = &snapped[..];
     let n = pts.len();
     let size = pts.iter().map(|p| norm3(*p)).fold(1.0, f64::max);
-    let found = match Hull::new(pts) {
+    let huge = pts.iter().flatten().any(|x| x.abs() > 1.0 / SNAP);
+    let hull = if huge {
+        Hull::Unreliable
+    } else {
+        Hull::new(pts)
+    };
+    let found = match hull {
         Hull::Degenerate => None,
         Hull::Unreliable => {
             // Non-finite or astronomically scaled coordinates: the enumeration when it is
@@ -290,6 +330,24 @@ fn min_support_hull(pts: &[[f64; 3]], eps: f64) -> (f64, Option<[f64; 3]>) {
                 best.map(|(_, h, u)| (h, u))
             }
         }
+    };
+    // A theorem bounds Q: every wrench has |τ| ≤ T, so the polytope lies in the slab |τ| ≤ T
+    // and h(±e_τ) ≤ T. A larger value means the hull's rounded facet normals misled the choice
+    // (slivers thinner than the rounding of their normals; found by fuzzing): the enumeration
+    // decides when affordable, else no face is claimed (Q = 0, conservative).
+    let t = pts.iter().map(|p| p[2].abs()).fold(0.0, f64::max);
+    let cap = t * (1.0 + 1e-9) + 64.0 * f64::EPSILON * size;
+    let found = match found {
+        Some((h, _)) if h > cap => {
+            let all: Vec<usize> = (0..n).collect();
+            let triples = n * n.saturating_sub(1) * n.saturating_sub(2) / 6;
+            if triples.saturating_mul(n) <= ENUMERATION_WORK {
+                min_over_triples(pts, &all).filter(|&(h, _)| h <= cap)
+            } else {
+                None
+            }
+        }
+        f => f,
     };
     match found {
         Some((h, u)) => (h, Some(u)),

@@ -31,7 +31,7 @@ use crate::problem::FourthFinger;
 pub const VERIFY_REL: f64 = 1e-9;
 
 /// At most this many boxes are evaluated (a few hundred suffice on the shipped examples).
-pub const MAX_BOXES: usize = 200_000;
+pub const MAX_BOXES: usize = 50_000;
 
 /// What [`verify`] proved.
 #[derive(Debug, Clone, PartialEq)]

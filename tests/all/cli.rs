@@ -3378,3 +3378,31 @@ fn solve_verify_proves_every_example() {
         assert!(json(&plain.stdout).get("verified").is_none(), "{file}");
     }
 }
+
+/// Hostile input: a 10⁶-deep TOML array and JSON array are refused at once with a parser
+/// message, exit 2, no stack overflow (the readers' recursion limits).
+#[test]
+fn deeply_nested_arrays_are_refused() {
+    let depth = 1_000_000;
+    let toml = format!("vertices = {}{}\n", "[".repeat(depth), "]".repeat(depth));
+    let r = quality_text("deep.toml", &toml, &[]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("deep.toml") && r.stderr.contains("recursion"),
+        "{}",
+        r.stderr
+    );
+    let json_text = format!(
+        "{{\"vertices\": {}{}}}\n",
+        "[".repeat(depth),
+        "]".repeat(depth)
+    );
+    let r = quality_text("deep.json", &json_text, &[]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("deep.json") && r.stderr.contains("line 1"),
+        "{}",
+        r.stderr
+    );
+    assert!(!r.stderr.contains("panicked") && !r.stderr.contains("overflow"));
+}

@@ -267,3 +267,34 @@ fn quality_of_a_hundred_thousand_fingers_runs() {
         "{r:?}"
     );
 }
+
+/// Found by fuzzing (fuzz/fuzz_targets/quality.rs, Lemma 1 violated): sets a few 1e-16 or
+/// 1e-42 thick, with a sine of 1e-309, made the hull's rounded facet normals pick a sliver, and
+/// Q came out 0.21 and 0.65 where Lemma 1 (Q ≤ Q_f = 0 here) gives no force closure. The old
+/// enumeration gets the second wrong too (0.65), so the check is Lemma 1 and the torque slab.
+#[test]
+fn regression_fuzz_thin_sets_with_subnormal_coordinates() {
+    let cases: [&[(f64, f64)]; 2] = [
+        &[
+            (2.78134232313392e-309, 1.344969486303804e-284),
+            (-9.94889306430788e86, 4.409984364509984e-16),
+            (-5.197707559415549e285, 4.6017816251968604e-91),
+            (8.0828118997419415e-19, 4.4852701469234316e-91),
+            (2.1219309285e-314, 0.0),
+        ],
+        &[
+            (-1.4922280788188673e306, -2.705448003040171e-11),
+            (1.0410273767909756e-42, 1.0656458005731587e-42),
+            (1.0410273767908727e-42, 8.968310178884812e-44),
+            (1.390654846773993e-309, 0.0),
+        ],
+    ];
+    for c in cases {
+        let w: Vec<Wrench> = c.iter().map(|&(a, t)| Wrench::new(a % 7.0, t)).collect();
+        let r = quality(&w);
+        assert!(r.quality <= r.q_f + 1e-12, "Lemma 1: {r:?}");
+        let t = w.iter().map(|x| x.tau.abs()).fold(0.0, f64::max);
+        assert!(r.quality <= t, "outside the torque slab: {r:?}");
+        assert_eq!((r.quality, r.force_closure), (0.0, false), "{r:?}");
+    }
+}
