@@ -610,18 +610,23 @@ impl Task for SynthTask {
     }
 }
 
-/// The SVG of one solved `solve` problem (single fourth edge; with `"any"`, the winning edge).
-/// It draws the solution it is given: rendering never solves.
-fn render_plot(file: &str, solved: &output::Solved, holes: &[Vec<[f64; 2]>]) -> String {
-    use grasp4::plot::{PlotInput, PolygonPlot, render};
-    let loaded = solved.loaded;
-    let title = loaded.name.clone().unwrap_or_else(|| {
+/// A picture's title: the problem's `name`, else the file's stem.
+fn plot_title(name: Option<&str>, file: &str) -> String {
+    name.map(str::to_string).unwrap_or_else(|| {
         std::path::Path::new(file)
             .file_stem()
             .and_then(|s| s.to_str())
             .unwrap_or(file)
             .to_string()
-    });
+    })
+}
+
+/// The SVG of one solved `solve` problem (single fourth edge; with `"any"`, the winning edge).
+/// It draws the solution it is given: rendering never solves.
+fn render_plot(file: &str, solved: &output::Solved, holes: &[Vec<[f64; 2]>]) -> String {
+    use grasp4::plot::{PlotInput, PolygonPlot, render};
+    let loaded = solved.loaded;
+    let title = plot_title(loaded.name.as_deref(), file);
     match (solved.prepared(), &loaded.kind) {
         (Some((problem, prep)), _) => render(&PlotInput {
             title: &title,
@@ -833,13 +838,7 @@ fn plot_synth(
             normal: [c.alpha.cos(), c.alpha.sin()],
         })
         .collect();
-    let title = loaded.name.clone().unwrap_or_else(|| {
-        std::path::Path::new(file)
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or(file)
-            .to_string()
-    });
+    let title = plot_title(loaded.name.as_deref(), file);
     let grasp = if result.force_closure {
         format!(
             "synth: Q = {:.4} (proven bound {:.4})",
