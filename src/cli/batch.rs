@@ -95,7 +95,7 @@ pub struct Settings {
     /// `--summary`.
     pub summary: bool,
     /// Format of standard input (`-`) as a file.
-    pub stdin_format: InputFormat,
+    pub stdin_format: Option<InputFormat>,
 }
 
 /// Lines of a JSON Lines file solved together (then written, then the next chunk is read).
@@ -384,20 +384,31 @@ fn expand(args: &[PathBuf]) -> Vec<Source> {
     sources
 }
 
-pub(crate) fn read_source(path: &Path, stdin_format: InputFormat) -> Result<(String, InputFormat)> {
+/// The text of one input and its format: `--input-format` when given (for any input), else a
+/// file's extension, else the content ([`InputFormat::sniff`]); a byte-order mark is dropped.
+pub(crate) fn read_source(path: &Path, flag: Option<InputFormat>) -> Result<(String, InputFormat)> {
     if path.as_os_str() == "-" {
         let mut s = String::new();
         std::io::stdin()
             .read_to_string(&mut s)
             .context("cannot read standard input")?;
-        return Ok((s, stdin_format));
+        let s = strip_bom(s);
+        let format = flag.unwrap_or_else(|| InputFormat::sniff(&s));
+        return Ok((s, format));
+    }
+    if !path.exists() {
+        anyhow::bail!("no such file or directory");
     }
     // A drawing is the polygon `grasp4 outline` prints (no fingers).
     if super::drawing::is_drawing(path) {
         return Ok((super::drawing::drawing_as_problem(path)?, InputFormat::Toml));
     }
-    let format = InputFormat::from_path(path)?;
-    let text = std::fs::read_to_string(path).context("cannot read file")?;
+    let text = strip_bom(std::fs::read_to_string(path).context("cannot read file")?);
+    // The extension decides; another extension is read by its content.
+    let format = match flag {
+        Some(f) => f,
+        None => InputFormat::from_path(path).unwrap_or_else(|_| InputFormat::sniff(&text)),
+    };
     // `outline = "part.dxf"`: the drawing's polygon in place of `vertices`.
     if text.contains("outline")
         && let Some(t) = super::drawing::expand_outline(&text, format == InputFormat::Json, path)?
@@ -405,6 +416,14 @@ pub(crate) fn read_source(path: &Path, stdin_format: InputFormat) -> Result<(Str
         return Ok((t, InputFormat::Toml));
     }
     Ok((text, format))
+}
+
+/// A UTF-8 byte-order mark (some Windows editors write one) is not part of the text.
+fn strip_bom(s: String) -> String {
+    match s.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => s,
+    }
 }
 
 fn pool(jobs: usize) -> Result<rayon::ThreadPool> {

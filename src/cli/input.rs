@@ -28,6 +28,16 @@ pub enum InputFormat {
 }
 
 impl InputFormat {
+    /// From the text itself, for a file whose extension says neither: a JSON problem is an
+    /// object, so its first non-blank character is `{`; a TOML file never starts with one.
+    pub fn sniff(text: &str) -> Self {
+        if text.trim_start().starts_with('{') {
+            InputFormat::Json
+        } else {
+            InputFormat::Toml
+        }
+    }
+
     /// From a file's extension.
     pub fn from_path(path: &Path) -> Result<Self> {
         match path.extension().and_then(|e| e.to_str()) {

@@ -227,9 +227,10 @@ struct Common {
     /// Round every number in the output to N decimals (for golden files).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(0..=17))]
     precision: Option<u32>,
-    /// Format of standard input (`-`); files use their extension.
-    #[arg(long, value_enum, default_value_t = InputFormat::Toml)]
-    input_format: InputFormat,
+    /// Input format, for every input (default: a file's extension, else its content — JSON
+    /// when it starts with `{`, TOML otherwise; standard input by its content).
+    #[arg(long, value_enum)]
+    input_format: Option<InputFormat>,
     /// Worker threads (default: all cores). The output does not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=4096))]
     jobs: Option<u64>,
@@ -313,9 +314,9 @@ struct PlotArgs {
     /// Picture format; must agree with OUT's extension (needed only for `-o -`).
     #[arg(long, value_enum)]
     format: Option<PictureFormat>,
-    /// Format of standard input (`-`).
-    #[arg(long, value_enum, default_value_t = InputFormat::Toml)]
-    input_format: InputFormat,
+    /// Input format (default: the file's extension, else its content).
+    #[arg(long, value_enum)]
+    input_format: Option<InputFormat>,
     /// Draw the four fingers `grasp4 synth` places instead of the `solve` result (the default
     /// for a drawing or a polygon without fingers).
     #[arg(long)]
@@ -755,7 +756,6 @@ fn rasterise(svg: &str) -> Result<Vec<u8>> {
 }
 
 fn plot_command(args: PlotArgs) -> Result<ExitCode> {
-    use std::io::Read;
     let name = args.file.display().to_string();
     let picture = match picture_format(&args.output, args.format) {
         Ok(f) => f,
@@ -764,17 +764,7 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
             return Ok(ExitCode::from(2));
         }
     };
-    let loaded = (|| -> Result<(String, InputFormat)> {
-        let (text, format) = if args.file.as_os_str() == "-" {
-            let mut s = String::new();
-            std::io::stdin().read_to_string(&mut s)?;
-            (s, args.input_format)
-        } else {
-            batch::read_source(&args.file, args.input_format)?
-        };
-        Ok((text, format))
-    })()
-    .and_then(|(text, format)| {
+    let loaded = batch::read_source(&args.file, args.input_format).and_then(|(text, format)| {
         let info = drawing::import_info(&text, format);
         // A polygon without fingers (a drawing, say), or `--synth`: the four fingers that
         // `grasp4 synth` places.

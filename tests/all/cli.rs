@@ -872,23 +872,38 @@ fn bad_empty_file() {
 #[test]
 fn bad_nonexistent_file() {
     let r = run(grasp4().args(["solve", "polygons/does-not-exist.toml"]));
-    check_bad(&r, "polygons/does-not-exist.toml", &["cannot read file"]);
-}
-
-#[test]
-fn bad_unknown_extension() {
-    let text = square("", &[F0, F1, F2], "edge = 3");
-    assert_bad(
-        "problem.txt",
-        &text,
-        &["unknown input format", ".toml or .json"],
+    check_bad(
+        &r,
+        "polygons/does-not-exist.toml",
+        &["no such file or directory"],
     );
+    // A typo for a folder says the path does not exist (it said "unknown input format").
+    let r = run(grasp4().args(["solve", "polygon"]));
+    check_bad(&r, "polygon", &["no such file or directory"]);
+    assert!(!r.stderr.contains("input format"), "{}", r.stderr);
 }
 
+/// A file whose extension says neither TOML nor JSON is read by its content (JSON starts with
+/// `{`), as are files without an extension; the answer is the same as from a .toml/.json file.
 #[test]
-fn bad_no_extension() {
-    let text = square("", &[F0, F1, F2], "edge = 3");
-    assert_bad("problem", &text, &["unknown input format"]);
+fn other_extensions_are_read_by_content() {
+    let toml = square("", &[F0, F1, F2], "edge = 3");
+    let want = json(&solve_text("problem.toml", &toml, &[]).stdout);
+    for name in ["problem.txt", "problem"] {
+        let r = solve_text(name, &toml, &[]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        assert_eq!(json(&r.stdout)["quality"], want["quality"], "{name}");
+    }
+    let js = std::fs::read_to_string(root().join("polygons/hexagon.json")).unwrap();
+    let want = json(&run(grasp4().args(["solve", "polygons/hexagon.json"])).stdout);
+    let r = solve_text("hexagon.dat", &js, &[]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(json(&r.stdout)["quality"], want["quality"]);
+    // A UTF-8 byte-order mark is accepted, in either format.
+    let r = solve_text("bom.toml", &format!("\u{feff}{toml}"), &[]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let r = solve_text("bom.json", &format!("\u{feff}{js}"), &[]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
 }
 
 /// A directory is a batch (every .toml/.json file under it); an empty one is a bad item: an
@@ -1223,10 +1238,24 @@ fn stdin_with_input_format_json() {
 }
 
 #[test]
-fn stdin_json_without_flag_is_a_toml_error() {
+fn stdin_is_read_by_its_content() {
+    // JSON on standard input without --input-format: detected (it was a TOML error at 1:1).
     let text = std::fs::read_to_string(root().join("polygons/hexagon.json")).unwrap();
-    let r = run(grasp4().args(["solve", "-"]).write_stdin(text));
-    check_bad(&r, "-", &["TOML parse error", "line 1"]);
+    let want = run(grasp4().args(["solve", "polygons/hexagon.json"])).stdout;
+    let r = run(grasp4().args(["solve", "-"]).write_stdin(text.clone()));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(json(&r.stdout)["quality"], json(&want)["quality"]);
+    // And TOML, with a byte-order mark.
+    let toml = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
+    let r = run(grasp4()
+        .args(["solve", "-"])
+        .write_stdin(format!("\u{feff}{toml}")));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    // An explicit --input-format still decides: TOML read as JSON is a JSON error.
+    let r = run(grasp4()
+        .args(["solve", "--input-format", "json", "-"])
+        .write_stdin(toml));
+    check_bad(&r, "-", &["JSON", "line 1"]);
 }
 
 #[test]
@@ -1238,8 +1267,12 @@ fn stdin_bad_input_names_stdin() {
 }
 
 #[test]
-fn input_format_flag_does_not_override_file_extension() {
+fn input_format_flag_is_honoured_for_any_path() {
+    // --input-format json on a TOML file reads it as JSON (and says so); --input-format toml
+    // on it agrees with its extension.
     let r = run(grasp4().args(["solve", "--input-format", "json", "polygons/square.toml"]));
+    check_bad(&r, "polygons/square.toml", &["JSON", "line 1"]);
+    let r = run(grasp4().args(["solve", "--input-format", "toml", "polygons/square.toml"]));
     assert_eq!(r.code, Some(0), "{}", r.stderr);
 }
 
