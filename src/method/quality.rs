@@ -224,8 +224,9 @@ pub(crate) fn min_support(pts: &[[f64; 3]], eps: f64) -> (f64, Option<[f64; 3]>)
     // preceded the hull) is cheap and has no failure mode of its own: the hull serves the
     // grasps with many fingers, which the enumeration could not evaluate in reasonable time.
     if pts.len() <= SMALL {
-        let all: Vec<usize> = (0..pts.len()).collect();
-        match min_over_triples(pts, &all) {
+        // Indices from a constant: no allocation on synthesis's hot path (4 points a call).
+        const ALL: [usize; SMALL] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11];
+        match min_over_triples(pts, &ALL[..pts.len()]) {
             Some((h, u)) => (h, Some(u)),
             None => (0.0, None),
         }
