@@ -73,7 +73,15 @@ const ENDPOINT: f64 = 16.0 * f64::EPSILON;
 /// Candidates closer than this (relative) are one root.
 const DEDUPE: f64 = 1e-12;
 /// Hard cap on the iterations of one bracketed solve.
-const MAX_ITER: usize = 100;
+const MAX_ITER: usize = HALLEY_STEPS as usize + 66;
+/// Halley steps after which a bracketed solve only bisects: far from a root (a bracket of
+/// 1e25 with the root near 1), Halley's step shrinks the bracket by a constant factor only, so
+/// an unbounded number of them could exhaust [`MAX_ITER`]; 64 bit-pattern bisections then
+/// reach two adjacent floats from any bracket (found by fuzzing: a non-root was reported).
+const HALLEY_STEPS: u32 = 32;
+/// Below this magnitude, `f'²` or `f f''` in Halley's step could underflow (`1e-150² < 2^-1022`
+/// with room for the product of three values).
+const UNDERFLOW_SAFE: f64 = 1e-100;
 /// Target relative accuracy of a root (rounding level).
 const TOL_ROOT: f64 = f64::EPSILON;
 /// Target relative accuracy of a critical point found iteratively: it only splits the interval
@@ -184,7 +192,7 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 /// ```
 #[must_use]
 pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
-    let mut res = Roots::default();
+    let res = Roots::default();
     if lo.is_nan() || hi.is_nan() || lo > hi {
         return res;
     }
@@ -224,7 +232,15 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
     if !(SCALE_MIN..=SCALE_MAX).contains(&m) {
         scale_pow2(&mut q, m);
     }
+    roots_of(q, d, lo, hi, true)
+}
 
+/// [`real_roots_in`] after validation and the degree reduction: `q` of degree `d ≥ 1`
+/// (`q[d] ≠ 0`) with its largest magnitude in `[2^-300, 2^300]`. With `rescale`, a cubic or
+/// quartic whose roots may lie far from 1 (see [`variable_scale`]) is solved as
+/// `p(2^k y)` instead, exactly the same polynomial in a unit in which its roots are near 1.
+fn roots_of(mut q: Coeffs, mut d: usize, lo: f64, hi: f64, rescale: bool) -> Roots {
+    let mut res = Roots::default();
     // Exact deflation of x = 0.
     let mut k = 0;
     while k < d && q[k] == 0.0 {
@@ -243,6 +259,13 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
             *qi = 0.0;
         }
         d -= k;
+    }
+
+    if rescale
+        && d >= 2
+        && let Some(k) = variable_scale(&q, d)
+    {
+        return rescaled(&q, d, k, lo, hi, zero_root);
     }
 
     if d > 0 {
@@ -345,6 +368,113 @@ pub fn real_roots_in(c: &[f64], lo: f64, hi: f64) -> Roots {
     }
     res.buf[..len].copy_from_slice(&out[..len]);
     res.len = len;
+    res
+}
+
+/// Coefficient ratio beyond which the roots of a quadratic, cubic or quartic may lie so far
+/// from 1 that the closed forms over- or underflow (the discriminant `q_1² - 4 q_0 q_2`,
+/// `(q_2/q_3)^6` for the critical points) or a bracket spans hundreds of binades: `2^60`.
+const WIDE: f64 = 1_152_921_504_606_846_976.0; // 2^60
+
+/// `Some(k)` when `q` (degree `d ≥ 2`, `q[0] ≠ 0`) should be solved in the variable
+/// `y = x / 2^k`: its extreme coefficients differ from the largest by more than [`WIDE`], and
+/// Fujiwara's bound `2^k` on its roots is beyond `2^±30`. Cauchy's bounds put every root in
+/// `[|q_0| / (|q_0| + M), 1 + M / |q_d|]` (`M = max|q_i|`), so when neither ratio exceeds
+/// `WIDE` the roots lie within `2^±61` of 1 and nothing is done (every polynomial the solver
+/// builds from a grasp). Found by fuzzing: coefficients from `1e-78` to `1e-183` gave a
+/// non-root.
+#[inline]
+fn variable_scale(q: &Coeffs, d: usize) -> Option<i32> {
+    let m = q[..=d].iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    if q[d].abs() * WIDE >= m && q[0].abs() * WIDE >= m {
+        return None;
+    }
+    // Fujiwara's bound 2 max_i |q_{d-i} / q_d|^(1/i) on the roots, in exponents (a ratio of a
+    // subnormal q_d could overflow): within a factor 4 of it.
+    let ed = exponent(q[d]);
+    let k = (1..=d)
+        .filter(|&i| q[d - i] != 0.0)
+        .map(|i| (exponent(q[d - i]) + 1 - ed).div_euclid(i as i32) + 2)
+        .max()?;
+    if k.abs() <= 30 {
+        return None;
+    }
+    // In the new variable the coefficients must stay representable: when the roots span more
+    // than that (terms of 2^±1000 in one polynomial), no scale serves all of them and the
+    // polynomial is solved as given.
+    let (mut lo_e, mut hi_e) = (i32::MAX, i32::MIN);
+    for (i, &qi) in q[..=d].iter().enumerate() {
+        if qi != 0.0 {
+            let e = exponent(qi) + k * i as i32;
+            lo_e = lo_e.min(e);
+            hi_e = hi_e.max(e);
+        }
+    }
+    (hi_e - lo_e <= 1000).then_some(k)
+}
+
+/// The binary exponent `e` of a finite non-zero `x`, `2^e ≤ |x| < 2^(e+1)`.
+fn exponent(x: f64) -> i32 {
+    let e = ((x.abs().to_bits() >> 52) & 0x7ff) as i32;
+    if e == 0 {
+        // Subnormal: scale into the normal range first.
+        exponent(x * 2f64.powi(64)) - 64
+    } else {
+        e - 1023
+    }
+}
+
+/// `x · 2^e`, exact unless the result over- or underflows (no intermediate overflow).
+fn ldexp(mut x: f64, mut e: i32) -> f64 {
+    while e > 1000 {
+        x *= 2f64.powi(1000);
+        e -= 1000;
+    }
+    while e < -1000 {
+        x *= 2f64.powi(-1000);
+        e += 1000;
+    }
+    x * 2f64.powi(e)
+}
+
+/// The roots in `[lo, hi]` of `q` (degree `d`, `q[0] ≠ 0`), solved as `r(y) = p(2^k y) / 2^E`
+/// (`E` the exponent of its largest coefficient, so that `r`'s coefficients are at most 2):
+/// powers of two, so `r` is `p` exactly except for coefficients below `2^-1074` of the largest
+/// (which no double evaluation of `p` resolves), and `y`'s roots times `2^k` are `p`'s. With
+/// `zero_root`, 0 (deflated by the caller) is among the roots.
+#[cold]
+#[inline(never)]
+fn rescaled(q: &Coeffs, d: usize, k: i32, lo: f64, hi: f64, zero_root: bool) -> Roots {
+    let big = (0..=d)
+        .filter(|&i| q[i] != 0.0)
+        .map(|i| exponent(q[i]) + k * i as i32)
+        .max()
+        .unwrap_or(0);
+    let mut r: Coeffs = [0.0; 5];
+    for i in 0..=d {
+        if q[i] != 0.0 {
+            r[i] = ldexp(q[i], k * i as i32 - big);
+        }
+    }
+    let inner = roots_of(r, d, ldexp(lo, -k), ldexp(hi, -k), false);
+    let mut out = [0.0f64; 5];
+    let mut n = 0;
+    if zero_root && lo <= 0.0 && 0.0 <= hi {
+        out[0] = 0.0;
+        n = 1;
+    }
+    for y in inner.iter() {
+        let x = ldexp(y, k).clamp(lo, hi);
+        if !out[..n].iter().any(|&z| close(z, x)) {
+            out[n] = x;
+            n += 1;
+        }
+    }
+    out[..n].sort_by(f64::total_cmp);
+    let mut res = Roots::default();
+    let n = n.min(4);
+    res.buf[..n].copy_from_slice(&out[..n]);
+    res.len = n;
     res
 }
 
@@ -1009,6 +1139,8 @@ struct Halley {
     /// The previous step, when it was an accepted Halley step (else infinity).
     prev: f64,
     done: bool,
+    /// Steps taken so far; from [`HALLEY_STEPS`] on, only bisection.
+    steps: u32,
 }
 
 impl Halley {
@@ -1036,6 +1168,7 @@ impl Halley {
             dx_old: b - a,
             prev: f64::INFINITY,
             done: false,
+            steps: 0,
         }
     }
 
@@ -1054,21 +1187,50 @@ impl Halley {
             self.b = x;
         }
         let (a, b) = (self.a, self.b);
-        let step = fx * d1 / (d1 * d1 - fx * h);
+        self.steps += 1;
+        if self.steps > HALLEY_STEPS {
+            let mid = bisect(a, b);
+            if !(mid > a && mid < b) {
+                self.done = true; // the bracket is two adjacent floats
+                return;
+            }
+            self.x = mid;
+            return;
+        }
+        let step = if d1.abs() > UNDERFLOW_SAFE && fx.abs() > UNDERFLOW_SAFE {
+            fx * d1 / (d1 * d1 - fx * h)
+        } else {
+            // The same step as (f / f') / (1 - (f / f') (f'' / 2) / f'): products of tiny
+            // values would underflow to 0 and fake convergence (found by fuzzing: a root near
+            // 3e-61 reported at 6e-91).
+            let u = fx / d1;
+            u / (1.0 - u * (h / d1))
+        };
         let xn = x - step;
         let s = step.abs();
-        if xn >= a && xn <= b {
+        // Halley's step agrees with Newton's |f / f'| (within 2, even at a multiple root)
+        // except near a critical point that is not a root, where it is tiny (≈ f' / (f''/2))
+        // and would fake convergence: there the bracket is split instead (found by fuzzing:
+        // a solve started on a critical point stopped there).
+        let consistent = fx.abs() <= (s + s) * d1.abs();
+        if xn >= a && xn <= b && step != 0.0 && consistent {
             let lim = tol * xn.abs();
             let rho = s / self.prev;
+            // The predicted error ignores the rounding of x - step (ε|x|): when xn is much
+            // smaller than x (a root near 0 approached from far), xn is only known to ε|x|
+            // and the iteration goes on (found by fuzzing: a root at 1e-83 reported as 3e-36).
             if s <= lim
-                || (self.prev < f64::INFINITY && rho < 0.5 && 16.0 * s * rho * rho * rho <= lim)
+                || (self.prev < f64::INFINITY
+                    && rho < 0.5
+                    && 16.0 * s * rho * rho * rho <= lim
+                    && xn.abs() + xn.abs() >= x.abs())
             {
                 self.x = xn;
                 self.done = true;
                 return;
             }
         }
-        if xn > a && xn < b && s + s <= self.dx_old.abs() {
+        if consistent && xn > a && xn < b && s + s <= self.dx_old.abs() {
             self.dx_old = self.dx;
             self.dx = step;
             self.prev = s;
@@ -1693,5 +1855,156 @@ mod tests {
             }
         }
         println!("close pairs next to a huge root: max error / separation {max_pair:e}");
+    }
+
+    /// Inputs the fuzzer and a wide-range probe found, each once a wrong root: a bracket of
+    /// 1e25 that Halley's iteration could not close in the step budget, Halley's step
+    /// underflowing to 0, a cancellation taken for convergence, a solve started on a critical
+    /// point, an overflowing ratio in the root bound, an underflowing discriminant.
+    #[test]
+    fn regressions_from_fuzzing() {
+        // Halley's budget on a huge bracket (was -341.99).
+        let c = [
+            1.0,
+            -4.439_381_047_236_951_6e-100,
+            0.0,
+            1.0,
+            -86.596_485_848_769_6,
+        ];
+        let want = real_roots_in(&[1.0, 0.0, 0.0, 1.0, c[4]], -1e6, 1e6);
+        assert_eq!(want.len(), 2);
+        assert_roots(
+            real_roots_in(&c, -9.989_143_605_586_797e24, 85_568_076.737_386_67),
+            want.as_slice(),
+            1e-12,
+        );
+        // y⁴ + y³/2 + 2^-604: the small root -2^-201 (was -5.6e-91: Halley's step underflowed).
+        let c = [2f64.powi(-604), 0.0, 0.0, 0.5, 1.0];
+        let r = real_roots(&c);
+        assert_eq!(r.len(), 2, "{r:?}");
+        assert!(rel(r.as_slice()[1], -(2f64.powi(-201))) < 1e-12, "{r:?}");
+        assert!(rel(r.as_slice()[0], -0.5) < 1e-12, "{r:?}");
+        // A root 1e-83 approached from 1e-20 (was 3e-36, after the rescaling: -1 in x).
+        let c = [
+            7.733_934_321_786_207e-82,
+            1.693_921_706_189_69e-34,
+            0.0,
+            -1.715_322_150_199_819_7e-104,
+            4.949_862_646_054_144e-199,
+        ];
+        let r = real_roots_in(&c, -7.261_821_948_814_647e32, 2.485_661_734_895_566e38);
+        assert_eq!(r.len(), 2, "{r:?}");
+        assert!(rel(r.as_slice()[0], -c[0] / c[1]) < 1e-12, "{r:?}");
+        assert!(rel(r.as_slice()[1], (c[1] / -c[3]).sqrt()) < 1e-12, "{r:?}");
+        // A solve started on the critical point 6e-10 stopped there (x = 1.29 was reported).
+        let c = [
+            -5.780_784_435_112_252e-250,
+            0.0,
+            -5.295_115_237_294_618e-284,
+            0.0,
+            1.597_007_921_125_004e-284,
+        ];
+        let (b, k): (f64, f64) = (c[2] / c[4], c[0] / c[4]); // x² = u: u² + b u + k = 0
+        let u = 0.5 * (-b + (b * b - 4.0 * k).sqrt());
+        assert_roots(
+            real_roots_in(&c, 3.011_663_967_241_502_5e-54, 5.786e16),
+            &[u.sqrt()],
+            1e-12,
+        );
+        // 1e-323 x⁴ + 1.2e-72 has no real root (the bound's 1/c4 overflowed; 0 was reported).
+        assert!(
+            real_roots_in(
+                &[1.207_974_279_920_337_4e-72, 0.0, 0.0, 0.0, 1e-323],
+                -9.5e52,
+                8.5e64
+            )
+            .is_empty()
+        );
+        // x² (4.3e-84 x² - 6.1e-261 x - 7e-251): roots 0 and ±4e-84, none in [-5.7e70, -29]
+        // (the discriminant underflowed: -2.3e10 was reported).
+        let c = [
+            0.0,
+            0.0,
+            -6.980_397_905_400_005_6e-251,
+            -6.095_580_730_762_176e-261,
+            4.259_207_882_644_05e-84,
+        ];
+        assert!(real_roots_in(&c, -5.7e70, -29.068_886_896_932_767).is_empty());
+        let r = real_roots(&c);
+        let s = (-c[2] / c[4]).sqrt();
+        assert_roots(r, &[-s, 0.0, s], 1e-9);
+    }
+
+    /// Coefficients of independent magnitudes from 1e-330 to 1 (subnormals, zeros) on intervals
+    /// up to 1e100 wide: every reported root lies in the interval and is a root (relative
+    /// residual), the fuzz target's invariant at a scale it rarely reaches.
+    #[test]
+    fn wide_range_coefficients_give_only_roots() {
+        let mut rng = Rng::new(7);
+        let n = if cfg!(debug_assertions) {
+            100_000
+        } else {
+            1_000_000
+        };
+        for _ in 0..n {
+            let mut c = [0.0; 5];
+            for ci in &mut c {
+                if rng.below(4) != 0 {
+                    let e = -(rng.below(330) as i32) + 300 * rng.below(2) as i32;
+                    *ci = rng.range(-1.0, 1.0) * 10f64.powi(e.min(0));
+                }
+            }
+            let a = rng.range(-1.0, 1.0) * 10f64.powi(rng.below(200) as i32 - 100);
+            let b = rng.range(-1.0, 1.0) * 10f64.powi(rng.below(200) as i32 - 100);
+            let (lo, hi) = (a.min(b), a.max(b));
+            let size: f64 = c
+                .iter()
+                .map(|x| x.abs())
+                .sum::<f64>()
+                .max(f64::MIN_POSITIVE);
+            for x in real_roots_in(&c, lo, hi).iter() {
+                assert!(x >= lo && x <= hi, "{c:?} on [{lo}, {hi}]: {x} outside");
+                let v = eval(&c, x).abs() / (size * (1.0 + x.abs()).powi(4));
+                assert!(
+                    v.is_nan() || v < 1e-6,
+                    "{c:?} on [{lo}, {hi}]: {x} is not a root ({v})"
+                );
+            }
+        }
+    }
+
+    /// Known roots spread over 1e-40 … 1e40 with a leading coefficient from 1e-200 to 1e100:
+    /// every root is found, to 1e-9 relative.
+    #[test]
+    fn roots_spread_over_eighty_decades_are_all_found() {
+        let mut rng = Rng::new(11);
+        let n = if cfg!(debug_assertions) {
+            5_000
+        } else {
+            50_000
+        };
+        for _ in 0..n {
+            let d = 2 + rng.below(3);
+            let mut want: Vec<f64> = (0..d)
+                .map(|_| rng.sign() * rng.range(1.0, 2.0) * 10f64.powi(rng.below(81) as i32 - 40))
+                .collect();
+            want.sort_by(f64::total_cmp);
+            // Well separated roots only (a close pair is a conditioning test, not this one).
+            if want
+                .windows(2)
+                .any(|w| (w[1] - w[0]).abs() < 0.5 * w[0].abs().max(w[1].abs()))
+            {
+                continue;
+            }
+            let lead = rng.sign() * 10f64.powi(rng.below(301) as i32 - 200);
+            let c = from_roots(&want, lead);
+            if c.iter()
+                .any(|x| !x.is_finite() || (*x != 0.0 && x.abs() < 1e-290))
+            {
+                continue;
+            }
+            let got = real_roots_in(&c, -1e41, 1e41);
+            assert_roots(got, &want, 1e-9);
+        }
     }
 }
