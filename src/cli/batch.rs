@@ -344,44 +344,72 @@ fn is_input(p: &Path) -> bool {
 }
 
 /// Every `*.toml` / `*.json` file under `dir`, recursively (not following links to
-/// directories), sorted by path.
-fn walk(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
-    for entry in std::fs::read_dir(dir)? {
-        let entry = entry?;
+/// directories), into `found`; an entry that cannot be read (a subdirectory without
+/// permission, say) goes to `failed` with the reason, and the walk goes on: one bad entry
+/// never loses the files beside it.
+fn walk(dir: &Path, found: &mut Vec<PathBuf>, failed: &mut Vec<(PathBuf, String)>) {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) => {
+            failed.push((dir.to_path_buf(), format!("cannot read directory: {e}")));
+            return;
+        }
+    };
+    for entry in entries {
+        let entry = match entry {
+            Ok(e) => e,
+            Err(e) => {
+                failed.push((dir.to_path_buf(), format!("cannot read directory: {e}")));
+                continue;
+            }
+        };
         let path = entry.path();
-        if entry.file_type()?.is_dir() {
-            walk(&path, found)?;
-        } else if is_input(&path) && path.is_file() {
-            found.push(path);
+        match entry.file_type() {
+            Ok(t) if t.is_dir() => walk(&path, found, failed),
+            Ok(_) => {
+                if is_input(&path) && path.is_file() {
+                    found.push(path);
+                }
+            }
+            Err(e) => failed.push((path, format!("cannot read: {e}"))),
         }
     }
-    Ok(())
 }
 
 fn expand(args: &[PathBuf]) -> Vec<Source> {
     let mut sources = Vec::new();
     for a in args {
         if a.as_os_str() != "-" && a.is_dir() {
-            let mut found = Vec::new();
-            match walk(a, &mut found) {
-                Err(e) => sources.push(Source::Failed(
-                    a.clone(),
-                    format!("cannot read directory: {e}"),
-                )),
-                Ok(()) if found.is_empty() => sources.push(Source::Failed(
+            let (mut found, mut failed) = (Vec::new(), Vec::new());
+            walk(a, &mut found, &mut failed);
+            if found.is_empty() && failed.is_empty() {
+                sources.push(Source::Failed(
                     a.clone(),
                     "no .toml or .json files in this directory".into(),
-                )),
-                Ok(()) => {
-                    found.sort();
-                    sources.extend(found.into_iter().map(Source::File));
-                }
+                ));
+                continue;
             }
+            // Files and unreadable entries in one order, by path.
+            let mut all: Vec<Source> = found
+                .into_iter()
+                .map(Source::File)
+                .chain(failed.into_iter().map(|(p, m)| Source::Failed(p, m)))
+                .collect();
+            all.sort_by(|x, y| x.path().cmp(y.path()));
+            sources.extend(all);
         } else {
             sources.push(Source::File(a.clone()));
         }
     }
     sources
+}
+
+impl Source {
+    fn path(&self) -> &Path {
+        match self {
+            Source::File(p) | Source::Failed(p, _) => p,
+        }
+    }
 }
 
 /// The text of one input and its format: `--input-format` when given (for any input), else a

@@ -166,6 +166,14 @@ impl std::str::FromStr for EdgeSel {
         if s == "any" {
             return Ok(EdgeSel::Any);
         }
+        if let Ok(n) = s.parse::<i128>()
+            && n < 0
+        {
+            return Err(format!(
+                "edges are numbered from 0 (edge i joins vertex i to vertex i+1), so {s} is not \
+                 an edge: give an index 0..n-1 of the polygon's n edges, or \"any\""
+            ));
+        }
         s.parse::<usize>()
             .map(EdgeSel::Index)
             .map_err(|_| format!("expected an edge index (integer >= 0) or \"any\", got {s:?}"))

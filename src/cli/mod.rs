@@ -246,7 +246,9 @@ struct SolveArgs {
     common: Common,
     /// The edge for the fourth finger: an index, or `any` (try every edge, report the best);
     /// replaces the files' `fourth.edge`.
-    #[arg(long, value_name = "EDGE|any")]
+    // A negative number reaches the parser (which says edges are numbered from 0) instead of
+    // clap's hint "use '-- -1'", which would make -1 a file name.
+    #[arg(long, value_name = "EDGE|any", allow_negative_numbers = true)]
     fourth_edge: Option<EdgeSel>,
     /// Also draw the grasp and its quality curves to this file (one input file only): `.svg`
     /// or `.png`, by its extension.

@@ -1,6 +1,7 @@
 //! The integration-test binary (one binary keeps link time low).
 
 mod cli;
+mod cmds;
 mod cross_check;
 mod dd;
 mod draw;

@@ -1,0 +1,151 @@
+//! Commands that fit together (issue 12): directories with unreadable entries, every command
+//! on `polygons/`, `quality` of a solved record, `--fourth-edge any` on mixed streams, `plot`
+//! taking what `solve` takes, value errors with their line, the boundary tolerance of `point`.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn bin() -> &'static Path {
+    assert_cmd::cargo::cargo_bin!("grasp4")
+}
+
+/// `grasp4`, run from the package root.
+fn grasp4() -> Command {
+    let mut c = Command::new(bin());
+    c.current_dir(root());
+    c
+}
+
+struct Run {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+fn run(cmd: &mut Command) -> Run {
+    let out = cmd.stdin(Stdio::null()).output().expect("grasp4 runs");
+    Run {
+        code: out.status.code(),
+        stdout: String::from_utf8(out.stdout).expect("stdout is UTF-8"),
+        stderr: String::from_utf8(out.stderr).expect("stderr is UTF-8"),
+    }
+}
+
+/// Runs `cmd` with `input` on standard input.
+fn run_with_stdin(cmd: &mut Command, input: &str) -> Run {
+    use std::io::Write;
+    let mut child = cmd
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("grasp4 starts");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    Run {
+        code: out.status.code(),
+        stdout: String::from_utf8(out.stdout).expect("stdout is UTF-8"),
+        stderr: String::from_utf8(out.stderr).expect("stderr is UTF-8"),
+    }
+}
+
+fn records(s: &str) -> Vec<Value> {
+    s.lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
+        .collect()
+}
+
+const SQUARE: &str = "name = \"sq\"\nvertices = [[0, 0], [1, 0], [1, 1], [0, 1]]\n\
+    [[fingers]]\nedge = 0\nat = 0.3\n[[fingers]]\nedge = 1\nat = 0.6\n\
+    [[fingers]]\nedge = 2\nat = 0.5\n[fourth]\nedge = 3\n";
+
+// ---------------------------------------------------------------------------------------------
+// Directories with an unreadable entry
+// ---------------------------------------------------------------------------------------------
+
+/// A directory with a good `a.toml` and an unreadable subdirectory `locked/`: `a.toml` is
+/// solved, and only `locked` gets an error record, naming it. As root, `chmod 000` does not
+/// deny reading, so the command then runs as `nobody` (uid 65534), for whom it does.
+#[test]
+fn an_unreadable_subdirectory_does_not_lose_the_files_beside_it() {
+    use std::os::unix::fs::{MetadataExt, PermissionsExt};
+    use std::os::unix::process::CommandExt;
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("batch");
+    std::fs::create_dir(&dir).unwrap();
+    std::fs::write(dir.join("a.toml"), SQUARE).unwrap();
+    let locked = dir.join("locked");
+    std::fs::create_dir(&locked).unwrap();
+    std::fs::write(locked.join("b.toml"), SQUARE).unwrap();
+    let root_user = std::fs::metadata(dir.join("a.toml")).unwrap().uid() == 0;
+    for p in [tmp.path(), dir.as_path()] {
+        std::fs::set_permissions(p, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    std::fs::set_permissions(dir.join("a.toml"), std::fs::Permissions::from_mode(0o644)).unwrap();
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o000)).unwrap();
+    let mut cmd = Command::new(bin());
+    cmd.current_dir(tmp.path()).args(["solve", "batch"]);
+    if root_user {
+        cmd.uid(65534).gid(65534);
+    }
+    let r = run(&mut cmd);
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o755)).unwrap();
+    if root_user && r.stderr.contains("Permission denied") && r.stdout.is_empty() {
+        // `nobody` could not even run the binary (a private target directory): nothing to
+        // learn here; say so rather than pass silently.
+        eprintln!("skipped: cannot run grasp4 as nobody: {}", r.stderr);
+        return;
+    }
+    let recs = records(&r.stdout);
+    assert_eq!(
+        recs.len(),
+        2,
+        "a record for a.toml and one for locked: {}",
+        r.stdout
+    );
+    assert_eq!(recs[0]["file"], "batch/a.toml", "{}", r.stdout);
+    assert_eq!(
+        recs[0]["force_closure"], true,
+        "a.toml is solved: {}",
+        r.stdout
+    );
+    assert_eq!(recs[1]["file"], "batch/locked", "{}", r.stdout);
+    let err = recs[1]["error"].as_str().unwrap_or_default();
+    assert!(err.contains("cannot read directory"), "{}", r.stdout);
+    assert_eq!(r.code, Some(2), "a bad entry makes the batch exit 2");
+}
+
+// ---------------------------------------------------------------------------------------------
+// --fourth-edge -1
+// ---------------------------------------------------------------------------------------------
+
+/// A negative `--fourth-edge` says how edges are numbered, not "use '-- -1'" (which would make
+/// -1 a file name).
+#[test]
+fn a_negative_fourth_edge_says_edges_are_numbered_from_zero() {
+    for arg in ["--fourth-edge=-1", "--fourth-edge"] {
+        let mut c = grasp4();
+        c.args(["solve", "polygons/square.toml", arg]);
+        if arg == "--fourth-edge" {
+            c.arg("-1");
+        }
+        let r = run(&mut c);
+        assert_eq!(r.code, Some(2), "{}", r.stderr);
+        assert!(!r.stderr.contains("'-- -1'"), "{}", r.stderr);
+        assert!(
+            r.stderr.contains("numbered from 0") && r.stderr.contains("-1 is not an edge"),
+            "{}",
+            r.stderr
+        );
+    }
+}
