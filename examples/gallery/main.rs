@@ -16,7 +16,11 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = root.join("docs/gallery");
     std::fs::create_dir_all(&out).expect("create docs/gallery");
-    for path in load::problem_files(&root.join("polygons")) {
+    // The polygon examples, and the paper's two worked examples (wrench mode).
+    let files = ["polygons", "paper"]
+        .iter()
+        .flat_map(|d| load::problem_files(&root.join(d)));
+    for path in files {
         let loaded = match load::load(&path) {
             Ok(Some(l)) => l,
             Ok(None) => {

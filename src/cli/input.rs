@@ -797,7 +797,8 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
         let vertices = raw.vertices.ok_or_else(|| {
             invalid(
                 "vertices",
-                "missing: `grasp4 synth` needs the polygon (polygon mode)",
+                "missing: `grasp4 synth` places four fingers on a polygon, so it cannot use a \
+                 wrench-mode problem (fingers given by `alpha` and `tau`); give `vertices`",
             )
         })?;
         let polygon = Polygon::new(vertices.into_iter().map(|p| p.0))

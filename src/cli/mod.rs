@@ -74,7 +74,7 @@ Exit codes:
 
 const PLOT_HELP: &str = "\
 Examples:
-  $ grasp4 plot polygons/paper-case3.toml -o case3.svg
+  $ grasp4 plot paper/paper-case3.toml -o case3.svg
   $ grasp4 plot polygons/square.toml -o square.png
 
 Exit codes:

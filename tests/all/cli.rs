@@ -163,8 +163,9 @@ fn assert_bad_at_line(name: &str, text: &str, line_needle: &str, needles: &[&str
 }
 
 fn examples() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("polygons"))
-        .unwrap()
+    let mut v: Vec<PathBuf> = ["polygons", "paper"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| {
             matches!(
@@ -1217,7 +1218,7 @@ fn stdin_toml_by_default() {
 
 #[test]
 fn stdin_with_input_format_toml() {
-    let text = std::fs::read_to_string(root().join("polygons/paper-case3.toml")).unwrap();
+    let text = std::fs::read_to_string(root().join("paper/paper-case3.toml")).unwrap();
     let r = run(grasp4()
         .args(["solve", "--input-format", "toml", "-"])
         .write_stdin(text));
@@ -1284,9 +1285,9 @@ fn input_format_flag_is_honoured_for_any_path() {
 fn several_files_json_lines_in_input_order() {
     let files = [
         "polygons/square.toml",
-        "polygons/paper-case3.toml",
+        "paper/paper-case3.toml",
         "polygons/hexagon.json",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
     ];
     let r = run(grasp4().arg("solve").args(files));
     assert_eq!(r.code, Some(0), "{}", r.stderr);
@@ -1314,7 +1315,7 @@ fn several_files_bad_one_in_the_middle_keeps_the_others_worst_code_wins() {
         "polygons/square.toml",
         &bad,
         "polygons/u-channel-slot-no-closure.toml",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
     ]));
     assert_eq!(r.code, Some(2), "worst of 0, 2, 1, 0");
     let lines: Vec<Value> = r.stdout.lines().map(json).collect();
@@ -1325,7 +1326,7 @@ fn several_files_bad_one_in_the_middle_keeps_the_others_worst_code_wins() {
             "polygons/square.toml",
             bad.as_str(),
             "polygons/u-channel-slot-no-closure.toml",
-            "polygons/paper-case1.toml"
+            "paper/paper-case1.toml"
         ]
     );
     // The bad file's line is an error record: `file` and `error` only.
@@ -1354,9 +1355,9 @@ fn several_files_missing_file_and_table_format() {
         "solve",
         "--format",
         "table",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
         "nope.json",
-        "polygons/paper-case3.toml",
+        "paper/paper-case3.toml",
     ]));
     assert_eq!(r.code, Some(2));
     assert!(r.stderr.contains("nope.json"), "{}", r.stderr);
@@ -1565,7 +1566,7 @@ fn empty_r_fc_is_null() {
 
 #[test]
 fn unbounded_r_fc_end_is_null() {
-    let (_, v) = solve_json("polygons/paper-case1.toml");
+    let (_, v) = solve_json("paper/paper-case1.toml");
     assert!(v["r_fc"]["min"].is_null(), "{v}");
     assert!(v["r_fc"]["max"].is_number());
 }
@@ -1632,7 +1633,7 @@ fn margin_shrinks_the_usable_edge() {
 
 #[test]
 fn paper_case1_numbers() {
-    let (code, v) = solve_json("polygons/paper-case1.toml");
+    let (code, v) = solve_json("paper/paper-case1.toml");
     assert_eq!(code, Some(0));
     let t = 2e-4;
     assert_eq!(v["case"], 1);
@@ -1647,7 +1648,7 @@ fn paper_case1_numbers() {
 
 #[test]
 fn paper_case3_numbers() {
-    let (code, v) = solve_json("polygons/paper-case3.toml");
+    let (code, v) = solve_json("paper/paper-case3.toml");
     assert_eq!(code, Some(0));
     let t = 2e-4;
     assert_eq!(v["case"], 3);
@@ -1667,8 +1668,8 @@ fn paper_case3_numbers() {
 #[test]
 fn table_format_follows_the_procedure() {
     for (file, case) in [
-        ("polygons/paper-case1.toml", 1),
-        ("polygons/paper-case3.toml", 3),
+        ("paper/paper-case1.toml", 1),
+        ("paper/paper-case3.toml", 3),
     ] {
         let r = run(grasp4().args(["solve", file, "--format", "table"]));
         assert_eq!(r.code, Some(0), "{}", r.stderr);
@@ -1677,7 +1678,7 @@ fn table_format_follows_the_procedure() {
         }
         assert!(r.stdout.trim_start().starts_with("grasp4 solve:"));
     }
-    let r = run(grasp4().args(["solve", "polygons/paper-case3.toml", "--format", "table"]));
+    let r = run(grasp4().args(["solve", "paper/paper-case3.toml", "--format", "table"]));
     assert!(r.stdout.contains("tau4opt = -0.9387"), "{}", r.stdout);
     assert!(r.stdout.contains("Q = 0.1674"), "{}", r.stdout);
 }
@@ -1704,7 +1705,7 @@ fn table_format_no_force_closure() {
 fn table_precision_flag() {
     let r = run(grasp4().args([
         "solve",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
         "--format",
         "table",
         "--precision",
@@ -1761,7 +1762,7 @@ fn precision_rounds_every_number() {
     }
     // Without the flag there are more digits (and roundoff-sized values such as 2e-17 may be
     // written in exponent notation, so `max_decimals` does not apply).
-    let r = run(grasp4().args(["solve", "polygons/paper-case3.toml"]));
+    let r = run(grasp4().args(["solve", "paper/paper-case3.toml"]));
     let tau = f(&json(&r.stdout)["tau"]);
     assert_ne!(tau, (tau * 1e4).round() / 1e4);
 }
@@ -1794,7 +1795,7 @@ fn compare_rounded(file: &str, full: &Value, rounded: &Value, d: i32) {
 
 #[test]
 fn precision_zero_and_negative_zero() {
-    let r = run(grasp4().args(["solve", "polygons/paper-case3.toml", "--precision", "0"]));
+    let r = run(grasp4().args(["solve", "paper/paper-case3.toml", "--precision", "0"]));
     let v = json(&r.stdout);
     assert_eq!(v["tau"], -1.0);
     assert_eq!(v["quality"], 0.0);
@@ -1988,7 +1989,7 @@ fn directory_input_is_recursive_and_sorted_by_path() {
     std::fs::create_dir_all(d.join("a/z")).unwrap();
     let sq = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
     let hex = std::fs::read_to_string(root().join("polygons/hexagon.json")).unwrap();
-    let c1 = std::fs::read_to_string(root().join("polygons/paper-case1.toml")).unwrap();
+    let c1 = std::fs::read_to_string(root().join("paper/paper-case1.toml")).unwrap();
     std::fs::write(d.join("b.toml"), &sq).unwrap();
     std::fs::write(d.join("a/c.json"), &hex).unwrap();
     std::fs::write(d.join("a/z/d.toml"), &c1).unwrap();
@@ -2130,7 +2131,7 @@ fn lines_bad_line_in_the_middle() {
 
 #[test]
 fn lines_exit_codes_and_stdin() {
-    let good = example_as_json_line(&root().join("polygons/paper-case3.toml"));
+    let good = example_as_json_line(&root().join("paper/paper-case3.toml"));
     let none = example_as_json_line(&root().join("polygons/u-channel-slot-no-closure.toml"));
     let r = run(grasp4()
         .args(["solve", "--lines", "-"])
@@ -2275,8 +2276,8 @@ fn summary_counts() {
         "solve",
         "--summary",
         "polygons/square.toml",
-        "polygons/paper-case1.toml",
-        "polygons/paper-case3.toml",
+        "paper/paper-case1.toml",
+        "paper/paper-case3.toml",
         "polygons/u-channel-slot-no-closure.toml",
         bad,
         "polygons/hexagon.json",
@@ -2785,7 +2786,7 @@ fn quality_ignores_fourth_and_has_the_documented_fields() {
     assert_eq!(r.code, Some(1));
     let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
     assert_eq!(fk, ["finger", "edge", "at", "point", "alpha", "tau"]);
-    let r = run(grasp4().args(["quality", "polygons/paper-case1.toml"]));
+    let r = run(grasp4().args(["quality", "paper/paper-case1.toml"]));
     let v = json(&r.stdout);
     assert_eq!(v["mode"], "wrench");
     let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
@@ -3022,11 +3023,11 @@ fn synth_regions_and_table_and_timings() {
 #[test]
 fn synth_bad_inputs_exit_2() {
     // Wrench mode has no polygon.
-    let r = run(grasp4().args(["synth", "polygons/paper-case1.toml"]));
+    let r = run(grasp4().args(["synth", "paper/paper-case1.toml"]));
     assert_eq!(r.code, Some(2));
     assert!(r.stdout.is_empty());
     assert!(
-        r.stderr.contains("polygons/paper-case1.toml") && r.stderr.contains("vertices"),
+        r.stderr.contains("paper/paper-case1.toml") && r.stderr.contains("vertices"),
         "{}",
         r.stderr
     );
@@ -3056,14 +3057,18 @@ fn synth_bad_inputs_exit_2() {
     }
 }
 
-/// A batch over the examples directory keeps the good records and flags the wrench-mode ones.
+/// A batch over the polygon examples: every one synthesised (the wrench-mode paper examples
+/// live in paper/), and a batch over paper/ flags each of them in its own record.
 #[test]
 fn synth_batch_over_directory() {
     let r = run(grasp4().args(["synth", "polygons", "--jobs", "2", "--precision", "6"]));
-    assert_eq!(r.code, Some(2));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
     let lines: Vec<&str> = r.stdout.lines().collect();
-    assert_eq!(lines.len(), examples().len());
-    assert_eq!(lines.iter().filter(|l| l.contains("\"error\"")).count(), 2);
+    assert_eq!(lines.len(), examples().len() - 2);
+    assert_eq!(lines.iter().filter(|l| l.contains("\"error\"")).count(), 0);
+    let p = run(grasp4().args(["synth", "paper"]));
+    assert_eq!(p.code, Some(2));
+    assert_eq!(p.stdout.lines().filter(|l| l.contains("\"error\"")).count(), 2);
     let r1 = run(grasp4().args(["synth", "polygons", "--jobs", "1", "--precision", "6"]));
     assert_eq!(r.stdout, r1.stdout, "--jobs must not change the output");
 }
@@ -3075,14 +3080,14 @@ fn plot_command_and_solve_plot_flag_write_the_same_svg() {
     let b = dir.path().join("b.svg");
     let r = run(grasp4().args([
         "plot",
-        "polygons/paper-case3.toml",
+        "paper/paper-case3.toml",
         "-o",
         a.to_str().unwrap(),
     ]));
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let r = run(grasp4().args([
         "solve",
-        "polygons/paper-case3.toml",
+        "paper/paper-case3.toml",
         "--plot",
         b.to_str().unwrap(),
     ]));

@@ -19,7 +19,10 @@ fn root() -> &'static Path {
 }
 
 fn polygon_files() -> Vec<PathBuf> {
-    load::problem_files(&root().join("polygons"))
+    ["polygons", "paper"]
+        .iter()
+        .flat_map(|d| load::problem_files(&root().join(d)))
+        .collect()
 }
 
 /// The shipped files this loader handles, loaded.

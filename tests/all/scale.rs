@@ -182,8 +182,9 @@ fn as_json(path: &Path) -> Value {
 }
 
 fn shipped() -> Vec<std::path::PathBuf> {
-    let mut v: Vec<_> = std::fs::read_dir(root().join("polygons"))
-        .unwrap()
+    let mut v: Vec<_> = ["polygons", "paper"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml" || e == "json"))
         .collect();

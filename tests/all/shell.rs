@@ -343,8 +343,9 @@ fn every_golden_output_validates() {
 
 /// The shipped examples, sorted.
 fn examples() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("polygons"))
-        .unwrap()
+    let mut v: Vec<PathBuf> = ["polygons", "paper"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml" || e == "json"))
         .collect();
