@@ -345,6 +345,9 @@ pub struct Loaded {
     /// The `[import]` table of an imported outline (units, tolerances, part; the holes as a
     /// count), stated in the record as `outline`.
     pub outline: Option<serde_json::Value>,
+    /// `--fourth-edge` was given but did not apply: a wrench-mode problem has its fourth
+    /// finger already (`alpha`, `tau_range`), and is solved as it is. Stated in the record.
+    pub fourth_edge_not_applied: bool,
 }
 
 /// The `[import]` table as the record's `outline`: everything but the holes' vertices, which
@@ -463,6 +466,14 @@ pub fn load_at(
     if raw.outline.is_some() {
         return Err(outline_not_here());
     }
+    // `--fourth-edge` chooses among a polygon's edges; a wrench-mode problem (a stream may mix
+    // both) has its fourth finger given, and is solved as it is.
+    let not_applied = opts.fourth_edge.is_some() && raw.vertices.is_none();
+    let opts = if not_applied {
+        LoadOptions { fourth_edge: None }
+    } else {
+        opts
+    };
     let kind = build(
         raw.vertices.map(|v| v.into_iter().map(|p| p.0).collect()),
         raw.lambda,
@@ -476,6 +487,7 @@ pub fn load_at(
         name: raw.name,
         kind,
         outline: outline_note(raw.import),
+        fourth_edge_not_applied: not_applied,
     })
 }
 
@@ -651,12 +663,6 @@ fn build(
                 .enumerate()
                 .map(|(i, f)| wrench_finger(i, f))
                 .collect::<Result<Vec<_>, _>>()?;
-            if opts.fourth_edge.is_some() {
-                return Err(invalid(
-                    "fourth.edge",
-                    "--fourth-edge needs `vertices` (polygon mode); in wrench mode give `alpha` and `tau_range`",
-                ));
-            }
             if fourth.edge == Some(EdgeSel::Any) {
                 return Err(invalid(
                     "fourth.edge",

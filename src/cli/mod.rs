@@ -244,8 +244,9 @@ struct Common {
 struct SolveArgs {
     #[command(flatten)]
     common: Common,
-    /// The edge for the fourth finger: an index, or `any` (try every edge, report the best);
-    /// replaces the files' `fourth.edge`.
+    /// The edge for the fourth finger: an index (from 0), or `any` (try every edge, report the
+    /// best); replaces the files' `fourth.edge`. A wrench-mode problem has its fourth finger
+    /// already: it is solved as given, and its record says the option did not apply.
     // A negative number reaches the parser (which says edges are numbered from 0) instead of
     // clap's hint "use '-- -1'", which would make -1 a file name.
     #[arg(long, value_name = "EDGE|any", allow_negative_numbers = true)]

@@ -814,16 +814,25 @@ fn bad_fourth_edge_any_in_wrench_mode() {
     );
 }
 
+/// `--fourth-edge` chooses among a polygon's edges: a wrench-mode problem has its fourth
+/// finger, is solved as given, and its record says the option did not apply.
 #[test]
-fn bad_fourth_edge_flag_in_wrench_mode() {
+fn fourth_edge_flag_in_wrench_mode_does_not_apply() {
     let text = wrench("", &[W0, W1, W2], W4);
+    let plain = solve_text("flag.toml", &text, &[]);
     for flag in ["any", "2"] {
         let r = solve_text("flag.toml", &text, &["--fourth-edge", flag]);
-        check_bad(
-            &r,
-            "flag.toml",
-            &["fourth.edge", "--fourth-edge", "polygon mode"],
+        assert_eq!(r.code, Some(0), "{}", r.stderr);
+        let (a, mut b) = (json(&plain.stdout), json(&r.stdout));
+        assert!(
+            b["fourth_edge_option"]
+                .as_str()
+                .is_some_and(|s| s.contains("not applied")),
+            "{}",
+            r.stdout
         );
+        b.as_object_mut().unwrap().remove("fourth_edge_option");
+        assert_eq!(a, b, "solved as given");
     }
 }
 
@@ -1667,10 +1676,7 @@ fn paper_case3_numbers() {
 
 #[test]
 fn table_format_follows_the_procedure() {
-    for (file, case) in [
-        ("paper/paper-case1.toml", 1),
-        ("paper/paper-case3.toml", 3),
-    ] {
+    for (file, case) in [("paper/paper-case1.toml", 1), ("paper/paper-case3.toml", 3)] {
         let r = run(grasp4().args(["solve", file, "--format", "table"]));
         assert_eq!(r.code, Some(0), "{}", r.stderr);
         for needle in ["Procedure", &format!("Case {case}"), "Solution"] {
@@ -1852,12 +1858,7 @@ fn golden_json_of_every_example() {
 fn golden_table_of_the_paper_examples() {
     let mut failures = Vec::new();
     for stem in ["paper-case1", "paper-case3"] {
-        let r = run(grasp4().args([
-            "solve",
-            &format!("polygons/{stem}.toml"),
-            "--format",
-            "table",
-        ]));
+        let r = run(grasp4().args(["solve", &format!("paper/{stem}.toml"), "--format", "table"]));
         assert_eq!(r.code, Some(0), "{stem}: {}", r.stderr);
         golden(
             &root().join(format!("tests/golden/{stem}.table.txt")),
@@ -3068,7 +3069,10 @@ fn synth_batch_over_directory() {
     assert_eq!(lines.iter().filter(|l| l.contains("\"error\"")).count(), 0);
     let p = run(grasp4().args(["synth", "paper"]));
     assert_eq!(p.code, Some(2));
-    assert_eq!(p.stdout.lines().filter(|l| l.contains("\"error\"")).count(), 2);
+    assert_eq!(
+        p.stdout.lines().filter(|l| l.contains("\"error\"")).count(),
+        2
+    );
     let r1 = run(grasp4().args(["synth", "polygons", "--jobs", "1", "--precision", "6"]));
     assert_eq!(r.stdout, r1.stdout, "--jobs must not change the output");
 }
@@ -3078,12 +3082,7 @@ fn plot_command_and_solve_plot_flag_write_the_same_svg() {
     let dir = tempfile::tempdir().unwrap();
     let a = dir.path().join("a.svg");
     let b = dir.path().join("b.svg");
-    let r = run(grasp4().args([
-        "plot",
-        "paper/paper-case3.toml",
-        "-o",
-        a.to_str().unwrap(),
-    ]));
+    let r = run(grasp4().args(["plot", "paper/paper-case3.toml", "-o", a.to_str().unwrap()]));
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let r = run(grasp4().args([
         "solve",

@@ -149,3 +149,56 @@ fn a_negative_fourth_edge_says_edges_are_numbered_from_zero() {
         );
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// --fourth-edge any on a stream that mixes wrench-mode problems
+// ---------------------------------------------------------------------------------------------
+
+/// The problem file `path` as one JSON line.
+fn json_line(path: &str) -> String {
+    let text = std::fs::read_to_string(root().join(path)).unwrap();
+    let v: Value = if path.ends_with(".json") {
+        serde_json::from_str(&text).unwrap()
+    } else {
+        serde_json::to_value(toml::from_str::<toml::Value>(&text).unwrap()).unwrap()
+    };
+    serde_json::to_string(&v).unwrap()
+}
+
+/// Wrench-mode lines are solved as they are (their fourth finger is given), the record says
+/// the option did not apply, and the polygon lines get the best edge.
+#[test]
+fn fourth_edge_any_on_mixed_lines_solves_the_wrench_lines_as_given() {
+    let lines = [
+        "polygons/square.toml",
+        "paper/paper-case1.toml",
+        "polygons/l-bracket.toml",
+        "paper/paper-case3.toml",
+    ];
+    let input: String = lines.iter().map(|p| json_line(p) + "\n").collect();
+    let r = run_with_stdin(
+        grasp4().args(["solve", "--lines", "-", "--fourth-edge", "any"]),
+        &input,
+    );
+    assert_eq!(r.code, Some(0), "{}\n{}", r.stdout, r.stderr);
+    let recs = records(&r.stdout);
+    assert_eq!(recs.len(), 4);
+    for (rec, path) in recs.iter().zip(lines) {
+        assert!(rec.get("error").is_none(), "{path}: {rec}");
+        let wrench = path.starts_with("paper/");
+        assert_eq!(rec["mode"], if wrench { "wrench" } else { "polygon" });
+        assert_eq!(
+            rec.get("fourth_edge_option").is_some(),
+            wrench,
+            "{path}: {rec}"
+        );
+        assert_eq!(rec.get("ranking").is_some(), !wrench, "{path}: {rec}");
+        if wrench {
+            // The same record as without the option.
+            let plain = run(grasp4().args(["solve", path]));
+            let want: Value = serde_json::from_str(&plain.stdout).unwrap();
+            assert_eq!(rec["quality"], want["quality"], "{path}");
+            assert_eq!(rec["tau"], want["tau"], "{path}");
+        }
+    }
+}

@@ -208,9 +208,9 @@ fn documented_codes(help: &str) -> Vec<i32> {
 
 #[test]
 fn help_of_each_subcommand_has_examples_and_exit_codes_and_the_examples_run() {
-    // The examples run in a copy of polygons/, so that a picture they write lands there.
+    // The examples run in a copy of polygons/ (and paper/, drawings/), so that a picture they write lands there.
     let dir = tempfile::tempdir().unwrap();
-    for folder in ["polygons", "drawings"] {
+    for folder in ["polygons", "paper", "drawings"] {
         std::fs::create_dir(dir.path().join(folder)).unwrap();
         for e in std::fs::read_dir(root().join(folder)).unwrap() {
             let p = e.unwrap().path();

@@ -486,6 +486,10 @@ struct SolveJson<'r> {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(with = "Vec<RankedJson>")]
     ranking: Option<SeqJson<'r, Ranked>>,
+    /// `--fourth-edge` given for a wrench-mode problem: why it did not apply (the problem is
+    /// solved as given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fourth_edge_option: Option<&'static str>,
     /// An imported outline's source, units, tolerances and part (`outline = "part.dxf"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     outline: Option<&'r serde_json::Value>,
@@ -639,6 +643,7 @@ pub struct Report<'a> {
     ranking: Option<&'a [Ranked]>,
     outline: Option<&'a serde_json::Value>,
     verified: Option<Verification>,
+    fourth_edge_not_applied: bool,
 }
 
 impl<'a> Report<'a> {
@@ -658,6 +663,7 @@ impl<'a> Report<'a> {
             ranking: solved.any.as_ref().map(|a| a.ranking.as_slice()),
             outline: loaded.outline.as_ref(),
             verified: None,
+            fourth_edge_not_applied: loaded.fourth_edge_not_applied,
         }
     }
 
@@ -798,6 +804,10 @@ impl<'a> Report<'a> {
                 _ => None,
             },
             ranking: self.ranking.map(|r| SeqJson(r, p)),
+            fourth_edge_option: self.fourth_edge_not_applied.then_some(
+                "not applied: a wrench-mode problem has its fourth finger (alpha, tau_range); \
+                 solved as given",
+            ),
             outline: self.outline,
             verified: self.verified.as_ref().map(|v| VerifiedJson {
                 verified: v.verified,
