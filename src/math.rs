@@ -51,7 +51,13 @@ pub const EPS_QUALITY: f64 = 1e-12;
 /// determinant) is zero, relative to the size of the terms it was computed from.
 pub const EPS_COEFF: f64 = 1e-13;
 
-/// Relative tolerance (to the polygon's size) for a `point` to count as lying on the boundary.
+/// Relative tolerance (to the polygon's size: the diagonal of its bounding box,
+/// [`crate::geometry::polygon::Polygon::diameter_scale`]) for a `point` to count as lying on
+/// the boundary. Relative, so that a part drawn in millimetres or in metres accepts and
+/// rejects the same points. 1e-9 is far above the rounding of a point computed on an edge in
+/// double precision (~1e-16 relative, times a few operations) and of coordinates printed with
+/// 10 significant digits or more, and far below any real gap (1 µm on a 1-km part); the snap
+/// it allows moves a torque by ~1e-9 relative, below every printed digit of Q.
 pub const EPS_ON_BOUNDARY: f64 = 1e-9;
 
 /// Two force directions whose angles differ by less than this (radians) are parallel: the force

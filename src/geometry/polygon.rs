@@ -145,11 +145,14 @@ impl std::fmt::Display for LocateError {
         match self {
             LocateError::OffBoundary { distance } => write!(
                 f,
-                "point is not on the polygon boundary (nearest edge is {distance} away)"
+                "point is not on the polygon boundary (nearest edge is {distance} away; the \
+                 tolerance is {EPS_ON_BOUNDARY:e} × the diagonal of the polygon's bounding box)"
             ),
-            LocateError::NotOnEdge { edge, distance } => {
-                write!(f, "point is not on edge {edge} ({distance} away)")
-            }
+            LocateError::NotOnEdge { edge, distance } => write!(
+                f,
+                "point is not on edge {edge} ({distance} away; the tolerance is \
+                 {EPS_ON_BOUNDARY:e} × the diagonal of the polygon's bounding box)"
+            ),
             LocateError::AtVertex { vertex, edges } => write!(
                 f,
                 "point is vertex {vertex}, shared by edges {} and {}: give `edge` to choose",

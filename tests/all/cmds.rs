@@ -202,3 +202,79 @@ fn fourth_edge_any_on_mixed_lines_solves_the_wrench_lines_as_given() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// How close a `point` must be to the boundary
+// ---------------------------------------------------------------------------------------------
+
+/// The documented rule (README, "Problem files"): within 1e-9 × the bounding-box diagonal a
+/// point is on the edge, farther it is not — and the same part at any scale behaves the same.
+#[test]
+fn the_boundary_tolerance_of_a_point_is_relative_to_the_part() {
+    use grasp4::geometry::polygon::Polygon;
+    let diag = std::f64::consts::SQRT_2;
+    for k in -6..=6 {
+        let s = 10f64.powi(k);
+        let sq = Polygon::new(vec![[0.0, 0.0], [s, 0.0], [s, s], [0.0, s]]).unwrap();
+        // Offsets as fractions of the side: 1e-9 (below 1e-9·√2: on the edge), 2e-9 (above),
+        // 1e-6 (the issue's example: off), both sides of the edge.
+        for (off, on) in [(0.5e-9, true), (1e-9, true), (2e-9, false), (1e-6, false)] {
+            for sign in [-1.0, 1.0] {
+                let p = [0.3 * s, sign * off * s];
+                let r = sq.locate(p, None);
+                assert_eq!(
+                    r.is_ok(),
+                    on,
+                    "scale {s}, offset {off}·side ({sign}): {r:?}"
+                );
+                let r = sq.locate(p, Some(0));
+                assert_eq!(
+                    r.is_ok(),
+                    on,
+                    "scale {s}, offset {off}·side on edge 0: {r:?}"
+                );
+                if let Ok((e, at)) = r {
+                    assert_eq!(e, 0);
+                    assert!((at - 0.3).abs() <= 1e-12, "scale {s}: at {at}");
+                }
+            }
+        }
+        // The threshold itself is 1e-9 × the diagonal, at every scale.
+        let tol = 1e-9 * diag;
+        assert!(sq.locate([0.3 * s, -0.99 * tol * s], Some(0)).is_ok());
+        assert!(sq.locate([0.3 * s, -1.01 * tol * s], Some(0)).is_err());
+    }
+}
+
+/// On the command line: the unit square rejects a point 1e-6 off and the square of side 1000
+/// rejects 1e-3 (the same relative offset), and both accept 1e-10 relative; the message gives
+/// the rule.
+#[test]
+fn a_point_off_the_boundary_is_judged_the_same_at_every_scale() {
+    for s in [1.0, 1000.0, 1e-3] {
+        for (off, ok) in [(1e-6, false), (1e-10, true)] {
+            let text = format!(
+                "vertices = [[0, 0], [{s}, 0], [{s}, {s}], [0, {s}]]\n\
+                 [[fingers]]\npoint = [{}, {}]\n[[fingers]]\nedge = 1\nat = 0.6\n\
+                 [[fingers]]\nedge = 2\nat = 0.5\n[fourth]\nedge = 3\n",
+                0.3 * s,
+                -off * s
+            );
+            let r = run_with_stdin(grasp4().args(["solve", "-"]), &text);
+            if ok {
+                assert_eq!(r.code, Some(0), "scale {s}, offset {off}: {}", r.stderr);
+                let v: Value = serde_json::from_str(&r.stdout).unwrap();
+                assert!((v["fingers"][0]["at"].as_f64().unwrap() - 0.3).abs() < 1e-9);
+                assert!((v["quality"].as_f64().unwrap() - 0.2115213892).abs() < 1e-9);
+            } else {
+                assert_eq!(r.code, Some(2), "scale {s}, offset {off}");
+                assert!(
+                    r.stderr.contains("not on the polygon boundary")
+                        && r.stderr.contains("1e-9 × the diagonal"),
+                    "{}",
+                    r.stderr
+                );
+            }
+        }
+    }
+}
