@@ -954,7 +954,8 @@ mod tests {
         assert_eq!(msg(PolygonError::ZeroArea), "polygon has zero area");
         assert_eq!(
             LocateError::OffBoundary { distance: 0.25 }.to_string(),
-            "point is not on the polygon boundary (nearest edge is 0.25 away)"
+            "point is not on the polygon boundary (nearest edge is 0.25 away; the tolerance is \
+             1e-9 × the diagonal of the polygon's bounding box)"
         );
         assert_eq!(
             LocateError::NotOnEdge {
@@ -962,7 +963,8 @@ mod tests {
                 distance: 0.5
             }
             .to_string(),
-            "point is not on edge 2 (0.5 away)"
+            "point is not on edge 2 (0.5 away; the tolerance is 1e-9 × the diagonal of the \
+             polygon's bounding box)"
         );
         assert_eq!(
             LocateError::AtVertex {
