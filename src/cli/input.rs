@@ -256,6 +256,13 @@ struct RawFourth {
     alpha: Option<f64>,
     /// Wrench mode: the range [min, max] of the fourth finger's torque (R_edge).
     tau_range: Option<Pair>,
+    /// `grasp4 quality` only, polygon mode: the fourth contact's position along `edge`, a
+    /// fraction in [0, 1] (`solve` places the fourth finger itself).
+    at: Option<f64>,
+    /// `grasp4 quality` only, polygon mode: the fourth contact point [x, y] (instead of `at`).
+    point: Option<Pair>,
+    /// `grasp4 quality` only, wrench mode: the fourth contact's torque (with `alpha`).
+    tau: Option<f64>,
 }
 
 /// A problem file, as `solve`, `quality`, `synth` and `plot` read it (TOML, or JSON with the
@@ -291,7 +298,8 @@ struct RawProblem {
     outline: Option<IgnoredAny>,
 }
 
-/// `grasp4 quality`: the same keys, any number of fingers, `[fourth]` ignored.
+/// `grasp4 quality`: the same keys, any number of fingers; a `[fourth]` with a contact is the
+/// last finger.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawGrasp {
@@ -300,9 +308,9 @@ struct RawGrasp {
     lambda: Option<RawLambda>,
     center: Option<Pair>,
     fingers: Option<Vec<RawFinger>>,
-    /// The fourth finger of `solve`; ignored.
-    #[allow(dead_code)]
-    fourth: Option<IgnoredAny>,
+    /// The fourth contact (the fourth finger of a `solve` problem, placed); `margin` and
+    /// `tau_range` are not used.
+    fourth: Option<RawFourth>,
     /// Settings of `grasp4 synth`; ignored.
     #[allow(dead_code)]
     synth: Option<IgnoredAny>,
@@ -387,6 +395,8 @@ pub struct LoadedGrasp {
     pub polygon: bool,
     /// The fingers, in input order.
     pub fingers: Vec<GraspFinger>,
+    /// Read from a `solve` or `synth` record (`"solve"`, `"synth"`), not a problem file.
+    pub record: Option<&'static str>,
 }
 
 fn parse<T: de::DeserializeOwned>(text: &str, format: InputFormat, first_line: usize) -> Result<T> {
@@ -491,8 +501,17 @@ pub fn load_at(
     })
 }
 
-/// Parses and validates one grasp (`grasp4 quality`), starting at line `first_line`.
+/// Parses and validates one grasp (`grasp4 quality`), starting at line `first_line`: a
+/// problem file (its fingers, and the fourth contact of `[fourth]`), or a JSON record of
+/// `grasp4 solve` or `grasp4 synth` (its four contacts, re-evaluated from scratch).
 pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedGrasp> {
+    // A record starts with its `file` key, which no problem file has.
+    if format == InputFormat::Json
+        && text.trim_start().starts_with("{\"file\"")
+        && let Ok(serde_json::Value::Object(rec)) = serde_json::from_str(text)
+    {
+        return grasp_from_record(&rec).map_err(|e| anyhow!("invalid record: {e}"));
+    }
     let raw: RawGrasp = parse(text, format, first_line)?;
     if raw.outline.is_some() {
         return Err(outline_not_here());
@@ -503,13 +522,126 @@ pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Resu
         raw.lambda,
         pair(raw.center),
         raw.fingers,
+        raw.fourth,
     )
     .map_err(|e| anyhow!("invalid grasp: {e}"))?;
     Ok(LoadedGrasp {
         name: raw.name,
         polygon,
         fingers,
+        record: None,
     })
+}
+
+/// The grasp of a `solve` record (`fingers`) or a `synth` record (`contacts`). Polygon mode
+/// (the record has `lambda` and `center`): each torque is recomputed from the contact's
+/// `point` and force direction `alpha`, τ = ((p − c) × n)/λ (paper §II-A), so the solver's
+/// torques are checked, not copied; wrench mode: `alpha` and `tau` as printed. Other keys are
+/// not read (records may gain keys).
+fn grasp_from_record(rec: &serde_json::Map<String, serde_json::Value>) -> Result<LoadedGrasp> {
+    use serde_json::Value;
+    if let Some(e) = rec.get("error") {
+        bail!(
+            "this is an error record (its input was bad), not a grasp: {}",
+            e.as_str().unwrap_or_default()
+        );
+    }
+    let (kind, key, list) = match (rec.get("contacts"), rec.get("fingers")) {
+        (Some(Value::Array(c)), _) => ("synth", "contacts", c),
+        (_, Some(Value::Array(f))) => ("solve", "fingers", f),
+        _ => bail!(
+            "expected a record of `grasp4 solve` (with `fingers`) or `grasp4 synth` (with \
+             `contacts`)"
+        ),
+    };
+    let no_fc = rec.get("force_closure") == Some(&Value::Bool(false));
+    if no_fc && (kind == "solve" || list.len() < 4) {
+        let why = match rec.get("reason").and_then(Value::as_str) {
+            Some(r) => format!(" ({r})"),
+            None => String::new(),
+        };
+        bail!(
+            "the {kind} record has no force-closure grasp{why}: it places no fourth finger, so \
+             there is no grasp to evaluate"
+        );
+    }
+    let num = |v: Option<&Value>| v.and_then(Value::as_f64).filter(|x| x.is_finite());
+    let point = |v: Option<&Value>| match v.and_then(Value::as_array).map(Vec::as_slice) {
+        Some([x, y]) => Some([num(Some(x))?, num(Some(y))?]),
+        _ => None,
+    };
+    let polygon = match (num(rec.get("lambda")), point(rec.get("center"))) {
+        (Some(l), Some(c)) if l > 0.0 => Some((l, c)),
+        _ => None,
+    };
+    let mut fingers = Vec::with_capacity(list.len());
+    for (i, f) in list.iter().enumerate() {
+        let field = format!("{key}[{}]", i + 1);
+        let missing = |what: &str| {
+            let why = match rec.get("reason").and_then(Value::as_str) {
+                Some(r) => format!(" (the {kind} found no force closure: {r})"),
+                None => String::new(),
+            };
+            anyhow!("{field}.{what}: missing or not a number{why}")
+        };
+        let alpha = num(f.get("alpha")).ok_or_else(|| missing("alpha"))?;
+        let finger = match polygon {
+            Some((lambda, center)) => {
+                let p = point(f.get("point")).ok_or_else(|| missing("point"))?;
+                let n = [alpha.cos(), alpha.sin()];
+                let wrench = Wrench::new(
+                    alpha,
+                    grasp4::geometry::polygon::torque(p, n, center, lambda),
+                );
+                let edge = f.get("edge").and_then(Value::as_u64);
+                let at = num(f.get("at"));
+                GraspFinger {
+                    contact: match (edge, at) {
+                        (Some(e), Some(at)) => Some(Contact {
+                            edge: e as usize,
+                            at,
+                            point: p,
+                            wrench,
+                        }),
+                        _ => None,
+                    },
+                    wrench,
+                }
+            }
+            None => GraspFinger {
+                contact: None,
+                wrench: Wrench::new(alpha, num(f.get("tau")).ok_or_else(|| missing("tau"))?),
+            },
+        };
+        fingers.push(finger);
+    }
+    if fingers.is_empty() {
+        bail!("{key}: empty: there is no grasp to evaluate");
+    }
+    Ok(LoadedGrasp {
+        name: rec.get("name").and_then(Value::as_str).map(str::to_string),
+        polygon: polygon.is_some(),
+        fingers,
+        record: Some(kind),
+    })
+}
+
+/// `[fourth]` of a `quality` problem with three fingers has no contact: say what is missing
+/// (three frictionless fingers never hold a planar part, so Q would be 0 for want of a key).
+fn missing_fourth_contact(polygon: bool) -> Error {
+    let give = if polygon {
+        "give the fourth contact in [fourth]: `edge` and `at`, or `point`"
+    } else {
+        "give the fourth contact in [fourth]: `alpha` and `tau`"
+    };
+    invalid(
+        "fourth",
+        &format!(
+            "a three-finger problem is missing its fourth contact (three frictionless fingers \
+             never hold a planar part: Q would be 0); {give}, or evaluate a solved grasp with \
+             `grasp4 solve FILE | grasp4 quality -`"
+        ),
+    )
 }
 
 /// `outline` where no problem file is read (standard input, `--lines`).
@@ -607,6 +739,14 @@ fn build(
     if fingers.len() != 3 {
         return Err(Error::new("fingers", ErrorKind::FingerCount(fingers.len())));
     }
+    if fourth.at.is_some() || fourth.point.is_some() || fourth.tau.is_some() {
+        return Err(invalid(
+            "fourth",
+            "`at`/`point`/`tau` give a placed fourth contact, for `grasp4 quality`; `grasp4 \
+             solve` places the fourth finger itself: give only its `edge` (wrench mode: \
+             `alpha` and `tau_range`)",
+        ));
+    }
     match vertices {
         Some(vertices) => {
             let polygon = Polygon::new(vertices).map_err(|e| Error::new("vertices", e.into()))?;
@@ -692,11 +832,52 @@ fn build_grasp(
     lambda: Option<RawLambda>,
     center: Option<[f64; 2]>,
     fingers: Option<Vec<RawFinger>>,
+    fourth: Option<RawFourth>,
 ) -> Result<Vec<GraspFinger>, Error> {
-    let fingers = match fingers {
+    let mut fingers = match fingers {
         Some(f) if !f.is_empty() => f,
         _ => {
             return Err(invalid("fingers", "missing: give at least one [[fingers]]"));
+        }
+    };
+    // The fourth contact: the last finger. A `[fourth]` without one (a `solve` problem's edge)
+    // is not a finger; with three fingers that is an error, not Q = 0.
+    let polygon_mode = vertices.is_some();
+    let fourth = fourth.unwrap_or_default();
+    let has_contact = if polygon_mode {
+        fourth.at.is_some() || fourth.point.is_some()
+    } else {
+        fourth.tau.is_some()
+    };
+    if has_contact {
+        let edge = match fourth.edge {
+            None => None,
+            Some(EdgeSel::Index(e)) => Some(e),
+            Some(EdgeSel::Any) => {
+                return Err(invalid(
+                    "fourth.edge",
+                    "\"any\" is for `grasp4 solve` (which places the fourth finger); a grasp to \
+                     evaluate gives the fourth contact's edge index",
+                ));
+            }
+        };
+        fingers.push(RawFinger {
+            edge,
+            at: fourth.at,
+            point: fourth.point,
+            alpha: fourth.alpha,
+            tau: fourth.tau,
+        });
+    } else if fingers.len() == 3 {
+        return Err(missing_fourth_contact(polygon_mode));
+    }
+    // Finger i of the list is `fingers[i]` in the file; the fourth contact is `[fourth]`.
+    let n_listed = fingers.len() - usize::from(has_contact);
+    let name = |i: usize| {
+        if i < n_listed {
+            format!("fingers[{i}]")
+        } else {
+            "fourth".to_string()
         }
     };
     match vertices {
@@ -705,7 +886,14 @@ fn build_grasp(
             let specs = fingers
                 .iter()
                 .enumerate()
-                .map(|(i, f)| polygon_finger(i, f))
+                .map(|(i, f)| {
+                    polygon_finger(i, f).map_err(|e| {
+                        Error::new(
+                            e.field.replacen(&format!("fingers[{i}]"), &name(i), 1),
+                            e.kind,
+                        )
+                    })
+                })
                 .collect::<Result<Vec<_>, _>>()?;
             // λ and the centre exactly as `problem::prepare` resolves them.
             let (lambda, center) = problem::lambda_and_center(
@@ -715,13 +903,7 @@ fn build_grasp(
             )?;
             let mut out = Vec::with_capacity(specs.len());
             for (i, spec) in specs.into_iter().enumerate() {
-                let c = problem::resolve_contact(
-                    &polygon,
-                    spec,
-                    center,
-                    lambda,
-                    &format!("fingers[{i}]"),
-                )?;
+                let c = problem::resolve_contact(&polygon, spec, center, lambda, &name(i))?;
                 if !c.wrench.tau.is_finite() {
                     return Err(Error::torque_overflow(lambda));
                 }
@@ -736,12 +918,17 @@ fn build_grasp(
             no_polygon_keys(lambda, center)?;
             let mut out = Vec::with_capacity(fingers.len());
             for (i, f) in fingers.iter().enumerate() {
-                let (a, t) = wrench_finger(i, f)?;
+                let (a, t) = wrench_finger(i, f).map_err(|e| {
+                    Error::new(
+                        e.field.replacen(&format!("fingers[{i}]"), &name(i), 1),
+                        e.kind,
+                    )
+                })?;
                 out.push(GraspFinger {
                     contact: None,
                     wrench: Wrench::new(
-                        Error::finite(&format!("fingers[{i}].alpha"), a)?,
-                        Error::finite(&format!("fingers[{i}].tau"), t)?,
+                        Error::finite(&format!("{}.alpha", name(i)), a)?,
+                        Error::finite(&format!("{}.tau", name(i)), t)?,
                     ),
                 });
             }

@@ -54,8 +54,16 @@ Exit codes:
 
 const QUALITY_HELP: &str = "\
 Examples:
-  $ grasp4 quality polygons/square.toml
-  $ grasp4 quality polygons/u-channel-slot-no-closure.toml --format table
+  $ grasp4 quality grasps/square-four.toml
+  $ grasp4 quality grasps/paper-case1-four.toml --format table
+
+A solved grasp, re-evaluated from its contacts (a `solve` or `synth` record, or many with
+--lines -):
+  grasp4 solve polygons/square.toml | grasp4 quality -
+  grasp4 synth polygons/ | grasp4 quality --lines -
+
+A problem file gives its fingers and the fourth contact in [fourth]: `edge` and `at` (or
+`point`), or in wrench mode `alpha` and `tau`; a three-finger problem without it is an error.
 
 Exit codes:
   0  every grasp is force closure
@@ -139,7 +147,8 @@ enum Command {
     /// Optimal position of the fourth finger, given three fingers and its edge.
     #[command(after_help = SOLVE_HELP)]
     Solve(SolveArgs),
-    /// Ferrari–Canny quality Q of a given grasp (any number of fingers).
+    /// Ferrari–Canny quality Q of a given grasp (any number of fingers), or of a `solve` /
+    /// `synth` record.
     #[command(after_help = QUALITY_HELP)]
     Quality(QualityArgs),
     /// The best place for all four fingers, with a proven upper bound (beyond the paper).

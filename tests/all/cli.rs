@@ -2669,14 +2669,8 @@ fn quality_degenerate_sets_are_zero() {
             "two fingers",
             square_grasp(&["edge = 0\nat = 0.3", "edge = 2\nat = 0.3"]),
         ),
-        (
-            "three fingers",
-            square_grasp(&[
-                "edge = 0\nat = 0.3",
-                "edge = 1\nat = 0.6",
-                "edge = 2\nat = 0.5",
-            ]),
-        ),
+        // (Three fingers without a fourth contact are a `solve` problem missing its fourth
+        // finger: an error, tested in quality_reads_the_fourth_contact_….)
         ("repeated contact", square_grasp(&["edge = 1\nat = 0.3"; 5])),
         (
             "all on one edge",
@@ -2702,7 +2696,7 @@ fn quality_degenerate_sets_are_zero() {
         (
             "zero torques",
             "[[fingers]]\nalpha = 0.0\ntau = 0\n[[fingers]]\nalpha = 2.0\ntau = 0\n\
-             [[fingers]]\nalpha = 4.0\ntau = 0\n"
+             [[fingers]]\nalpha = 4.0\ntau = 0\n[[fingers]]\nalpha = 5.0\ntau = 0\n"
                 .to_string(),
         ),
     ];
@@ -2757,11 +2751,13 @@ fn quality_bad_inputs_name_the_field() {
     check_bad(&r, "b.toml", &["unknown field", "colour"]);
 }
 
-/// `[fourth]` is ignored (a `solve` file can be evaluated as is), and the record's fields are
-/// in the documented order.
+/// `[fourth]`'s contact is the last finger; a three-finger `solve` problem without one is an
+/// error that says what is missing (it used to evaluate to Q = 0); the record's fields are in
+/// the documented order.
 #[test]
-fn quality_ignores_fourth_and_has_the_documented_fields() {
-    let r = run(grasp4().args(["quality", "polygons/square.toml"]));
+fn quality_reads_the_fourth_contact_and_has_the_documented_fields() {
+    let r = run(grasp4().args(["quality", "grasps/square-four.toml"]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
     let v = json(&r.stdout);
     let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
     assert_eq!(
@@ -2778,20 +2774,33 @@ fn quality_ignores_fourth_and_has_the_documented_fields() {
             "fingers"
         ]
     );
-    assert_eq!(
-        v["fingers"].as_array().unwrap().len(),
-        3,
-        "the fixed fingers only"
-    );
-    assert_eq!(v["quality"], 0.0, "three wrenches never enclose the origin");
-    assert_eq!(r.code, Some(1));
+    assert_eq!(v["fingers"].as_array().unwrap().len(), 4);
+    assert_eq!(v["fingers"][3]["edge"], 3);
+    assert_eq!(v["fingers"][3]["at"], 0.5);
+    assert!(f(&v["quality"]) > 0.0);
     let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
     assert_eq!(fk, ["finger", "edge", "at", "point", "alpha", "tau"]);
-    let r = run(grasp4().args(["quality", "paper/paper-case1.toml"]));
+    let r = run(grasp4().args(["quality", "grasps/paper-case1-four.toml"]));
     let v = json(&r.stdout);
     assert_eq!(v["mode"], "wrench");
     let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
     assert_eq!(fk, ["finger", "alpha", "tau"]);
+    for (file, needle) in [
+        ("polygons/square.toml", "`edge` and `at`, or `point`"),
+        ("paper/paper-case1.toml", "`alpha` and `tau`"),
+    ] {
+        let r = run(grasp4().args(["quality", file]));
+        check_bad(
+            &r,
+            file,
+            &[
+                "fourth",
+                "missing its fourth contact",
+                needle,
+                "grasp4 solve",
+            ],
+        );
+    }
 }
 
 /// The quality of `solve`'s four fingers (given by `edge`/`at` or `alpha`/`tau`) is `solve`'s
@@ -2878,10 +2887,18 @@ fn quality_batches_lines_and_summary() {
         "{}",
         r.stderr
     );
-    // Several files; exit 1 when one has no force closure.
-    let r = run(grasp4().args(["quality", "polygons/square.toml", "polygons/hexagon.json"]));
-    assert_eq!(r.code, Some(1));
-    assert_eq!(r.stdout.lines().count(), 2);
+    // Several files: a three-finger problem without its fourth contact is a bad input with
+    // its own error record.
+    let r = run(grasp4().args([
+        "quality",
+        "grasps/square-four.toml",
+        "polygons/hexagon.json",
+    ]));
+    assert_eq!(r.code, Some(2));
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 2);
+    assert_eq!(v[0]["force_closure"], true);
+    assert!(v[1]["error"].as_str().unwrap().contains("fourth contact"));
     // Table format.
     let r = quality_text(
         "t.toml",
@@ -3257,57 +3274,69 @@ fn mutated_inputs_never_panic() {
         "3",
         "99999999999999999999",
     ];
-    let mut rng = crate::rng::Rng::new(0x1234_5678_9abc_def0);
-    let mut next = |n: usize| rng.below(n);
-    let mut lines = Vec::new();
-    for k in 0..3000 {
-        let src = if k % 3 == 0 { wrench } else { base };
-        let mut b: Vec<u8> = src.as_bytes().to_vec();
-        match k % 4 {
-            0 => {
-                let i = next(b.len());
-                b[i] = b" ,:[]{}\"0123456789.-eE"[next(22)];
+    // `quality` reads the same problems with the fourth contact placed (the same mutations:
+    // the same seed).
+    let base_q = base.replace("\"margin\": 0.05", "\"at\": 0.5");
+    let wrench_q = wrench.replace("\"tau_range\": [-2.4630, -0.1609]", "\"tau\": -1.5");
+    let mutated = |base: &str, wrench: &str| {
+        let mut rng = crate::rng::Rng::new(0x1234_5678_9abc_def0);
+        let mut next = |n: usize| rng.below(n);
+        let mut lines = Vec::new();
+        for k in 0..3000 {
+            let src = if k % 3 == 0 { wrench } else { base };
+            let mut b: Vec<u8> = src.as_bytes().to_vec();
+            match k % 4 {
+                0 => {
+                    let i = next(b.len());
+                    b[i] = b" ,:[]{}\"0123456789.-eE"[next(22)];
+                }
+                1 => {
+                    let i = next(b.len());
+                    b.remove(i);
+                }
+                2 => {
+                    let i = next(b.len());
+                    b.insert(i, b"[]{},:0-.\"a"[next(11)]);
+                }
+                _ => {
+                    // Replace one number by an extreme value.
+                    let text = String::from_utf8(b.clone()).unwrap();
+                    let starts: Vec<usize> = text
+                        .char_indices()
+                        .filter(|&(i, c)| {
+                            (c.is_ascii_digit() || c == '-')
+                                && (i == 0 || !text.as_bytes()[i - 1].is_ascii_digit())
+                        })
+                        .map(|(i, _)| i)
+                        .collect();
+                    let s = starts[next(starts.len())];
+                    let e = s + text[s..]
+                        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+                        .unwrap_or(0);
+                    b = format!(
+                        "{}{}{}",
+                        &text[..s],
+                        extremes[next(extremes.len())],
+                        &text[e..]
+                    )
+                    .into_bytes();
+                }
             }
-            1 => {
-                let i = next(b.len());
-                b.remove(i);
-            }
-            2 => {
-                let i = next(b.len());
-                b.insert(i, b"[]{},:0-.\"a"[next(11)]);
-            }
-            _ => {
-                // Replace one number by an extreme value.
-                let text = String::from_utf8(b.clone()).unwrap();
-                let starts: Vec<usize> = text
-                    .char_indices()
-                    .filter(|&(i, c)| {
-                        (c.is_ascii_digit() || c == '-')
-                            && (i == 0 || !text.as_bytes()[i - 1].is_ascii_digit())
-                    })
-                    .map(|(i, _)| i)
-                    .collect();
-                let s = starts[next(starts.len())];
-                let e = s + text[s..]
-                    .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
-                    .unwrap_or(0);
-                b = format!(
-                    "{}{}{}",
-                    &text[..s],
-                    extremes[next(extremes.len())],
-                    &text[e..]
-                )
-                .into_bytes();
-            }
+            let line = String::from_utf8_lossy(&b).replace('\n', " ");
+            lines.push(line);
         }
-        let line = String::from_utf8_lossy(&b).replace('\n', " ");
-        lines.push(line);
-    }
+        lines
+    };
     let dir = tempfile::tempdir().unwrap();
-    let f = dir.path().join("mutated.jsonl");
-    std::fs::write(&f, lines.join("\n") + "\n").unwrap();
-    let expected = lines.iter().filter(|l| !l.trim().is_empty()).count();
     for cmd in ["solve", "quality"] {
+        let lines = if cmd == "solve" {
+            mutated(base, wrench)
+        } else {
+            mutated(&base_q, &wrench_q)
+        };
+        let f = dir.path().join(format!("mutated-{cmd}.jsonl"));
+        std::fs::write(&f, lines.join("\n") + "\n").unwrap();
+        let expected = lines.iter().filter(|l| !l.trim().is_empty()).count();
         let r = run(grasp4().args([cmd, "--lines", f.to_str().unwrap(), "--jobs", "2"]));
         assert!(matches!(r.code, Some(0..=2)), "{cmd}: exit {:?}", r.code);
         assert!(!r.stderr.contains("panicked"), "{cmd}: {}", r.stderr);
@@ -3320,7 +3349,7 @@ fn mutated_inputs_never_panic() {
             serde_json::from_str::<serde_json::Value>(l).expect("every record is valid JSON");
         }
         let bad = r.stdout.lines().filter(|l| l.contains("\"error\"")).count();
-        // `solve` finds optima; `quality` of the three given fingers is a valid (zero) record.
+        // `solve` finds optima; `quality` of the four given fingers is a valid record.
         let good = r
             .stdout
             .lines()

@@ -278,3 +278,124 @@ fn a_point_off_the_boundary_is_judged_the_same_at_every_scale() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// `quality` of a solved grasp
+// ---------------------------------------------------------------------------------------------
+
+fn shipped_examples() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = ["polygons", "paper"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml" || e == "json"))
+        .collect();
+    v.sort();
+    v
+}
+
+fn q_of(v: &Value) -> f64 {
+    v["quality"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no quality: {v}"))
+}
+
+/// `grasp4 solve x | grasp4 quality -` for every shipped example: the same Q, re-evaluated
+/// from the contacts (torques recomputed from the points in polygon mode); a record without
+/// force closure is an error that says so.
+#[test]
+fn solve_piped_into_quality_gives_the_same_q_for_every_example() {
+    let mut compared = 0;
+    for p in shipped_examples() {
+        let file = p
+            .strip_prefix(root())
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .to_string();
+        let solved = run(grasp4().args(["solve", &file]));
+        let rec: Value = serde_json::from_str(&solved.stdout).unwrap();
+        let q = run_with_stdin(grasp4().args(["quality", "-"]), &solved.stdout);
+        if rec["force_closure"] == true {
+            assert_eq!(q.code, Some(0), "{file}: {}", q.stderr);
+            let v: Value = serde_json::from_str(&q.stdout).unwrap();
+            assert_eq!(v["from"], "solve", "{file}");
+            assert_eq!(v["mode"], rec["mode"], "{file}");
+            assert_eq!(v["fingers"].as_array().unwrap().len(), 4, "{file}");
+            let (a, b) = (q_of(&rec), q_of(&v));
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + a),
+                "{file}: solve Q {a}, quality Q {b}"
+            );
+            compared += 1;
+        } else {
+            assert_eq!(q.code, Some(2), "{file}");
+            assert!(
+                q.stderr.contains("no force-closure grasp"),
+                "{file}: {}",
+                q.stderr
+            );
+        }
+    }
+    assert!(compared >= 8, "{compared} examples compared");
+}
+
+/// `grasp4 synth polygons/ | grasp4 quality --lines -`: every synthesised grasp re-evaluated
+/// to its Q; and `solve --fourth-edge any` records (the winning edge) too.
+#[test]
+fn synth_and_any_edge_records_piped_into_quality_give_the_same_q() {
+    for args in [
+        vec!["synth", "polygons"],
+        vec!["solve", "polygons", "--fourth-edge", "any"],
+    ] {
+        let s = run(grasp4().args(&args));
+        assert_eq!(s.code, Some(0), "{args:?}: {}", s.stderr);
+        let recs = records(&s.stdout);
+        let q = run_with_stdin(grasp4().args(["quality", "--lines", "-"]), &s.stdout);
+        assert_eq!(q.code, Some(0), "{args:?}: {}", q.stderr);
+        let qs = records(&q.stdout);
+        assert_eq!(qs.len(), recs.len());
+        assert!(recs.len() >= 7);
+        for (r, v) in recs.iter().zip(&qs) {
+            assert_eq!(v["from"], args[0]);
+            let (a, b) = (q_of(r), q_of(v));
+            assert!(
+                (a - b).abs() <= 1e-12 * (1.0 + a),
+                "{args:?} {}: Q {a}, re-evaluated {b}",
+                r["file"]
+            );
+        }
+    }
+}
+
+/// A record's torques are recomputed, not copied: a record whose fourth point is moved gives
+/// another Q; an error record and a record of something else are errors.
+#[test]
+fn quality_of_a_record_uses_its_contacts() {
+    let solved = run(grasp4().args(["solve", "polygons/square.toml"]));
+    let mut rec: Value = serde_json::from_str(&solved.stdout).unwrap();
+    rec["fingers"][3]["point"] = serde_json::json!([0.0, 0.5]);
+    let q = run_with_stdin(grasp4().args(["quality", "-"]), &rec.to_string());
+    assert_eq!(q.code, Some(0), "{}", q.stderr);
+    let v: Value = serde_json::from_str(&q.stdout).unwrap();
+    // The square-four grasp (fourth finger at the middle of edge 3), evaluated from its file.
+    let direct = run(grasp4().args(["quality", "grasps/square-four.toml", "--precision", "12"]));
+    let want: Value = serde_json::from_str(&direct.stdout).unwrap();
+    // square-four uses the default λ too, so Q agrees.
+    assert!((q_of(&v) - q_of(&want)).abs() < 1e-9, "{v}\n{want}");
+    assert!(
+        (q_of(&v) - q_of(&rec)).abs() > 1e-3,
+        "the moved point changes Q"
+    );
+    for (text, needle) in [
+        (
+            r#"{"file":"x.toml","error":"invalid problem: vertices: missing"}"#,
+            "error record",
+        ),
+        (r#"{"file":"x.toml","name":"x"}"#, "expected a record"),
+    ] {
+        let q = run_with_stdin(grasp4().args(["quality", "-"]), text);
+        assert_eq!(q.code, Some(2));
+        assert!(q.stderr.contains(needle), "{}", q.stderr);
+    }
+}

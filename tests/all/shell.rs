@@ -210,7 +210,7 @@ fn documented_codes(help: &str) -> Vec<i32> {
 fn help_of_each_subcommand_has_examples_and_exit_codes_and_the_examples_run() {
     // The examples run in a copy of polygons/ (and paper/, drawings/), so that a picture they write lands there.
     let dir = tempfile::tempdir().unwrap();
-    for folder in ["polygons", "paper", "drawings"] {
+    for folder in ["polygons", "paper", "grasps", "drawings"] {
         std::fs::create_dir(dir.path().join(folder)).unwrap();
         for e in std::fs::read_dir(root().join(folder)).unwrap() {
             let p = e.unwrap().path();
@@ -385,11 +385,28 @@ fn quality_synth_options_and_error_records_validate() {
             valid(&any, name, v);
         }
     };
-    // `quality` on every shipped example (polygon and wrench mode, with and without closure).
-    let files: Vec<String> = examples()
-        .iter()
-        .map(|p| p.strip_prefix(root()).unwrap().display().to_string())
+    // `quality` of the shipped grasps (polygon and wrench mode), and of the `solve` record of
+    // every shipped example with force closure (a record read from a file).
+    let mut files: Vec<String> = std::fs::read_dir(root().join("grasps"))
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path();
+            p.strip_prefix(root()).unwrap().display().to_string()
+        })
         .collect();
+    files.sort();
+    let dir = tempfile::tempdir().unwrap();
+    for p in examples() {
+        let rec = stdout_of(&["solve", p.to_str().unwrap()], &[0, 1]);
+        if rec.contains("\"force_closure\":true") {
+            let f = dir
+                .path()
+                .join(format!("{}.json", p.file_stem().unwrap().display()));
+            std::fs::write(&f, rec).unwrap();
+            files.push(f.display().to_string());
+        }
+    }
+    assert!(files.len() >= 8, "{files:?}");
     let mut args = vec!["quality"];
     args.extend(files.iter().map(String::as_str));
     check("quality", &stdout_of(&args, &[0, 1]), files.len());

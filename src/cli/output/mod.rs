@@ -843,6 +843,11 @@ struct GraspJson<'r> {
     name: Option<&'r str>,
     #[schemars(schema_with = "mode_schema")]
     mode: &'static str,
+    /// Read from a record of this command (`solve` or `synth`), re-evaluated; absent for a
+    /// problem file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "String", regex(pattern = "^(solve|synth)$"))]
+    from: Option<&'static str>,
     force_closure: bool,
     quality: Num,
     face: Vec<usize>,
@@ -874,6 +879,7 @@ impl<'a> GraspReport<'a> {
             } else {
                 "wrench"
             },
+            from: self.loaded.record,
             force_closure: q.force_closure,
             quality: p.num(q.quality),
             face: q.face.iter().map(|i| i + 1).collect(),
