@@ -1,6 +1,6 @@
 //! The library's error type: what is wrong and where (the input field, as a path such as
-//! `fingers[1].edge`). The command line adds the file name and, where the parser knows them, the
-//! line and column.
+//! `fingers[1].edge`, indices 0-based like the library's arrays). The command line adds the
+//! file name, the line and column of the value, and numbers fingers from 1 as its records do.
 //!
 //! "No force-closure position" is *not* an error: it is a [`crate::method::solver::Solution`] with
 //! `force_closure == false`.

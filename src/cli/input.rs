@@ -2,7 +2,9 @@
 //! here; the library never sees text.
 //!
 //! Unknown keys, wrong types and malformed text are rejected by the parser, whose message gives
-//! the line and column; semantic errors name the field (`fingers[1].at`).
+//! the line and column; semantic errors name the field (`fingers[1].at`: fingers numbered from
+//! 1, as in the records) and give the line and column of its value
+//! ([`crate::cli::position::ValueError`]).
 
 use anyhow::{Result, anyhow, bail};
 use grasp4::error::{Error, ErrorKind};
@@ -492,7 +494,7 @@ pub fn load_at(
         raw.fourth,
         opts,
     )
-    .map_err(|e| anyhow!("invalid problem: {e}"))?;
+    .map_err(|e| value_error("invalid problem", text, format, first_line, &e))?;
     Ok(Loaded {
         name: raw.name,
         kind,
@@ -524,7 +526,7 @@ pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Resu
         raw.fingers,
         raw.fourth,
     )
-    .map_err(|e| anyhow!("invalid grasp: {e}"))?;
+    .map_err(|e| value_error("invalid grasp", text, format, first_line, &e))?;
     Ok(LoadedGrasp {
         name: raw.name,
         polygon,
@@ -651,6 +653,21 @@ fn outline_not_here() -> anyhow::Error {
          relative to the file), not from standard input or --lines; run `grasp4 outline \
          DRAWING` and use its `vertices`"
     )
+}
+
+/// A library error of the input `text` as the message and data the command line reports: the
+/// field (fingers numbered from 1) with the line and column of its value
+/// ([`crate::cli::position`]).
+fn value_error(
+    context: &'static str,
+    text: &str,
+    format: InputFormat,
+    first_line: usize,
+    e: &Error,
+) -> anyhow::Error {
+    anyhow::Error::new(crate::cli::position::ValueError::new(
+        context, text, format, first_line, e,
+    ))
 }
 
 fn invalid(field: &str, msg: &str) -> Error {
@@ -1033,7 +1050,7 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
             outline: outline_note(raw.import.clone()),
         })
     };
-    build().map_err(|e| anyhow!("invalid problem: {e}"))
+    build().map_err(|e| value_error("invalid problem", text, format, first_line, &e))
 }
 
 /// The JSON Schema of a problem file (`grasp4 schema input`): generated from the type that

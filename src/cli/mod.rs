@@ -8,6 +8,7 @@ pub mod batch;
 pub mod drawing;
 pub mod input;
 pub mod output;
+pub mod position;
 pub mod schema;
 pub mod synth_out;
 

@@ -389,7 +389,7 @@ fn bad_wrong_type_json() {
 #[test]
 fn bad_nan_at() {
     let text = square("", &["edge = 0\nat = nan", F1, F2], "edge = 3");
-    assert_bad("nan-at.toml", &text, &["fingers[0].at", "finite", "NaN"]);
+    assert_bad("nan-at.toml", &text, &["fingers[1].at", "finite", "NaN"]);
 }
 
 #[test]
@@ -432,7 +432,7 @@ fn bad_nan_center() {
 #[test]
 fn bad_nan_point() {
     let text = square("", &[F0, F1, "point = [nan, 1]"], "edge = 3");
-    assert_bad("nan-point.toml", &text, &["fingers[2].point", "finite"]);
+    assert_bad("nan-point.toml", &text, &["fingers[3].point", "finite"]);
 }
 
 #[test]
@@ -441,14 +441,14 @@ fn bad_nan_wrench_alpha() {
     assert_bad(
         "nan-alpha.toml",
         &text,
-        &["fingers[0].alpha", "finite", "NaN"],
+        &["fingers[1].alpha", "finite", "NaN"],
     );
 }
 
 #[test]
 fn bad_inf_wrench_tau() {
     let text = wrench("", &[W0, "alpha = 4.9574\ntau = inf", W2], W4);
-    assert_bad("inf-tau.toml", &text, &["fingers[1].tau", "finite", "inf"]);
+    assert_bad("inf-tau.toml", &text, &["fingers[2].tau", "finite", "inf"]);
 }
 
 #[test]
@@ -565,14 +565,14 @@ fn bad_finger_edge_out_of_range() {
     assert_bad(
         "finger-edge.toml",
         &text,
-        &["fingers[0].edge", "edge 7 does not exist", "4 edges"],
+        &["fingers[1].edge", "edge 7 does not exist", "4 edges"],
     );
 }
 
 #[test]
 fn bad_finger_edge_out_of_range_with_point() {
     let text = square("", &[F0, F1, "edge = 4\npoint = [0.5, 1]"], "edge = 3");
-    assert_bad("point-edge.toml", &text, &["fingers[2].edge", "edge 4"]);
+    assert_bad("point-edge.toml", &text, &["fingers[3].edge", "edge 4"]);
 }
 
 #[test]
@@ -588,13 +588,13 @@ fn bad_fourth_edge_out_of_range() {
 #[test]
 fn bad_at_above_one() {
     let text = square("", &[F0, "edge = 1\nat = 1.5", F2], "edge = 3");
-    assert_bad("at-high.toml", &text, &["fingers[1].at", "[0, 1]", "1.5"]);
+    assert_bad("at-high.toml", &text, &["fingers[2].at", "[0, 1]", "1.5"]);
 }
 
 #[test]
 fn bad_at_below_zero() {
     let text = square("", &["edge = 0\nat = -0.1", F1, F2], "edge = 3");
-    assert_bad("at-low.toml", &text, &["fingers[0].at", "[0, 1]", "-0.1"]);
+    assert_bad("at-low.toml", &text, &["fingers[1].at", "[0, 1]", "-0.1"]);
 }
 
 #[test]
@@ -603,7 +603,7 @@ fn bad_point_off_boundary() {
     assert_bad(
         "point-off.toml",
         &text,
-        &["fingers[2].point", "not on the polygon boundary"],
+        &["fingers[3].point", "not on the polygon boundary"],
     );
 }
 
@@ -613,7 +613,7 @@ fn bad_point_not_on_given_edge() {
     assert_bad(
         "point-edge0.toml",
         &text,
-        &["fingers[2].point", "not on edge 0"],
+        &["fingers[3].point", "not on edge 0"],
     );
 }
 
@@ -624,7 +624,7 @@ fn bad_point_at_vertex_without_edge() {
         "point-vertex.toml",
         &text,
         &[
-            "fingers[2].point",
+            "fingers[3].point",
             "vertex 2",
             "edges 1 and 2",
             "give `edge`",
@@ -758,13 +758,13 @@ fn bad_negative_margin() {
 #[test]
 fn bad_alpha_on_a_polygon_finger() {
     let text = square("", &["edge = 0\nat = 0.3\nalpha = 1.0", F1, F2], "edge = 3");
-    assert_bad("mix-alpha.toml", &text, &["fingers[0]", "wrench mode"]);
+    assert_bad("mix-alpha.toml", &text, &["fingers[1]", "wrench mode"]);
 }
 
 #[test]
 fn bad_tau_on_a_polygon_finger() {
     let text = square("", &[F0, F1, "edge = 2\nat = 0.5\ntau = 0.1"], "edge = 3");
-    assert_bad("mix-tau.toml", &text, &["fingers[2]", "wrench mode"]);
+    assert_bad("mix-tau.toml", &text, &["fingers[3]", "wrench mode"]);
 }
 
 #[test]
@@ -782,7 +782,7 @@ fn bad_alpha_on_a_polygon_fourth() {
 #[test]
 fn bad_edge_on_a_wrench_finger() {
     let text = wrench("", &[W0, "alpha = 4.9574\ntau = 0.5\nedge = 1", W2], W4);
-    assert_bad("mix-edge.toml", &text, &["fingers[1]", "polygon mode"]);
+    assert_bad("mix-edge.toml", &text, &["fingers[2]", "polygon mode"]);
 }
 
 #[test]
@@ -839,7 +839,7 @@ fn fourth_edge_flag_in_wrench_mode_does_not_apply() {
 #[test]
 fn bad_finger_without_contact() {
     let text = square("", &[F0, F1, "edge = 2"], "edge = 3");
-    assert_bad("no-contact.toml", &text, &["fingers[2]", "missing contact"]);
+    assert_bad("no-contact.toml", &text, &["fingers[3]", "missing contact"]);
 }
 
 #[test]
@@ -848,7 +848,7 @@ fn bad_at_without_edge() {
     assert_bad(
         "at-no-edge.toml",
         &text,
-        &["fingers[0]", "`at` needs `edge`"],
+        &["fingers[1]", "`at` needs `edge`"],
     );
 }
 
@@ -859,13 +859,13 @@ fn bad_at_and_point() {
         &["edge = 0\nat = 0.3\npoint = [0.3, 0]", F1, F2],
         "edge = 3",
     );
-    assert_bad("at-point.toml", &text, &["fingers[0]", "not both"]);
+    assert_bad("at-point.toml", &text, &["fingers[1]", "not both"]);
 }
 
 #[test]
 fn bad_wrench_finger_missing_tau() {
     let text = wrench("", &["alpha = 0.0", W1, W2], W4);
-    assert_bad("no-tau.toml", &text, &["fingers[0].tau", "missing"]);
+    assert_bad("no-tau.toml", &text, &["fingers[1].tau", "missing"]);
 }
 
 #[test]
@@ -2732,11 +2732,11 @@ fn quality_with_no_fingers_is_bad_input() {
 #[test]
 fn quality_bad_inputs_name_the_field() {
     let r = quality_text("b.toml", &square_grasp(&["edge = 0\nat = 1.5"]), &[]);
-    check_bad(&r, "b.toml", &["fingers[0].at", "[0, 1]"]);
+    check_bad(&r, "b.toml", &["fingers[1].at", "[0, 1]"]);
     let r = quality_text("b.toml", &square_grasp(&["alpha = 0.0\ntau = 1.0"]), &[]);
-    check_bad(&r, "b.toml", &["fingers[0]", "wrench mode"]);
+    check_bad(&r, "b.toml", &["fingers[1]", "wrench mode"]);
     let r = quality_text("b.toml", "[[fingers]]\nalpha = 0.0\n", &[]);
-    check_bad(&r, "b.toml", &["fingers[0].tau", "missing"]);
+    check_bad(&r, "b.toml", &["fingers[1].tau", "missing"]);
     let r = quality_text(
         "b.toml",
         "lambda = 2\n[[fingers]]\nalpha = 0.0\ntau = 1\n",

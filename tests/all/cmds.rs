@@ -399,3 +399,98 @@ fn quality_of_a_record_uses_its_contacts() {
         assert!(q.stderr.contains(needle), "{}", q.stderr);
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Value errors: their line and column, fingers numbered from 1
+// ---------------------------------------------------------------------------------------------
+
+/// The 1-based line and column of the first `needle` in `text`.
+fn position_of(text: &str, needle: &str) -> (usize, usize) {
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("{needle:?} not in {text}"));
+    let line = text[..at].matches('\n').count() + 1;
+    let start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    (line, text[start..at].chars().count() + 1)
+}
+
+/// A value the parser accepts but the problem does not (a fraction outside [0, 1], a point off
+/// the boundary, an edge that does not exist) gives the line and column of that value, in TOML
+/// and JSON, in files and in `--lines`; fingers are numbered from 1 as in the records.
+#[test]
+fn value_errors_give_the_line_and_column_of_the_value() {
+    let toml = "name = \"sq\"\nvertices = [[0, 0], [1, 0], [1, 1], [0, 1]]\n\n\
+                [[fingers]]\nedge = 0\nat = 0.3\n\n[[fingers]]\nedge = 1\nat = 1.25\n\n\
+                [[fingers]]\nedge = 2\nat = 0.5\n\n[fourth]\nedge = 3\n";
+    let json = r#"{"vertices": [[0, 0], [1, 0], [1, 1], [0, 1]],
+ "fingers": [{"edge": 0, "at": 0.3},
+   {"edge": 1, "at": 0.6}, {"point": [0.5, 1.25]}],
+ "fourth": {"edge": 9}}"#;
+    let cases: [(&str, String, &str, &str); 4] = [
+        ("p.toml", toml.to_string(), "fingers[2].at", "1.25"),
+        (
+            "p.json",
+            json.to_string(),
+            "fingers[3].point",
+            "[0.5, 1.25]",
+        ),
+        (
+            "q.toml",
+            toml.replace("at = 1.25", "at = 0.6")
+                .replace("edge = 3", "edge = 7"),
+            "fourth.edge",
+            "7\n",
+        ),
+        (
+            "r.json",
+            json.replace("[0.5, 1.25]", "[0.5, 1.0]"),
+            "fourth.edge",
+            "9}",
+        ),
+    ];
+    for (name, text, field, value) in &cases {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join(name), text).unwrap();
+        let mut c = Command::new(bin());
+        c.current_dir(dir.path()).args(["solve", name]);
+        let r = run(&mut c);
+        assert_eq!(r.code, Some(2), "{name}: {}", r.stderr);
+        let (l, col) = position_of(text, value);
+        assert!(
+            r.stderr.contains(&format!("{field}:"))
+                && r.stderr.contains(&format!("(line {l}, column {col})")),
+            "{name}: want {field} at {l}:{col}: {}",
+            r.stderr
+        );
+    }
+    // --lines: the line of the JSON Lines file, the column on it.
+    let one = json.replace('\n', " ");
+    let good = json_line("polygons/square.toml");
+    let input = format!("{good}\n\n{one}\n");
+    let r = run_with_stdin(grasp4().args(["solve", "--lines", "-"]), &input);
+    let (_, col) = position_of(&one, "[0.5, 1.25]");
+    let recs = records(&r.stdout);
+    assert_eq!(recs.len(), 2);
+    let err = recs[1]["error"].as_str().unwrap();
+    assert!(
+        err.contains("fingers[3].point") && err.contains(&format!("(line 3, column {col})")),
+        "{err}"
+    );
+    // `quality` and `synth` too.
+    let grasp = toml.replace("edge = 3\n", "edge = 3\nat = 0.5\n");
+    let r = run_with_stdin(grasp4().args(["quality", "-"]), &grasp);
+    assert!(
+        r.stderr.contains("fingers[2].at") && r.stderr.contains("(line 10, column 6)"),
+        "{}",
+        r.stderr
+    );
+    let r = run_with_stdin(
+        grasp4().args(["synth", "-"]),
+        "vertices = [[0, 0], [1, 0], [1, 1], [0, 1]]\n[synth]\nmargin = -1.0\n",
+    );
+    assert!(
+        r.stderr.contains("synth.margin") && r.stderr.contains("(line 3, column 10)"),
+        "{}",
+        r.stderr
+    );
+}
