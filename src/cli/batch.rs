@@ -404,6 +404,20 @@ fn expand(args: &[PathBuf]) -> Vec<Source> {
     sources
 }
 
+/// The inputs of `args` as [`run_files`] reads them (directories walked, sorted): a file, or
+/// an entry that failed before reading with the reason (`grasp4 plot`).
+pub(crate) fn expand_paths(
+    args: &[PathBuf],
+) -> Vec<std::result::Result<PathBuf, (PathBuf, String)>> {
+    expand(args)
+        .into_iter()
+        .map(|s| match s {
+            Source::File(p) => Ok(p),
+            Source::Failed(p, m) => Err((p, m)),
+        })
+        .collect()
+}
+
 impl Source {
     fn path(&self) -> &Path {
         match self {

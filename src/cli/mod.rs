@@ -85,6 +85,9 @@ const PLOT_HELP: &str = "\
 Examples:
   $ grasp4 plot paper/paper-case3.toml -o case3.svg
   $ grasp4 plot polygons/square.toml -o square.png
+  $ grasp4 plot polygons/l-bracket.toml --fourth-edge any -o l-any.svg
+  $ grasp4 plot polygons/square.toml --synth -o square-synth.svg
+  $ grasp4 plot polygons -o pictures/
 
 Exit codes:
   0  the picture is written and the grasp is force closure
@@ -317,16 +320,23 @@ impl PictureFormat {
 
 #[derive(clap::Args, Debug)]
 struct PlotArgs {
-    /// The problem file (.toml or .json), as for `solve`; `-` reads standard input.
-    #[arg(value_name = "FILE")]
-    file: PathBuf,
+    /// Problem files (.toml or .json) or directories, as for `solve`; `-` reads standard
+    /// input.
+    #[arg(value_name = "FILE", required = true)]
+    files: Vec<PathBuf>,
     /// Where to write the picture: a `.svg` or `.png` file (the extension decides), or `-` for
-    /// standard output (SVG unless `--format png`).
+    /// standard output (SVG unless `--format png`); for several inputs or a directory, a
+    /// directory (`-o pictures/`): one STEM.svg (or .png with `--format png`) per input.
     #[arg(short, long, value_name = "OUT")]
     output: PathBuf,
-    /// Picture format; must agree with OUT's extension (needed only for `-o -`).
+    /// Picture format; must agree with OUT's extension (needed only for `-o -`, and for PNG
+    /// into a directory).
     #[arg(long, value_enum)]
     format: Option<PictureFormat>,
+    /// The edge for the fourth finger, as for `solve`: an index, or `any` (the winning edge
+    /// is drawn); replaces the files' `fourth.edge`.
+    #[arg(long, value_name = "EDGE|any", allow_negative_numbers = true)]
+    fourth_edge: Option<EdgeSel>,
     /// Input format (default: the file's extension, else its content).
     #[arg(long, value_enum)]
     input_format: Option<InputFormat>,
@@ -768,50 +778,117 @@ fn rasterise(svg: &str) -> Result<Vec<u8>> {
     Ok(pix.encode_png()?)
 }
 
+/// `grasp4 plot FILE|DIR... -o OUT`: one picture per input (into the directory OUT when there
+/// are several inputs, a directory among them, or OUT is a directory); a bad input is
+/// reported on stderr and the others are still drawn; the worst exit code wins.
 fn plot_command(args: PlotArgs) -> Result<ExitCode> {
-    let name = args.file.display().to_string();
-    let picture = match picture_format(&args.output, args.format) {
-        Ok(f) => f,
-        Err(e) => {
-            let _ = writeln!(std::io::stderr(), "grasp4: -o: {e:#}");
-            return Ok(ExitCode::from(2));
-        }
-    };
-    let loaded = batch::read_source(&args.file, args.input_format).and_then(|(text, format)| {
-        let info = drawing::import_info(&text, format);
-        // A polygon without fingers (a drawing, say), or `--synth`: the four fingers that
-        // `grasp4 synth` places.
-        if args.synth || !drawing::has_fingers(&text, format) {
-            return Ok(Err((text, format, info)));
-        }
-        Ok(Ok((
-            input::load_at(&text, format, 1, LoadOptions::default())?,
-            info,
-        )))
-    });
-    let (loaded, (holes, _)) = match loaded {
-        Ok(Ok(l)) => l,
-        Ok(Err((text, format, info))) => match plot_synth(&name, &text, format, info) {
-            Ok((svg, fc)) => {
-                write_picture(&args.output, picture, &svg)?;
-                return Ok(ExitCode::from(if fc { 0 } else { 1 }));
-            }
+    let many = args.files.len() > 1 || args.files.iter().any(|f| f.is_dir());
+    let into_dir =
+        many || args.output.is_dir() || args.output.as_os_str().to_string_lossy().ends_with('/');
+    if !into_dir {
+        let picture = match picture_format(&args.output, args.format) {
+            Ok(f) => f,
             Err(e) => {
-                let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
+                let _ = writeln!(std::io::stderr(), "grasp4: -o: {e:#}");
                 return Ok(ExitCode::from(2));
             }
-        },
+        };
+        let code = plot_or_report(&args, &args.files[0], &args.output, picture)?;
+        return Ok(ExitCode::from(code));
+    }
+    if args.output.as_os_str() == "-" {
+        let _ = writeln!(
+            std::io::stderr(),
+            "grasp4: -o -: several pictures need a directory (-o DIR/), not standard output"
+        );
+        return Ok(ExitCode::from(2));
+    }
+    let picture = args.format.unwrap_or(PictureFormat::Svg);
+    if let Err(e) = std::fs::create_dir_all(&args.output) {
+        let _ = writeln!(
+            std::io::stderr(),
+            "grasp4: -o {}: cannot create the directory: {e}",
+            args.output.display()
+        );
+        return Ok(ExitCode::from(2));
+    }
+    let mut worst = 0u8;
+    let mut written: std::collections::HashMap<PathBuf, PathBuf> = Default::default();
+    for source in batch::expand_paths(&args.files) {
+        let code = match source {
+            Err((path, msg)) => {
+                let _ = writeln!(std::io::stderr(), "grasp4: {}: {msg}", path.display());
+                2
+            }
+            Ok(path) => {
+                let stem = path
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .filter(|_| path.as_os_str() != "-")
+                    .unwrap_or("stdin");
+                let out = args.output.join(format!("{stem}.{}", picture.name()));
+                if let Some(first) = written.insert(out.clone(), path.clone()) {
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "grasp4: {}: not drawn: {} is the picture of {} already",
+                        path.display(),
+                        out.display(),
+                        first.display()
+                    );
+                    2
+                } else {
+                    plot_or_report(&args, &path, &out, picture)?
+                }
+            }
+        };
+        worst = worst.max(code);
+    }
+    Ok(ExitCode::from(worst))
+}
+
+/// One picture: the exit code (0 force closure, 1 none, 2 a bad input, reported on stderr).
+/// Only a failure to write the picture is an `Err`.
+fn plot_or_report(
+    args: &PlotArgs,
+    file: &std::path::Path,
+    out: &std::path::Path,
+    picture: PictureFormat,
+) -> Result<u8> {
+    let name = file.display().to_string();
+    match plot_one(args, file) {
+        Ok((svg, fc)) => {
+            write_picture(out, picture, &svg)?;
+            Ok(if fc { 0 } else { 1 })
+        }
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
-            return Ok(ExitCode::from(2));
+            Ok(2)
         }
-    };
+    }
+}
+
+/// The SVG of one input and whether its grasp is force closure.
+fn plot_one(args: &PlotArgs, file: &std::path::Path) -> Result<(String, bool)> {
+    let name = file.display().to_string();
+    let (text, format) = batch::read_source(file, args.input_format)?;
+    let info = drawing::import_info(&text, format);
+    // A polygon without fingers (a drawing, say), or `--synth`: the four fingers that
+    // `grasp4 synth` places.
+    if args.synth || !drawing::has_fingers(&text, format) {
+        return plot_synth(&name, &text, format, info);
+    }
+    let loaded = input::load_at(
+        &text,
+        format,
+        1,
+        LoadOptions {
+            fourth_edge: args.fourth_edge,
+        },
+    )?;
     let solved = output::Solved::new(&loaded);
-    let svg = render_plot(&name, &solved, &holes);
-    write_picture(&args.output, picture, &svg)?;
+    let svg = render_plot(&name, &solved, &info.0);
     // The winning edge has force closure iff some edge has (the ranking puts those first).
-    let fc = solved.solution.force_closure();
-    Ok(ExitCode::from(if fc { 0 } else { 1 }))
+    Ok((svg, solved.solution.force_closure()))
 }
 
 /// `grasp4 plot` of a polygon without fingers: synthesise the four (as `grasp4 synth` does,

@@ -494,3 +494,104 @@ fn value_errors_give_the_line_and_column_of_the_value() {
         r.stderr
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// `plot` takes what `solve` takes
+// ---------------------------------------------------------------------------------------------
+
+/// `plot DIR -o OUT/`: one picture per input, each the same bytes as `plot FILE -o x.svg`; the
+/// exit code is the worst (u-channel has no force closure: 1); a bad input among them is
+/// reported and the others are drawn.
+#[test]
+fn plot_draws_one_picture_per_input_of_a_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("pictures");
+    let r = run(grasp4().args(["plot", "polygons", "paper", "-o", out.to_str().unwrap()]));
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
+    let inputs = shipped_examples();
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    let mut want: Vec<String> = inputs
+        .iter()
+        .map(|p| format!("{}.svg", p.file_stem().unwrap().to_str().unwrap()))
+        .collect();
+    want.sort();
+    assert_eq!(names, want);
+    for p in &inputs {
+        let one = tmp.path().join("one.svg");
+        let file = p.strip_prefix(root()).unwrap().to_str().unwrap();
+        let r = run(grasp4().args(["plot", file, "-o", one.to_str().unwrap()]));
+        assert!(matches!(r.code, Some(0 | 1)), "{file}: {}", r.stderr);
+        let stem = p.file_stem().unwrap().to_str().unwrap();
+        assert_eq!(
+            std::fs::read(&one).unwrap(),
+            std::fs::read(out.join(format!("{stem}.svg"))).unwrap(),
+            "{file}"
+        );
+    }
+    // A bad input among good ones: exit 2, the good one still drawn.
+    let dir = tmp.path().join("mixed");
+    std::fs::create_dir(&dir).unwrap();
+    std::fs::write(dir.join("a.toml"), SQUARE).unwrap();
+    std::fs::write(dir.join("b.toml"), "vertices = 1\n").unwrap();
+    let pics = tmp.path().join("mixed-pictures");
+    let r = run(grasp4().args([
+        "plot",
+        dir.to_str().unwrap(),
+        "-o",
+        pics.to_str().unwrap(),
+        "--format",
+        "png",
+    ]));
+    assert_eq!(r.code, Some(2));
+    assert!(r.stderr.contains("b.toml"), "{}", r.stderr);
+    assert!(
+        std::fs::read(pics.join("a.png"))
+            .unwrap()
+            .starts_with(b"\x89PNG")
+    );
+    assert!(!pics.join("b.png").exists());
+}
+
+/// `plot --fourth-edge any` draws the winning edge, as `solve --fourth-edge any --plot` does;
+/// `--fourth-edge N` replaces the file's edge.
+#[test]
+fn plot_takes_fourth_edge_like_solve() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a.svg"), tmp.path().join("b.svg"));
+    for edge in ["any", "2"] {
+        let r = run(grasp4().args([
+            "plot",
+            "polygons/l-bracket.toml",
+            "--fourth-edge",
+            edge,
+            "-o",
+            a.to_str().unwrap(),
+        ]));
+        assert!(matches!(r.code, Some(0 | 1)), "{edge}: {}", r.stderr);
+        let s = run(grasp4().args([
+            "solve",
+            "polygons/l-bracket.toml",
+            "--fourth-edge",
+            edge,
+            "--plot",
+            b.to_str().unwrap(),
+        ]));
+        assert_eq!(r.code, s.code, "{edge}");
+        assert_eq!(
+            std::fs::read(&a).unwrap(),
+            std::fs::read(&b).unwrap(),
+            "{edge}"
+        );
+    }
+    let plain = run(grasp4().args(["plot", "polygons/l-bracket.toml", "-o", b.to_str().unwrap()]));
+    assert!(matches!(plain.code, Some(0 | 1)));
+    assert_ne!(
+        std::fs::read(&a).unwrap(),
+        std::fs::read(&b).unwrap(),
+        "edge 2 is not the file's edge"
+    );
+}
