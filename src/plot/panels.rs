@@ -46,7 +46,9 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
     );
     // Panel title (the case of Proposition 3).
     let cx = 0.5 * (PLOT_LEFT + PLOT_RIGHT);
-    let title = match sol.class {
+    // The case of the optimum: without force closure there is none (the record's `case` is
+    // null), whatever Proposition 3's classification of the fixed fingers says.
+    let title = match sol.class.filter(|_| sol.force_closure()) {
         Some(cl) => format!("Case {}: distances to the faces of P_w", cl.case.number()),
         None => "Distances to the faces of P_w".to_string(),
     };
@@ -205,12 +207,55 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
             &num(d, yd),
         );
     }
+    // The τ4 tick row's name, left of it (the y-axis labels are above, beside the plot).
     s.text(
-        cx,
-        label_y + 20.0,
-        "id=\"x-label\" text-anchor=\"middle\" font-size=\"15\"",
+        PLOT_LEFT - 22.0,
+        label_y,
+        "id=\"x-label\" text-anchor=\"end\" font-size=\"15\"",
         "\u{3c4}4",
     );
+    // Polygon mode: a secondary axis under the τ4 labels, the position `at` along the fourth
+    // edge (τ4 is affine in it, §III-C: τ4 = τ_start + at (τ_end − τ_start)).
+    if let Some(pp) = &input.polygon
+        && (pp.fourth.tau_end - pp.fourth.tau_start).abs() > 0.0
+    {
+        let f4 = &pp.fourth;
+        let (at_ticks, at_dec) = ticks(0.0, 1.0, 5.0);
+        let _ = writeln!(
+            s.out,
+            "<g id=\"at-axis\" data-edge=\"{}\" font-size=\"12\" fill=\"#935116\" \
+             text-anchor=\"middle\">",
+            f4.edge
+        );
+        for &at in &at_ticks {
+            let t = f4.tau_start + at * (f4.tau_end - f4.tau_start);
+            if t < a.tau[0] || t > a.tau[1] {
+                continue;
+            }
+            let x = a.map(t, 0.0)[0];
+            s.line(
+                [x, BAR_TOP + BAR_HEIGHT],
+                [x, BAR_TOP + BAR_HEIGHT + 3.0],
+                "stroke=\"#935116\" stroke-width=\"1\"",
+            );
+            let _ = writeln!(
+                s.out,
+                "<text class=\"at-tick\" data-at=\"{}\" data-tau=\"{}\" x=\"{}\" y=\"{}\">{}</text>",
+                num(at, 6),
+                num(t, 6),
+                px(x),
+                px(label_y + 17.0),
+                num(at, at_dec)
+            );
+        }
+        s.text(
+            PLOT_LEFT - 22.0,
+            label_y + 17.0,
+            "id=\"x-label-at\" text-anchor=\"end\"",
+            &format!("at on e{}", f4.edge),
+        );
+        s.raw("</g>\n");
+    }
     let ylx = PLOT_LEFT - 52.0;
     let yly = 0.5 * (top + PLOT_BOTTOM);
     let _ = writeln!(
@@ -278,8 +323,8 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
         let width = text_width(&label, 14.0, true)
             .max(plateau.as_ref().map_or(0.0, |l| text_width(l, 13.0, false)));
         let height = if plateau.is_some() { 38.0 } else { 21.0 };
-        let mut cands = Vec::with_capacity(12);
-        for gap in [10.0, 36.0] {
+        let mut cands = Vec::with_capacity(24);
+        for gap in [10.0, 36.0, 72.0] {
             cands.extend([
                 (p[0] - 0.5 * width, p[1] - gap - 2.0 - height),
                 (p[0] + gap, p[1] - gap - height),
@@ -289,20 +334,32 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
                 (p[0] - gap - width, p[1] + gap),
             ]);
         }
+        // Far from the marker if need be: the plot's corners.
+        cands.extend([
+            (PLOT_LEFT, top),
+            (PLOT_RIGHT - width, top),
+            (PLOT_LEFT, PLOT_BOTTOM - height),
+            (PLOT_RIGHT - width, PLOT_BOTTOM - height),
+        ]);
         let mut best = (usize::MAX, 0.0, 0.0);
         for (x, y) in cands {
             let x = x.clamp(PLOT_LEFT + 4.0, PLOT_RIGHT - 4.0 - width);
             let y = y.clamp(top + 4.0, PLOT_BOTTOM - 4.0 - height);
-            let hit = |q: &[f64; 2]| {
-                q[0] >= x - 4.0
-                    && q[0] <= x + width + 4.0
-                    && q[1] >= y - 4.0
-                    && q[1] <= y + height + 4.0
+            // Every piece of every curve that passes through the box (with a 4-pixel margin)
+            // counts — not only the sampled points, which a steep curve crosses between.
+            let r = [x - 4.0, y - 4.0, x + width + 4.0, y + height + 4.0];
+            let n = c.taus.len();
+            let crossings = |curve: &[[f64; 2]]| {
+                curve
+                    .windows(2)
+                    .filter(|w| segment_meets_rect(w[0], w[1], r))
+                    .count()
             };
             // Covering Q (the last curve drawn) costs most.
-            let q_from = drawn.len() - c.taus.len();
-            let mut score = drawn[..q_from].iter().filter(|q| hit(q)).count()
-                + 5 * drawn[q_from..].iter().filter(|q| hit(q)).count();
+            let mut score = 0;
+            for (i, curve) in drawn.chunks(n.max(1)).enumerate() {
+                score += crossings(curve) * if i + 1 == CURVE_NAMES.len() { 5 } else { 1 };
+            }
             // Never over the marker itself.
             if (p[0] - (x + 0.5 * width)).abs() < 0.5 * width + 8.0
                 && (p[1] - (y + 0.5 * height)).abs() < 0.5 * height + 8.0
@@ -364,11 +421,12 @@ pub(super) fn curve_panel(s: &mut Svg, input: &PlotInput) {
         }
         s.raw("</text>\n");
     }
-    curve_legend(s);
+    curve_legend(s, sol.grasp().is_some());
     s.raw("</g>\n");
 }
 
-pub(super) fn curve_legend(s: &mut Svg) {
+/// The curve panel's legend; the optimum's swatch only when there is one.
+pub(super) fn curve_legend(s: &mut Svg, optimum: bool) {
     s.raw("<g id=\"legend\" font-size=\"13\">\n");
     let y1 = 440.0;
     let y2 = 464.0;
@@ -409,15 +467,17 @@ pub(super) fn curve_legend(s: &mut Svg) {
         px(BAR_HEIGHT)
     );
     s.text(x + 36.0, y2, "", "R_edge \u{2229} R_fc");
-    let x = 860.0;
-    let _ = writeln!(
-        s.out,
-        "<circle cx=\"{}\" cy=\"{}\" r=\"6\" fill=\"#ffffff\" stroke=\"#000000\" \
-         stroke-width=\"2\"/>",
-        px(x + 15.0),
-        px(y2 - 4.5)
-    );
-    s.text(x + 36.0, y2, "", "optimum");
+    if optimum {
+        let x = 860.0;
+        let _ = writeln!(
+            s.out,
+            "<circle cx=\"{}\" cy=\"{}\" r=\"6\" fill=\"#ffffff\" stroke=\"#000000\" \
+             stroke-width=\"2\"/>",
+            px(x + 15.0),
+            px(y2 - 4.5)
+        );
+        s.text(x + 36.0, y2, "", "optimum");
+    }
     s.raw("</g>\n");
 }
 
@@ -563,6 +623,28 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
             px(p1[1])
         );
     }
+    // The plateau (a flat interval of optimal τ4): every point of it on the edge is optimal.
+    let plateau_drawn = match (sol.plateau(), sol.force_closure()) {
+        (Some(pl), true) => {
+            let (t0, t1) = (pp.fourth.at(pl.min), pp.fourth.at(pl.max));
+            let p0 = tr.map(poly.point_at(e4, t0));
+            let p1 = tr.map(poly.point_at(e4, t1));
+            let _ = writeln!(
+                s.out,
+                "<line id=\"plateau-segment\" data-at-min=\"{}\" data-at-max=\"{}\" x1=\"{}\" \
+                 y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#27ae60\" stroke-width=\"7\" \
+                 stroke-linecap=\"round\"/>",
+                num(t0.min(t1), 6),
+                num(t0.max(t1), 6),
+                px(p0[0]),
+                px(p0[1]),
+                px(p1[0]),
+                px(p1[1])
+            );
+            true
+        }
+        _ => false,
+    };
     // The fingers' geometry first: labels keep clear of it.
     let fixed: Vec<FingerGeometry> = pp
         .contacts
@@ -669,25 +751,23 @@ pub(super) fn object_panel(s: &mut Svg, input: &PlotInput, pp: &PolygonPlot) {
     if let Some(g) = &optimal {
         finger(s, g, "f4", "finger-4", true);
     }
-    legend(
-        s,
-        "object-legend",
-        &[
-            (Swatch::Dot(30.0), 40.0, "fixed finger"),
-            (Swatch::Ring(140.0), 150.0, "optimal f4"),
-            (
-                Swatch::Line(240.0, 262.0, "stroke=\"#111111\" stroke-width=\"7\""),
-                268.0,
-                "feasible",
-            ),
-            (
-                Swatch::Line(336.0, 356.0, "stroke=\"#d35400\" stroke-width=\"4\""),
-                362.0,
-                "edge",
-            ),
-            (Swatch::Cross(406.0), 416.0, "CoM"),
-        ],
-    );
+    // The legend lists what is drawn: no "optimal f4" without an optimum, "plateau" with one.
+    const FEASIBLE: &str = "stroke=\"#111111\" stroke-width=\"7\"";
+    const PLATEAU: &str = "stroke=\"#27ae60\" stroke-width=\"7\"";
+    const EDGE: &str = "stroke=\"#d35400\" stroke-width=\"4\"";
+    let mut kinds: Vec<(Swatch, &str)> = vec![(Swatch::Dot(0.0), "f1\u{2013}f3")];
+    if optimal.is_some() {
+        kinds.push((Swatch::Ring(0.0), "optimal f4"));
+    }
+    if sol.feasible.is_some() {
+        kinds.push((Swatch::Line(0.0, 0.0, FEASIBLE), "feasible"));
+    }
+    if plateau_drawn {
+        kinds.push((Swatch::Line(0.0, 0.0, PLATEAU), "plateau"));
+    }
+    kinds.push((Swatch::Line(0.0, 0.0, EDGE), "edge"));
+    kinds.push((Swatch::Cross(0.0), "CoM"));
+    legend(s, "object-legend", &lay_out_legend(&kinds));
     s.raw("</g>\n");
 }
 
@@ -859,6 +939,54 @@ enum Swatch {
     Cross(f64),
     /// A small grey rectangle at x (a polygon).
     Rect(f64),
+}
+
+/// Whether the segment `a`–`b` meets the rectangle `[x0, y0, x1, y1]` (Liang–Barsky).
+fn segment_meets_rect(a: [f64; 2], b: [f64; 2], r: [f64; 4]) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d[0], a[0] - r[0]),
+        (d[0], r[2] - a[0]),
+        (-d[1], a[1] - r[1]),
+        (d[1], r[3] - a[1]),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The legend items placed left to right from x = 20 (whole pixels): each swatch, then its
+/// label, then a gap; the swatches' own x in `kinds` are ignored.
+fn lay_out_legend<'a>(kinds: &[(Swatch, &'a str)]) -> Vec<(Swatch, f64, &'a str)> {
+    let mut x: f64 = 20.0;
+    let mut out = Vec::with_capacity(kinds.len());
+    for (kind, label) in kinds {
+        let (swatch, w) = match *kind {
+            Swatch::Dot(_) => (Swatch::Dot(x + 6.0), 16.0),
+            Swatch::Ring(_) => (Swatch::Ring(x + 6.0), 16.0),
+            Swatch::Line(_, _, st) => (Swatch::Line(x, x + 22.0, st), 28.0),
+            Swatch::Cross(_) => (Swatch::Cross(x + 5.0), 16.0),
+            Swatch::Rect(_) => (Swatch::Rect(x), 30.0),
+        };
+        out.push((swatch, x + w, *label));
+        x = (x + w + text_width(label, 13.0, false) + 6.0).round();
+    }
+    out
 }
 
 /// The legend row under a panel: each swatch, then its label at `text_x`.

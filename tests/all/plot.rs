@@ -143,6 +143,10 @@ impl Axes {
 const PX_TOL: f64 = 0.011;
 
 /// Checks common to every picture; returns the parsed axes.
+/// Pictures whose optimum label must cross no curve (the two: D2 was hidden in
+/// paper-case3, D1 in the hexagon); elsewhere the placement is the least-covering candidate.
+const LABEL_CLEAR: [&str; 3] = ["paper-case3", "hexagon", "square"];
+
 fn check_curve_panel(svg: &str, input: &PlotInput) {
     let doc = Document::parse(svg).expect("well-formed XML");
     let rootn = doc.root_element();
@@ -240,7 +244,8 @@ fn check_curve_panel(svg: &str, input: &PlotInput) {
     }
     // The case in the panel title.
     let title = text_of(one(&doc, "curve-title"));
-    match sol.class {
+    // Without force closure there is no case (the record's `case` is null).
+    match sol.class.filter(|_| sol.force_closure()) {
         Some(c) => assert!(
             title.starts_with(&format!("Case {}", c.case.number())),
             "{title}"
@@ -250,8 +255,41 @@ fn check_curve_panel(svg: &str, input: &PlotInput) {
     assert_eq!(text_of(one(&doc, "x-label")), "\u{3c4}4");
     assert_eq!(text_of(one(&doc, "y-label")), "distance");
     let legend = text_of(one(&doc, "legend"));
-    for l in ["D1", "D2", "D3", "D0", "R_fc", "R_edge", "optimum"] {
+    for l in ["D1", "D2", "D3", "D0", "R_fc", "R_edge"] {
         assert!(legend.contains(l), "legend lacks {l}");
+    }
+    assert_eq!(
+        legend.contains("optimum"),
+        sol.grasp().is_some(),
+        "the legend lists the optimum iff there is one: {legend}"
+    );
+    // The optimum's label box crosses no curve (every segment of every path is checked).
+    if let Some(bg) = by_id(&doc, "optimum-label-bg").first() {
+        let r = [
+            f(*bg, "x"),
+            f(*bg, "y"),
+            f(*bg, "x") + f(*bg, "width"),
+            f(*bg, "y") + f(*bg, "height"),
+        ];
+        for name in ["D1", "D2", "D3", "D0", "Q"] {
+            let pts = path_points(one(&doc, &format!("curve-{name}")).attribute("d").unwrap());
+            let crossing = pts.windows(2).find(|w| {
+                // Sampled finely: a point of the segment inside the box.
+                (0..=8).any(|k| {
+                    let t = k as f64 / 8.0;
+                    let p = [
+                        w[0][0] + t * (w[1][0] - w[0][0]),
+                        w[0][1] + t * (w[1][1] - w[0][1]),
+                    ];
+                    p[0] > r[0] && p[0] < r[2] && p[1] > r[1] && p[1] < r[3]
+                })
+            });
+            assert!(
+                crossing.is_none() || !LABEL_CLEAR.contains(&input.title),
+                "{}: the label box {r:?} hides {name} at {crossing:?}",
+                input.title
+            );
+        }
     }
 }
 
@@ -661,4 +699,67 @@ fn random_problems_render_well_formed() {
         }
     }
     assert!(with > 20 && without > 20, "{with} / {without}");
+}
+
+/// The object panel marks the plateau (a flat interval of optimal τ4) on the fourth edge, the
+/// legend lists only what is drawn ("optimal f4" only with an optimum, "plateau" with one), and
+/// the curve panel has a secondary axis with the position `at` along the fourth edge, whose
+/// ticks sit where τ4 = τ_start + at (τ_end − τ_start).
+#[test]
+fn object_marks_plateau_legend_lists_what_is_drawn_and_at_axis_is_placed() {
+    let mut seen_plateau = 0;
+    for (path, l) in shipped() {
+        let s = solve(&l.problem);
+        let input = l.plot_input(&s);
+        let svg = render(&input);
+        let doc = Document::parse(&svg).unwrap();
+        let name = path.display().to_string();
+        let Some(pp) = &input.polygon else {
+            assert!(by_id(&doc, "at-axis").is_empty(), "{name}");
+            continue;
+        };
+        let legend = text_of(one(&doc, "object-legend"));
+        assert_eq!(
+            legend.contains("optimal f4"),
+            s.grasp().is_some(),
+            "{name}: {legend}"
+        );
+        let plateau = s.plateau().filter(|_| s.force_closure());
+        assert_eq!(
+            legend.contains("plateau"),
+            plateau.is_some(),
+            "{name}: {legend}"
+        );
+        match plateau {
+            Some(pl) => {
+                let seg = one(&doc, "plateau-segment");
+                let (a0, a1) = (pp.fourth.at(pl.min), pp.fourth.at(pl.max));
+                assert!((f(seg, "data-at-min") - a0.min(a1)).abs() < 1e-6, "{name}");
+                assert!((f(seg, "data-at-max") - a0.max(a1)).abs() < 1e-6, "{name}");
+                seen_plateau += 1;
+            }
+            None => assert!(by_id(&doc, "plateau-segment").is_empty(), "{name}"),
+        }
+        // The secondary axis: each tick's τ is the edge's τ at that fraction, at its x.
+        let axes = Axes::read(&doc);
+        let axis = one(&doc, "at-axis");
+        let ticks: Vec<Node> = axis
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("at-tick"))
+            .collect();
+        assert!(ticks.len() >= 2, "{name}: {} at ticks", ticks.len());
+        for t in ticks {
+            let at = f(t, "data-at");
+            let tau = pp.fourth.tau_start + at * (pp.fourth.tau_end - pp.fourth.tau_start);
+            assert!((f(t, "data-tau") - tau).abs() < 1e-5, "{name}: at {at}");
+            assert!(
+                (f(t, "x") - axes.px(tau, 0.0)[0]).abs() < PX_TOL,
+                "{name}: at {at}"
+            );
+        }
+    }
+    assert!(
+        seen_plateau >= 1,
+        "some shipped example has a plateau (the hexagon)"
+    );
 }
