@@ -595,3 +595,26 @@ fn plot_takes_fourth_edge_like_solve() {
         "edge 2 is not the file's edge"
     );
 }
+
+/// Every command runs on the shipped folders as a whole: `solve`, `solve --fourth-edge any`,
+/// `synth` and `plot` on `polygons/`, `solve` and `plot` on `paper/`, `quality` on `grasps/`
+/// — no error record (exit 0, or 1 for the example without force closure).
+#[test]
+fn every_command_runs_on_the_shipped_folders() {
+    let tmp = tempfile::tempdir().unwrap();
+    let pics = tmp.path().join("p");
+    let pics = pics.to_str().unwrap();
+    for args in [
+        vec!["solve", "polygons"],
+        vec!["solve", "polygons", "--fourth-edge", "any"],
+        vec!["synth", "polygons"],
+        vec!["solve", "paper"],
+        vec!["quality", "grasps"],
+        vec!["plot", "polygons", "paper", "-o", pics],
+    ] {
+        let r = run(grasp4().args(&args));
+        assert!(matches!(r.code, Some(0 | 1)), "{args:?}: {}", r.stderr);
+        assert!(!r.stdout.contains("\"error\""), "{args:?}: {}", r.stdout);
+        assert!(r.stderr.is_empty(), "{args:?}: {}", r.stderr);
+    }
+}
