@@ -163,8 +163,9 @@ fn assert_bad_at_line(name: &str, text: &str, line_needle: &str, needles: &[&str
 }
 
 fn examples() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("polygons"))
-        .unwrap()
+    let mut v: Vec<PathBuf> = ["polygons", "paper"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| {
             matches!(
@@ -388,7 +389,7 @@ fn bad_wrong_type_json() {
 #[test]
 fn bad_nan_at() {
     let text = square("", &["edge = 0\nat = nan", F1, F2], "edge = 3");
-    assert_bad("nan-at.toml", &text, &["fingers[0].at", "finite", "NaN"]);
+    assert_bad("nan-at.toml", &text, &["fingers[1].at", "finite", "NaN"]);
 }
 
 #[test]
@@ -431,7 +432,7 @@ fn bad_nan_center() {
 #[test]
 fn bad_nan_point() {
     let text = square("", &[F0, F1, "point = [nan, 1]"], "edge = 3");
-    assert_bad("nan-point.toml", &text, &["fingers[2].point", "finite"]);
+    assert_bad("nan-point.toml", &text, &["fingers[3].point", "finite"]);
 }
 
 #[test]
@@ -440,14 +441,14 @@ fn bad_nan_wrench_alpha() {
     assert_bad(
         "nan-alpha.toml",
         &text,
-        &["fingers[0].alpha", "finite", "NaN"],
+        &["fingers[1].alpha", "finite", "NaN"],
     );
 }
 
 #[test]
 fn bad_inf_wrench_tau() {
     let text = wrench("", &[W0, "alpha = 4.9574\ntau = inf", W2], W4);
-    assert_bad("inf-tau.toml", &text, &["fingers[1].tau", "finite", "inf"]);
+    assert_bad("inf-tau.toml", &text, &["fingers[2].tau", "finite", "inf"]);
 }
 
 #[test]
@@ -564,14 +565,14 @@ fn bad_finger_edge_out_of_range() {
     assert_bad(
         "finger-edge.toml",
         &text,
-        &["fingers[0].edge", "edge 7 does not exist", "4 edges"],
+        &["fingers[1].edge", "edge 7 does not exist", "4 edges"],
     );
 }
 
 #[test]
 fn bad_finger_edge_out_of_range_with_point() {
     let text = square("", &[F0, F1, "edge = 4\npoint = [0.5, 1]"], "edge = 3");
-    assert_bad("point-edge.toml", &text, &["fingers[2].edge", "edge 4"]);
+    assert_bad("point-edge.toml", &text, &["fingers[3].edge", "edge 4"]);
 }
 
 #[test]
@@ -587,13 +588,13 @@ fn bad_fourth_edge_out_of_range() {
 #[test]
 fn bad_at_above_one() {
     let text = square("", &[F0, "edge = 1\nat = 1.5", F2], "edge = 3");
-    assert_bad("at-high.toml", &text, &["fingers[1].at", "[0, 1]", "1.5"]);
+    assert_bad("at-high.toml", &text, &["fingers[2].at", "[0, 1]", "1.5"]);
 }
 
 #[test]
 fn bad_at_below_zero() {
     let text = square("", &["edge = 0\nat = -0.1", F1, F2], "edge = 3");
-    assert_bad("at-low.toml", &text, &["fingers[0].at", "[0, 1]", "-0.1"]);
+    assert_bad("at-low.toml", &text, &["fingers[1].at", "[0, 1]", "-0.1"]);
 }
 
 #[test]
@@ -602,7 +603,7 @@ fn bad_point_off_boundary() {
     assert_bad(
         "point-off.toml",
         &text,
-        &["fingers[2].point", "not on the polygon boundary"],
+        &["fingers[3].point", "not on the polygon boundary"],
     );
 }
 
@@ -612,7 +613,7 @@ fn bad_point_not_on_given_edge() {
     assert_bad(
         "point-edge0.toml",
         &text,
-        &["fingers[2].point", "not on edge 0"],
+        &["fingers[3].point", "not on edge 0"],
     );
 }
 
@@ -623,7 +624,7 @@ fn bad_point_at_vertex_without_edge() {
         "point-vertex.toml",
         &text,
         &[
-            "fingers[2].point",
+            "fingers[3].point",
             "vertex 2",
             "edges 1 and 2",
             "give `edge`",
@@ -757,13 +758,13 @@ fn bad_negative_margin() {
 #[test]
 fn bad_alpha_on_a_polygon_finger() {
     let text = square("", &["edge = 0\nat = 0.3\nalpha = 1.0", F1, F2], "edge = 3");
-    assert_bad("mix-alpha.toml", &text, &["fingers[0]", "wrench mode"]);
+    assert_bad("mix-alpha.toml", &text, &["fingers[1]", "wrench mode"]);
 }
 
 #[test]
 fn bad_tau_on_a_polygon_finger() {
     let text = square("", &[F0, F1, "edge = 2\nat = 0.5\ntau = 0.1"], "edge = 3");
-    assert_bad("mix-tau.toml", &text, &["fingers[2]", "wrench mode"]);
+    assert_bad("mix-tau.toml", &text, &["fingers[3]", "wrench mode"]);
 }
 
 #[test]
@@ -781,7 +782,7 @@ fn bad_alpha_on_a_polygon_fourth() {
 #[test]
 fn bad_edge_on_a_wrench_finger() {
     let text = wrench("", &[W0, "alpha = 4.9574\ntau = 0.5\nedge = 1", W2], W4);
-    assert_bad("mix-edge.toml", &text, &["fingers[1]", "polygon mode"]);
+    assert_bad("mix-edge.toml", &text, &["fingers[2]", "polygon mode"]);
 }
 
 #[test]
@@ -813,23 +814,32 @@ fn bad_fourth_edge_any_in_wrench_mode() {
     );
 }
 
+/// `--fourth-edge` chooses among a polygon's edges: a wrench-mode problem has its fourth
+/// finger, is solved as given, and its record says the option did not apply.
 #[test]
-fn bad_fourth_edge_flag_in_wrench_mode() {
+fn fourth_edge_flag_in_wrench_mode_does_not_apply() {
     let text = wrench("", &[W0, W1, W2], W4);
+    let plain = solve_text("flag.toml", &text, &[]);
     for flag in ["any", "2"] {
         let r = solve_text("flag.toml", &text, &["--fourth-edge", flag]);
-        check_bad(
-            &r,
-            "flag.toml",
-            &["fourth.edge", "--fourth-edge", "polygon mode"],
+        assert_eq!(r.code, Some(0), "{}", r.stderr);
+        let (a, mut b) = (json(&plain.stdout), json(&r.stdout));
+        assert!(
+            b["fourth_edge_option"]
+                .as_str()
+                .is_some_and(|s| s.contains("not applied")),
+            "{}",
+            r.stdout
         );
+        b.as_object_mut().unwrap().remove("fourth_edge_option");
+        assert_eq!(a, b, "solved as given");
     }
 }
 
 #[test]
 fn bad_finger_without_contact() {
     let text = square("", &[F0, F1, "edge = 2"], "edge = 3");
-    assert_bad("no-contact.toml", &text, &["fingers[2]", "missing contact"]);
+    assert_bad("no-contact.toml", &text, &["fingers[3]", "missing contact"]);
 }
 
 #[test]
@@ -838,7 +848,7 @@ fn bad_at_without_edge() {
     assert_bad(
         "at-no-edge.toml",
         &text,
-        &["fingers[0]", "`at` needs `edge`"],
+        &["fingers[1]", "`at` needs `edge`"],
     );
 }
 
@@ -849,13 +859,13 @@ fn bad_at_and_point() {
         &["edge = 0\nat = 0.3\npoint = [0.3, 0]", F1, F2],
         "edge = 3",
     );
-    assert_bad("at-point.toml", &text, &["fingers[0]", "not both"]);
+    assert_bad("at-point.toml", &text, &["fingers[1]", "not both"]);
 }
 
 #[test]
 fn bad_wrench_finger_missing_tau() {
     let text = wrench("", &["alpha = 0.0", W1, W2], W4);
-    assert_bad("no-tau.toml", &text, &["fingers[0].tau", "missing"]);
+    assert_bad("no-tau.toml", &text, &["fingers[1].tau", "missing"]);
 }
 
 #[test]
@@ -1217,7 +1227,7 @@ fn stdin_toml_by_default() {
 
 #[test]
 fn stdin_with_input_format_toml() {
-    let text = std::fs::read_to_string(root().join("polygons/paper-case3.toml")).unwrap();
+    let text = std::fs::read_to_string(root().join("paper/paper-case3.toml")).unwrap();
     let r = run(grasp4()
         .args(["solve", "--input-format", "toml", "-"])
         .write_stdin(text));
@@ -1284,9 +1294,9 @@ fn input_format_flag_is_honoured_for_any_path() {
 fn several_files_json_lines_in_input_order() {
     let files = [
         "polygons/square.toml",
-        "polygons/paper-case3.toml",
+        "paper/paper-case3.toml",
         "polygons/hexagon.json",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
     ];
     let r = run(grasp4().arg("solve").args(files));
     assert_eq!(r.code, Some(0), "{}", r.stderr);
@@ -1314,7 +1324,7 @@ fn several_files_bad_one_in_the_middle_keeps_the_others_worst_code_wins() {
         "polygons/square.toml",
         &bad,
         "polygons/u-channel-slot-no-closure.toml",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
     ]));
     assert_eq!(r.code, Some(2), "worst of 0, 2, 1, 0");
     let lines: Vec<Value> = r.stdout.lines().map(json).collect();
@@ -1325,7 +1335,7 @@ fn several_files_bad_one_in_the_middle_keeps_the_others_worst_code_wins() {
             "polygons/square.toml",
             bad.as_str(),
             "polygons/u-channel-slot-no-closure.toml",
-            "polygons/paper-case1.toml"
+            "paper/paper-case1.toml"
         ]
     );
     // The bad file's line is an error record: `file` and `error` only.
@@ -1354,9 +1364,9 @@ fn several_files_missing_file_and_table_format() {
         "solve",
         "--format",
         "table",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
         "nope.json",
-        "polygons/paper-case3.toml",
+        "paper/paper-case3.toml",
     ]));
     assert_eq!(r.code, Some(2));
     assert!(r.stderr.contains("nope.json"), "{}", r.stderr);
@@ -1565,7 +1575,7 @@ fn empty_r_fc_is_null() {
 
 #[test]
 fn unbounded_r_fc_end_is_null() {
-    let (_, v) = solve_json("polygons/paper-case1.toml");
+    let (_, v) = solve_json("paper/paper-case1.toml");
     assert!(v["r_fc"]["min"].is_null(), "{v}");
     assert!(v["r_fc"]["max"].is_number());
 }
@@ -1632,7 +1642,7 @@ fn margin_shrinks_the_usable_edge() {
 
 #[test]
 fn paper_case1_numbers() {
-    let (code, v) = solve_json("polygons/paper-case1.toml");
+    let (code, v) = solve_json("paper/paper-case1.toml");
     assert_eq!(code, Some(0));
     let t = 2e-4;
     assert_eq!(v["case"], 1);
@@ -1647,7 +1657,7 @@ fn paper_case1_numbers() {
 
 #[test]
 fn paper_case3_numbers() {
-    let (code, v) = solve_json("polygons/paper-case3.toml");
+    let (code, v) = solve_json("paper/paper-case3.toml");
     assert_eq!(code, Some(0));
     let t = 2e-4;
     assert_eq!(v["case"], 3);
@@ -1666,10 +1676,7 @@ fn paper_case3_numbers() {
 
 #[test]
 fn table_format_follows_the_procedure() {
-    for (file, case) in [
-        ("polygons/paper-case1.toml", 1),
-        ("polygons/paper-case3.toml", 3),
-    ] {
+    for (file, case) in [("paper/paper-case1.toml", 1), ("paper/paper-case3.toml", 3)] {
         let r = run(grasp4().args(["solve", file, "--format", "table"]));
         assert_eq!(r.code, Some(0), "{}", r.stderr);
         for needle in ["Procedure", &format!("Case {case}"), "Solution"] {
@@ -1677,7 +1684,7 @@ fn table_format_follows_the_procedure() {
         }
         assert!(r.stdout.trim_start().starts_with("grasp4 solve:"));
     }
-    let r = run(grasp4().args(["solve", "polygons/paper-case3.toml", "--format", "table"]));
+    let r = run(grasp4().args(["solve", "paper/paper-case3.toml", "--format", "table"]));
     assert!(r.stdout.contains("tau4opt = -0.9387"), "{}", r.stdout);
     assert!(r.stdout.contains("Q = 0.1674"), "{}", r.stdout);
 }
@@ -1704,7 +1711,7 @@ fn table_format_no_force_closure() {
 fn table_precision_flag() {
     let r = run(grasp4().args([
         "solve",
-        "polygons/paper-case1.toml",
+        "paper/paper-case1.toml",
         "--format",
         "table",
         "--precision",
@@ -1761,7 +1768,7 @@ fn precision_rounds_every_number() {
     }
     // Without the flag there are more digits (and roundoff-sized values such as 2e-17 may be
     // written in exponent notation, so `max_decimals` does not apply).
-    let r = run(grasp4().args(["solve", "polygons/paper-case3.toml"]));
+    let r = run(grasp4().args(["solve", "paper/paper-case3.toml"]));
     let tau = f(&json(&r.stdout)["tau"]);
     assert_ne!(tau, (tau * 1e4).round() / 1e4);
 }
@@ -1794,7 +1801,7 @@ fn compare_rounded(file: &str, full: &Value, rounded: &Value, d: i32) {
 
 #[test]
 fn precision_zero_and_negative_zero() {
-    let r = run(grasp4().args(["solve", "polygons/paper-case3.toml", "--precision", "0"]));
+    let r = run(grasp4().args(["solve", "paper/paper-case3.toml", "--precision", "0"]));
     let v = json(&r.stdout);
     assert_eq!(v["tau"], -1.0);
     assert_eq!(v["quality"], 0.0);
@@ -1851,12 +1858,7 @@ fn golden_json_of_every_example() {
 fn golden_table_of_the_paper_examples() {
     let mut failures = Vec::new();
     for stem in ["paper-case1", "paper-case3"] {
-        let r = run(grasp4().args([
-            "solve",
-            &format!("polygons/{stem}.toml"),
-            "--format",
-            "table",
-        ]));
+        let r = run(grasp4().args(["solve", &format!("paper/{stem}.toml"), "--format", "table"]));
         assert_eq!(r.code, Some(0), "{stem}: {}", r.stderr);
         golden(
             &root().join(format!("tests/golden/{stem}.table.txt")),
@@ -1988,7 +1990,7 @@ fn directory_input_is_recursive_and_sorted_by_path() {
     std::fs::create_dir_all(d.join("a/z")).unwrap();
     let sq = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
     let hex = std::fs::read_to_string(root().join("polygons/hexagon.json")).unwrap();
-    let c1 = std::fs::read_to_string(root().join("polygons/paper-case1.toml")).unwrap();
+    let c1 = std::fs::read_to_string(root().join("paper/paper-case1.toml")).unwrap();
     std::fs::write(d.join("b.toml"), &sq).unwrap();
     std::fs::write(d.join("a/c.json"), &hex).unwrap();
     std::fs::write(d.join("a/z/d.toml"), &c1).unwrap();
@@ -2130,7 +2132,7 @@ fn lines_bad_line_in_the_middle() {
 
 #[test]
 fn lines_exit_codes_and_stdin() {
-    let good = example_as_json_line(&root().join("polygons/paper-case3.toml"));
+    let good = example_as_json_line(&root().join("paper/paper-case3.toml"));
     let none = example_as_json_line(&root().join("polygons/u-channel-slot-no-closure.toml"));
     let r = run(grasp4()
         .args(["solve", "--lines", "-"])
@@ -2275,8 +2277,8 @@ fn summary_counts() {
         "solve",
         "--summary",
         "polygons/square.toml",
-        "polygons/paper-case1.toml",
-        "polygons/paper-case3.toml",
+        "paper/paper-case1.toml",
+        "paper/paper-case3.toml",
         "polygons/u-channel-slot-no-closure.toml",
         bad,
         "polygons/hexagon.json",
@@ -2667,14 +2669,8 @@ fn quality_degenerate_sets_are_zero() {
             "two fingers",
             square_grasp(&["edge = 0\nat = 0.3", "edge = 2\nat = 0.3"]),
         ),
-        (
-            "three fingers",
-            square_grasp(&[
-                "edge = 0\nat = 0.3",
-                "edge = 1\nat = 0.6",
-                "edge = 2\nat = 0.5",
-            ]),
-        ),
+        // (Three fingers without a fourth contact are a `solve` problem missing its fourth
+        // finger: an error, tested in quality_reads_the_fourth_contact_….)
         ("repeated contact", square_grasp(&["edge = 1\nat = 0.3"; 5])),
         (
             "all on one edge",
@@ -2700,7 +2696,7 @@ fn quality_degenerate_sets_are_zero() {
         (
             "zero torques",
             "[[fingers]]\nalpha = 0.0\ntau = 0\n[[fingers]]\nalpha = 2.0\ntau = 0\n\
-             [[fingers]]\nalpha = 4.0\ntau = 0\n"
+             [[fingers]]\nalpha = 4.0\ntau = 0\n[[fingers]]\nalpha = 5.0\ntau = 0\n"
                 .to_string(),
         ),
     ];
@@ -2736,11 +2732,11 @@ fn quality_with_no_fingers_is_bad_input() {
 #[test]
 fn quality_bad_inputs_name_the_field() {
     let r = quality_text("b.toml", &square_grasp(&["edge = 0\nat = 1.5"]), &[]);
-    check_bad(&r, "b.toml", &["fingers[0].at", "[0, 1]"]);
+    check_bad(&r, "b.toml", &["fingers[1].at", "[0, 1]"]);
     let r = quality_text("b.toml", &square_grasp(&["alpha = 0.0\ntau = 1.0"]), &[]);
-    check_bad(&r, "b.toml", &["fingers[0]", "wrench mode"]);
+    check_bad(&r, "b.toml", &["fingers[1]", "wrench mode"]);
     let r = quality_text("b.toml", "[[fingers]]\nalpha = 0.0\n", &[]);
-    check_bad(&r, "b.toml", &["fingers[0].tau", "missing"]);
+    check_bad(&r, "b.toml", &["fingers[1].tau", "missing"]);
     let r = quality_text(
         "b.toml",
         "lambda = 2\n[[fingers]]\nalpha = 0.0\ntau = 1\n",
@@ -2755,11 +2751,13 @@ fn quality_bad_inputs_name_the_field() {
     check_bad(&r, "b.toml", &["unknown field", "colour"]);
 }
 
-/// `[fourth]` is ignored (a `solve` file can be evaluated as is), and the record's fields are
-/// in the documented order.
+/// `[fourth]`'s contact is the last finger; a three-finger `solve` problem without one is an
+/// error that says what is missing (it used to evaluate to Q = 0); the record's fields are in
+/// the documented order.
 #[test]
-fn quality_ignores_fourth_and_has_the_documented_fields() {
-    let r = run(grasp4().args(["quality", "polygons/square.toml"]));
+fn quality_reads_the_fourth_contact_and_has_the_documented_fields() {
+    let r = run(grasp4().args(["quality", "grasps/square-four.toml"]));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
     let v = json(&r.stdout);
     let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
     assert_eq!(
@@ -2776,20 +2774,33 @@ fn quality_ignores_fourth_and_has_the_documented_fields() {
             "fingers"
         ]
     );
-    assert_eq!(
-        v["fingers"].as_array().unwrap().len(),
-        3,
-        "the fixed fingers only"
-    );
-    assert_eq!(v["quality"], 0.0, "three wrenches never enclose the origin");
-    assert_eq!(r.code, Some(1));
+    assert_eq!(v["fingers"].as_array().unwrap().len(), 4);
+    assert_eq!(v["fingers"][3]["edge"], 3);
+    assert_eq!(v["fingers"][3]["at"], 0.5);
+    assert!(f(&v["quality"]) > 0.0);
     let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
     assert_eq!(fk, ["finger", "edge", "at", "point", "alpha", "tau"]);
-    let r = run(grasp4().args(["quality", "polygons/paper-case1.toml"]));
+    let r = run(grasp4().args(["quality", "grasps/paper-case1-four.toml"]));
     let v = json(&r.stdout);
     assert_eq!(v["mode"], "wrench");
     let fk: Vec<&String> = v["fingers"][0].as_object().unwrap().keys().collect();
     assert_eq!(fk, ["finger", "alpha", "tau"]);
+    for (file, needle) in [
+        ("polygons/square.toml", "`edge` and `at`, or `point`"),
+        ("paper/paper-case1.toml", "`alpha` and `tau`"),
+    ] {
+        let r = run(grasp4().args(["quality", file]));
+        check_bad(
+            &r,
+            file,
+            &[
+                "fourth",
+                "missing its fourth contact",
+                needle,
+                "grasp4 solve",
+            ],
+        );
+    }
 }
 
 /// The quality of `solve`'s four fingers (given by `edge`/`at` or `alpha`/`tau`) is `solve`'s
@@ -2876,10 +2887,18 @@ fn quality_batches_lines_and_summary() {
         "{}",
         r.stderr
     );
-    // Several files; exit 1 when one has no force closure.
-    let r = run(grasp4().args(["quality", "polygons/square.toml", "polygons/hexagon.json"]));
-    assert_eq!(r.code, Some(1));
-    assert_eq!(r.stdout.lines().count(), 2);
+    // Several files: a three-finger problem without its fourth contact is a bad input with
+    // its own error record.
+    let r = run(grasp4().args([
+        "quality",
+        "grasps/square-four.toml",
+        "polygons/hexagon.json",
+    ]));
+    assert_eq!(r.code, Some(2));
+    let v: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(v.len(), 2);
+    assert_eq!(v[0]["force_closure"], true);
+    assert!(v[1]["error"].as_str().unwrap().contains("fourth contact"));
     // Table format.
     let r = quality_text(
         "t.toml",
@@ -3022,11 +3041,11 @@ fn synth_regions_and_table_and_timings() {
 #[test]
 fn synth_bad_inputs_exit_2() {
     // Wrench mode has no polygon.
-    let r = run(grasp4().args(["synth", "polygons/paper-case1.toml"]));
+    let r = run(grasp4().args(["synth", "paper/paper-case1.toml"]));
     assert_eq!(r.code, Some(2));
     assert!(r.stdout.is_empty());
     assert!(
-        r.stderr.contains("polygons/paper-case1.toml") && r.stderr.contains("vertices"),
+        r.stderr.contains("paper/paper-case1.toml") && r.stderr.contains("vertices"),
         "{}",
         r.stderr
     );
@@ -3056,14 +3075,21 @@ fn synth_bad_inputs_exit_2() {
     }
 }
 
-/// A batch over the examples directory keeps the good records and flags the wrench-mode ones.
+/// A batch over the polygon examples: every one synthesised (the wrench-mode paper examples
+/// live in paper/), and a batch over paper/ flags each of them in its own record.
 #[test]
 fn synth_batch_over_directory() {
     let r = run(grasp4().args(["synth", "polygons", "--jobs", "2", "--precision", "6"]));
-    assert_eq!(r.code, Some(2));
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
     let lines: Vec<&str> = r.stdout.lines().collect();
-    assert_eq!(lines.len(), examples().len());
-    assert_eq!(lines.iter().filter(|l| l.contains("\"error\"")).count(), 2);
+    assert_eq!(lines.len(), examples().len() - 2);
+    assert_eq!(lines.iter().filter(|l| l.contains("\"error\"")).count(), 0);
+    let p = run(grasp4().args(["synth", "paper"]));
+    assert_eq!(p.code, Some(2));
+    assert_eq!(
+        p.stdout.lines().filter(|l| l.contains("\"error\"")).count(),
+        2
+    );
     let r1 = run(grasp4().args(["synth", "polygons", "--jobs", "1", "--precision", "6"]));
     assert_eq!(r.stdout, r1.stdout, "--jobs must not change the output");
 }
@@ -3073,16 +3099,11 @@ fn plot_command_and_solve_plot_flag_write_the_same_svg() {
     let dir = tempfile::tempdir().unwrap();
     let a = dir.path().join("a.svg");
     let b = dir.path().join("b.svg");
-    let r = run(grasp4().args([
-        "plot",
-        "polygons/paper-case3.toml",
-        "-o",
-        a.to_str().unwrap(),
-    ]));
+    let r = run(grasp4().args(["plot", "paper/paper-case3.toml", "-o", a.to_str().unwrap()]));
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let r = run(grasp4().args([
         "solve",
-        "polygons/paper-case3.toml",
+        "paper/paper-case3.toml",
         "--plot",
         b.to_str().unwrap(),
     ]));
@@ -3253,57 +3274,69 @@ fn mutated_inputs_never_panic() {
         "3",
         "99999999999999999999",
     ];
-    let mut rng = crate::rng::Rng::new(0x1234_5678_9abc_def0);
-    let mut next = |n: usize| rng.below(n);
-    let mut lines = Vec::new();
-    for k in 0..3000 {
-        let src = if k % 3 == 0 { wrench } else { base };
-        let mut b: Vec<u8> = src.as_bytes().to_vec();
-        match k % 4 {
-            0 => {
-                let i = next(b.len());
-                b[i] = b" ,:[]{}\"0123456789.-eE"[next(22)];
+    // `quality` reads the same problems with the fourth contact placed (the same mutations:
+    // the same seed).
+    let base_q = base.replace("\"margin\": 0.05", "\"at\": 0.5");
+    let wrench_q = wrench.replace("\"tau_range\": [-2.4630, -0.1609]", "\"tau\": -1.5");
+    let mutated = |base: &str, wrench: &str| {
+        let mut rng = crate::rng::Rng::new(0x1234_5678_9abc_def0);
+        let mut next = |n: usize| rng.below(n);
+        let mut lines = Vec::new();
+        for k in 0..3000 {
+            let src = if k % 3 == 0 { wrench } else { base };
+            let mut b: Vec<u8> = src.as_bytes().to_vec();
+            match k % 4 {
+                0 => {
+                    let i = next(b.len());
+                    b[i] = b" ,:[]{}\"0123456789.-eE"[next(22)];
+                }
+                1 => {
+                    let i = next(b.len());
+                    b.remove(i);
+                }
+                2 => {
+                    let i = next(b.len());
+                    b.insert(i, b"[]{},:0-.\"a"[next(11)]);
+                }
+                _ => {
+                    // Replace one number by an extreme value.
+                    let text = String::from_utf8(b.clone()).unwrap();
+                    let starts: Vec<usize> = text
+                        .char_indices()
+                        .filter(|&(i, c)| {
+                            (c.is_ascii_digit() || c == '-')
+                                && (i == 0 || !text.as_bytes()[i - 1].is_ascii_digit())
+                        })
+                        .map(|(i, _)| i)
+                        .collect();
+                    let s = starts[next(starts.len())];
+                    let e = s + text[s..]
+                        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+                        .unwrap_or(0);
+                    b = format!(
+                        "{}{}{}",
+                        &text[..s],
+                        extremes[next(extremes.len())],
+                        &text[e..]
+                    )
+                    .into_bytes();
+                }
             }
-            1 => {
-                let i = next(b.len());
-                b.remove(i);
-            }
-            2 => {
-                let i = next(b.len());
-                b.insert(i, b"[]{},:0-.\"a"[next(11)]);
-            }
-            _ => {
-                // Replace one number by an extreme value.
-                let text = String::from_utf8(b.clone()).unwrap();
-                let starts: Vec<usize> = text
-                    .char_indices()
-                    .filter(|&(i, c)| {
-                        (c.is_ascii_digit() || c == '-')
-                            && (i == 0 || !text.as_bytes()[i - 1].is_ascii_digit())
-                    })
-                    .map(|(i, _)| i)
-                    .collect();
-                let s = starts[next(starts.len())];
-                let e = s + text[s..]
-                    .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
-                    .unwrap_or(0);
-                b = format!(
-                    "{}{}{}",
-                    &text[..s],
-                    extremes[next(extremes.len())],
-                    &text[e..]
-                )
-                .into_bytes();
-            }
+            let line = String::from_utf8_lossy(&b).replace('\n', " ");
+            lines.push(line);
         }
-        let line = String::from_utf8_lossy(&b).replace('\n', " ");
-        lines.push(line);
-    }
+        lines
+    };
     let dir = tempfile::tempdir().unwrap();
-    let f = dir.path().join("mutated.jsonl");
-    std::fs::write(&f, lines.join("\n") + "\n").unwrap();
-    let expected = lines.iter().filter(|l| !l.trim().is_empty()).count();
     for cmd in ["solve", "quality"] {
+        let lines = if cmd == "solve" {
+            mutated(base, wrench)
+        } else {
+            mutated(&base_q, &wrench_q)
+        };
+        let f = dir.path().join(format!("mutated-{cmd}.jsonl"));
+        std::fs::write(&f, lines.join("\n") + "\n").unwrap();
+        let expected = lines.iter().filter(|l| !l.trim().is_empty()).count();
         let r = run(grasp4().args([cmd, "--lines", f.to_str().unwrap(), "--jobs", "2"]));
         assert!(matches!(r.code, Some(0..=2)), "{cmd}: exit {:?}", r.code);
         assert!(!r.stderr.contains("panicked"), "{cmd}: {}", r.stderr);
@@ -3316,7 +3349,7 @@ fn mutated_inputs_never_panic() {
             serde_json::from_str::<serde_json::Value>(l).expect("every record is valid JSON");
         }
         let bad = r.stdout.lines().filter(|l| l.contains("\"error\"")).count();
-        // `solve` finds optima; `quality` of the three given fingers is a valid (zero) record.
+        // `solve` finds optima; `quality` of the four given fingers is a valid record.
         let good = r
             .stdout
             .lines()
