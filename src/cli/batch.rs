@@ -86,7 +86,7 @@ pub trait Task: Sync {
 }
 
 /// How a batch runs.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Settings {
     /// Output format (for error records).
     pub format: Format,
@@ -96,6 +96,23 @@ pub struct Settings {
     pub summary: bool,
     /// Format of standard input (`-`) as a file.
     pub stdin_format: Option<InputFormat>,
+    /// `--quiet`: no progress bar.
+    pub quiet: bool,
+    /// `--skip N` (or the records of `--resume OUTPUT`): JSON Lines inputs read but not run.
+    pub skip: u64,
+    /// `--relative-to DIR`: `file` is written relative to this directory (absolute).
+    pub relative_to: Option<PathBuf>,
+}
+
+impl Settings {
+    /// An input's `file` as written in its record: the path as typed, or relative to
+    /// `--relative-to`.
+    pub fn label(&self, typed: &str) -> String {
+        match &self.relative_to {
+            Some(dir) if typed != "-" => relative_label(Path::new(typed), dir),
+            _ => typed.to_string(),
+        }
+    }
 }
 
 /// Lines of a JSON Lines file solved together (then written, then the next chunk is read).
@@ -119,8 +136,12 @@ enum Who {
 struct Done {
     /// Their records (or error records / blocks), in order, ready to write.
     out: Vec<u8>,
-    /// Each input's outcome (`Err`: bad, with the message for stderr).
-    items: Vec<(std::result::Result<Good, String>, Who)>,
+    /// Each input's outcome (`Err`: bad, with the message for stderr) and where its record
+    /// ends in `out`.
+    items: Vec<(std::result::Result<Good, String>, Who, usize)>,
+    /// A stop was requested before all its inputs were run: the inputs after these are not
+    /// done, and nothing after this buffer may be written (the output stays a prefix).
+    cut: bool,
 }
 
 /// Output buffers, reused from chunk to chunk (fresh ones cost page faults).
@@ -136,7 +157,14 @@ impl Done {
         Done {
             out,
             items: Vec::with_capacity(n),
+            cut: false,
         }
+    }
+
+    /// Records the outcome of the input whose record was just appended to `out`.
+    fn push(&mut self, r: std::result::Result<Good, String>, who: Who) {
+        let end = self.out.len();
+        self.items.push((r, who, end));
     }
 
     /// Gives the output buffer back for reuse.
@@ -150,13 +178,15 @@ impl Done {
     }
 }
 
-/// Counts for the exit code and `--summary`.
+/// Counts for the exit code and `--summary`: of the inputs whose records are written.
 #[derive(Debug, Default)]
 struct Counts {
     solved: u64,
     no_fc: u64,
     bad: u64,
     cases: [u64; 4],
+    /// The line of the last input written (JSON Lines).
+    last_line: Option<u64>,
 }
 
 impl Counts {
@@ -194,8 +224,48 @@ fn eprint_line(msg: &str) {
     let _ = writeln!(e, "{msg}");
 }
 
-/// The progress bar: drawn on stderr only when it is a terminal and the batch is long (more
-/// than 1,000 inputs, or running for more than a second).
+/// Where the records go (standard output, or the file of `--resume`), unbuffered so that what
+/// is counted as written has been handed to the operating system.
+pub struct Sink<'w> {
+    w: &'w mut dyn Write,
+    /// What it is, for error messages: `standard output` or the file's path.
+    name: String,
+}
+
+impl<'w> Sink<'w> {
+    /// `w`, called `name` in error messages.
+    pub fn new(w: &'w mut dyn Write, name: impl Into<String>) -> Self {
+        Sink {
+            w,
+            name: name.into(),
+        }
+    }
+
+    /// Writes `buf`, returning how many of its bytes were accepted before an error.
+    fn write_counted(&mut self, buf: &[u8]) -> (usize, std::io::Result<()>) {
+        let mut off = 0;
+        while off < buf.len() {
+            match self.w.write(&buf[off..]) {
+                Ok(0) => return (off, Err(std::io::ErrorKind::WriteZero.into())),
+                Ok(n) => off += n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return (off, Err(e)),
+            }
+        }
+        (off, self.w.flush())
+    }
+}
+
+/// Why a batch stopped before its end.
+enum Stop {
+    /// SIGINT or SIGTERM.
+    Signal(i32),
+    /// Writing the output failed (a closed pipe, a full disk); the context names the output.
+    Write(anyhow::Error),
+}
+
+/// The progress bar: drawn on stderr only when it is a terminal, `--quiet` is not given and
+/// the batch is long (more than 1,000 inputs, or running for more than a second).
 struct Progress {
     bar: ProgressBar,
     /// Counting bytes (JSON Lines) rather than inputs.
@@ -207,8 +277,8 @@ struct Progress {
 
 impl Progress {
     /// `len`: the number of inputs, or (for JSON Lines) the file's size in bytes.
-    fn new(len: Option<u64>, bytes: bool) -> Self {
-        let tty = std::io::stderr().is_terminal();
+    fn new(len: Option<u64>, bytes: bool, quiet: bool) -> Self {
+        let tty = !quiet && std::io::stderr().is_terminal();
         let bar = ProgressBar::with_draw_target(len, ProgressDrawTarget::hidden());
         let template = match (len.is_some(), bytes) {
             (true, true) => {
@@ -220,12 +290,29 @@ impl Progress {
         if let Ok(style) = ProgressStyle::with_template(template) {
             bar.set_style(style.progress_chars("=> "));
         }
+        let bytes = len.is_none() || bytes;
+        // The first frame is drawn before any rate is known: it says so rather than showing an
+        // empty field (`3.71 MiB/4.53 MiB, , eta 0s`).
+        bar.set_message(Self::message(bytes, 0, None));
         Progress {
             bar,
-            bytes: len.is_none() || bytes,
+            bytes,
             tty,
             shown: false,
             start: Instant::now(),
+        }
+    }
+
+    /// The bar's message after `items` inputs at `rate` per second (unknown at first).
+    fn message(bytes: bool, items: u64, rate: Option<f64>) -> String {
+        let rate = match rate {
+            Some(r) => format!("{r:.0}/s"),
+            None => "starting".to_string(),
+        };
+        if bytes {
+            format!("{items} inputs, {rate}")
+        } else {
+            rate
         }
     }
 
@@ -246,11 +333,8 @@ impl Progress {
             self.bar.set_position(pos);
             let secs = self.start.elapsed().as_secs_f64().max(1e-9);
             let rate = items as f64 / secs;
-            self.bar.set_message(if self.bytes {
-                format!("{items} inputs, {rate:.0}/s")
-            } else {
-                format!("{rate:.0}/s")
-            });
+            self.bar
+                .set_message(Self::message(self.bytes, items, Some(rate)));
         }
     }
 
@@ -269,27 +353,41 @@ impl Progress {
     }
 }
 
-/// Writes the outputs of a chunk in order, messages on stderr, and counts. `label`: the
-/// file of JSON Lines results.
+/// Writes the records of a chunk in order, messages on stderr, and counts the inputs whose
+/// records were written (only those: after a failed write, what was not written is not
+/// counted). `label`: the file of JSON Lines results. `Ok(false)`: the chunk was cut by a
+/// stop request, nothing after it may be written.
 fn emit(
     done: Done,
     label: &str,
-    out: &mut impl Write,
+    out: &mut Sink,
     counts: &mut Counts,
     progress: &Progress,
-) -> Result<()> {
-    out.write_all(&done.out)?;
-    for (result, who) in &done.items {
-        if let Err(msg) = result {
-            match who {
-                Who::File(f) => progress.eprint(&format!("grasp4: {f}: {msg}")),
-                Who::Line(n) => progress.eprint(&format!("grasp4: {label}:{n}: {msg}")),
-            }
+) -> std::result::Result<bool, Stop> {
+    let (written, result) = out.write_counted(&done.out);
+    for (result, who, end) in &done.items {
+        if *end > written {
+            break;
+        }
+        match (result, who) {
+            (Err(msg), Who::File(f)) => progress.eprint(&format!("grasp4: {f}: {msg}")),
+            (Err(msg), Who::Line(n)) => progress.eprint(&format!("grasp4: {label}:{n}: {msg}")),
+            _ => {}
+        }
+        if let Who::Line(n) = who {
+            counts.last_line = Some(*n);
         }
         counts.add(result);
     }
+    let cut = done.cut;
     done.recycle();
-    Ok(())
+    match result {
+        Err(e) => {
+            let what = format!("writing {}", out.name);
+            Err(Stop::Write(anyhow::Error::new(e).context(what)))
+        }
+        Ok(()) => Ok(!cut),
+    }
 }
 
 /// Runs one input, appending its record to `out`; `batch`: a bad input gets an error record
@@ -426,6 +524,53 @@ fn strip_bom(s: String) -> String {
     }
 }
 
+/// `path` relative to the absolute directory `dir`, both made absolute against the current
+/// directory and normalised lexically (`.` and `..` resolved without following links), with
+/// `..` for each level of `dir` that `path` is not under.
+fn relative_label(path: &Path, dir: &Path) -> String {
+    use std::path::Component;
+    fn normal(p: &Path) -> Vec<Component<'_>> {
+        let mut out: Vec<Component> = Vec::new();
+        for c in p.components() {
+            match c {
+                Component::CurDir => {}
+                Component::ParentDir => {
+                    if matches!(out.last(), Some(Component::Normal(_))) {
+                        out.pop();
+                    }
+                }
+                c => out.push(c),
+            }
+        }
+        out
+    }
+    let Ok(abs) = std::path::absolute(path) else {
+        return path.display().to_string();
+    };
+    let (p, d) = (normal(&abs), normal(dir));
+    let common = p.iter().zip(&d).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        // Another drive or root: no relative form.
+        return abs.display().to_string();
+    }
+    let mut rel = PathBuf::new();
+    for _ in common..d.len() {
+        rel.push("..");
+    }
+    for c in &p[common..] {
+        rel.push(c.as_os_str());
+    }
+    if rel.as_os_str().is_empty() {
+        rel.push(".");
+    }
+    rel.display().to_string()
+}
+
+/// `--relative-to DIR` as an absolute directory (against the current one).
+pub fn absolute_dir(dir: &Path) -> Result<PathBuf> {
+    std::path::absolute(dir).with_context(|| format!("--relative-to {}", dir.display()))
+}
+
 fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -434,25 +579,35 @@ fn pool(jobs: usize) -> Result<rayon::ThreadPool> {
 }
 
 /// Files and directories: one record per file, in order. Exactly one argument that is a file
-/// (or `-`) is the *single-file* case, where a bad input prints nothing on stdout.
+/// (or `-`) is the *single-file* case, where a bad input prints nothing on stdout. Returns the
+/// exit code.
 pub fn run_files<T: Task>(
     task: &T,
     settings: &Settings,
     args: &[PathBuf],
-    out: &mut impl Write,
-) -> Result<Outcome> {
+    out: &mut Sink,
+) -> Result<u8> {
     let batch = !(args.len() == 1 && (args[0].as_os_str() == "-" || !args[0].is_dir()));
     let sources = expand(args);
     let pool = pool(settings.jobs)?;
     let total = sources.len() as u64;
-    let mut progress = Progress::new(Some(total), false);
+    let mut progress = Progress::new(Some(total), false, settings.quiet);
     let mut counts = Counts::default();
-    for chunk in sources.chunks(FILES_PER_CHUNK) {
+    let mut stop = None;
+    'chunks: for chunk in sources.chunks(FILES_PER_CHUNK) {
+        if let Some(sig) = super::stop::requested() {
+            stop = Some(Stop::Signal(sig));
+            break;
+        }
         let done: Vec<Done> = pool.install(|| {
             chunk
                 .par_iter()
                 .map(|s| {
                     let mut d = Done::with_capacity(1);
+                    if super::stop::requested().is_some() {
+                        d.cut = true;
+                        return d;
+                    }
                     let (label, text) = match s {
                         Source::File(p) => (
                             p.display().to_string(),
@@ -462,6 +617,7 @@ pub fn run_files<T: Task>(
                             (p.display().to_string(), Err(anyhow::anyhow!("{msg}")))
                         }
                     };
+                    let label = settings.label(&label);
                     let text = text.as_ref().map(|(t, f)| (t.as_str(), *f));
                     let r = run_one(
                         task,
@@ -472,20 +628,94 @@ pub fn run_files<T: Task>(
                         text.map_err(clone_err),
                         &mut d.out,
                     );
-                    d.items.push((r, Who::File(label)));
+                    d.push(r, Who::File(label));
                     d
                 })
                 .collect()
         });
         for d in done {
-            emit(d, "", out, &mut counts, &progress)?;
+            match emit(d, "", out, &mut counts, &progress) {
+                Ok(true) => {}
+                Ok(false) => {
+                    stop = super::stop::requested().map(Stop::Signal);
+                    break 'chunks;
+                }
+                Err(e) => {
+                    stop = Some(e);
+                    break 'chunks;
+                }
+            }
         }
         progress.update(counts.total(), counts.total(), Some(total));
     }
-    out.flush()?;
     progress.finish();
+    let code = stopped(stop, &counts, None, Some(total));
     finish(task, settings, &counts);
-    Ok(counts.worst())
+    code
+}
+
+/// After a stop, says on stderr how many inputs are done (their records written) and how to
+/// continue, and gives the exit code: 128 + the signal's number after SIGINT or SIGTERM; after
+/// a failed write, the error (exit 2), except a closed pipe (`grasp4 … | head`), which ends
+/// quietly for files and with the count for JSON Lines, exit 0. Without a stop: the worst
+/// outcome. `lines`: the JSON Lines file and the inputs skipped (`--skip`).
+fn stopped(
+    stop: Option<Stop>,
+    counts: &Counts,
+    lines: Option<(&str, u64)>,
+    total: Option<u64>,
+) -> Result<u8> {
+    let done = counts.total();
+    let how_far = || {
+        let n = match total {
+            Some(t) => format!("{done} of {t} inputs done"),
+            None => format!("{done} inputs done"),
+        };
+        match lines {
+            Some((label, skip)) => {
+                let through = match counts.last_line {
+                    Some(l) => format!(", through line {l} of {label}"),
+                    None => String::new(),
+                };
+                let skipped = if skip > 0 {
+                    format!(" after the {skip} skipped")
+                } else {
+                    String::new()
+                };
+                format!(
+                    "{n}{skipped} (their records are written{through}); continue with \
+                     `--skip {}` or `--resume OUTPUT`",
+                    skip + done
+                )
+            }
+            None => format!("{n} (their records are written)"),
+        }
+    };
+    match stop {
+        None => Ok(counts.worst() as u8),
+        Some(Stop::Signal(sig)) => {
+            eprint_line(&format!(
+                "grasp4: interrupted by {}: {}",
+                super::stop::name(sig),
+                how_far()
+            ));
+            Ok((128 + sig).clamp(0, 255) as u8)
+        }
+        Some(Stop::Write(e)) => {
+            let closed = e
+                .downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe);
+            if closed {
+                if lines.is_some() {
+                    eprint_line(&format!("grasp4: the output was closed: {}", how_far()));
+                }
+                return Ok(0);
+            }
+            eprint_line(&format!("grasp4: {e:#}"));
+            eprint_line(&format!("grasp4: stopped: {}", how_far()));
+            Ok(2)
+        }
+    }
 }
 
 /// `anyhow::Error` is not `Clone`; its chain, formatted, is all that is kept.
@@ -499,8 +729,14 @@ struct Chunk {
     lines: Vec<(usize, usize, u64)>,
 }
 
-/// Reads up to a chunk of lines; blank lines are skipped but counted. False at the end.
-fn read_chunk(r: &mut impl BufRead, chunk: &mut Chunk, line_no: &mut u64) -> Result<bool> {
+/// Reads up to a chunk of lines; blank lines are skipped but counted, and so are the first
+/// `*skip` inputs (`--skip`), which are dropped. False at the end.
+fn read_chunk(
+    r: &mut impl BufRead,
+    chunk: &mut Chunk,
+    line_no: &mut u64,
+    skip: &mut u64,
+) -> Result<bool> {
     chunk.buf.clear();
     chunk.lines.clear();
     let mut any = false;
@@ -520,12 +756,18 @@ fn read_chunk(r: &mut impl BufRead, chunk: &mut Chunk, line_no: &mut u64) -> Res
             chunk.buf.truncate(start);
             continue;
         }
+        if *skip > 0 {
+            *skip -= 1;
+            chunk.buf.truncate(start);
+            continue;
+        }
         chunk.lines.push((start, end, *line_no));
     }
     Ok(any)
 }
 
-/// Solves the lines of a chunk in parallel (on the current pool), results in order.
+/// Solves the lines of a chunk in parallel (on the current pool), results in order. After a
+/// stop request each task ends before its next line (its buffer is marked `cut`).
 fn solve_chunk<T: Task>(task: &T, settings: &Settings, label: &str, chunk: &Chunk) -> Vec<Done> {
     let buf = &chunk.buf;
     chunk
@@ -534,28 +776,33 @@ fn solve_chunk<T: Task>(task: &T, settings: &Settings, label: &str, chunk: &Chun
         .map(|lines| {
             let mut d = Done::with_capacity(lines.len());
             for &(s, e, n) in lines {
+                if super::stop::requested().is_some() {
+                    d.cut = true;
+                    break;
+                }
                 let text = std::str::from_utf8(&buf[s..e])
                     .map(|t| (t, InputFormat::Json))
                     .map_err(|_| anyhow::anyhow!("the line is not valid UTF-8"));
                 let r = run_one(task, settings, true, label, Some(n), text, &mut d.out);
-                d.items.push((r, Who::Line(n)));
+                d.push(r, Who::Line(n));
             }
             d
         })
         .collect()
 }
 
-/// `--lines FILE|-`: one JSON problem per line, streamed in chunks.
+/// `--lines FILE|-`: one JSON problem per line, streamed in chunks; the first
+/// `settings.skip` inputs are read but not run (`--skip`, `--resume`). Returns the exit code.
 pub fn run_lines<T: Task>(
     task: &T,
     settings: &Settings,
     path: &Path,
-    out: &mut impl Write,
-) -> Result<Outcome> {
+    out: &mut Sink,
+) -> Result<u8> {
     let label = if path.as_os_str() == "-" {
         "-".to_string()
     } else {
-        path.display().to_string()
+        settings.label(&path.display().to_string())
     };
     let (reader, size): (Box<dyn Read>, Option<u64>) = if path.as_os_str() == "-" {
         (Box::new(std::io::stdin().lock()), None)
@@ -566,7 +813,7 @@ pub fn run_lines<T: Task>(
     };
     let mut reader = BufReader::with_capacity(1 << 20, reader);
     let pool = pool(settings.jobs)?;
-    let mut progress = Progress::new(size, true);
+    let mut progress = Progress::new(size, true, settings.quiet);
     let mut counts = Counts::default();
     let mut chunk = Chunk {
         buf: Vec::with_capacity(BYTES_PER_CHUNK / 4),
@@ -577,13 +824,16 @@ pub fn run_lines<T: Task>(
         lines: Vec::with_capacity(LINES_PER_CHUNK),
     };
     let mut line_no = 0u64;
+    let mut skip = settings.skip;
     let mut consumed = 0u64;
     let read_error = |e: anyhow::Error| e.context(format!("{label}: cannot read"));
-    let mut more = read_chunk(&mut reader, &mut chunk, &mut line_no).map_err(read_error)?;
+    let mut more =
+        read_chunk(&mut reader, &mut chunk, &mut line_no, &mut skip).map_err(read_error)?;
     let mut pending: Option<Vec<Done>> = None;
+    let mut stop: Option<Stop> = None;
     // A pipeline of three stages: while the workers solve chunk k, this thread writes the
     // results of chunk k - 1 and reads chunk k + 1.
-    while more {
+    while more && stop.is_none() {
         consumed += chunk.buf.len() as u64;
         let mut solved: Option<Vec<Done>> = None;
         let mut io: Result<bool> = Ok(false);
@@ -593,24 +843,62 @@ pub fn run_lines<T: Task>(
             io = (|| {
                 if let Some(done) = pending.take() {
                     for d in done {
-                        emit(d, &label, out, &mut counts, &progress)?;
+                        match emit(d, &label, out, &mut counts, &progress) {
+                            Ok(true) => {}
+                            Ok(false) => {
+                                stop = super::stop::requested().map(Stop::Signal);
+                                return Ok(false);
+                            }
+                            Err(e) => {
+                                stop = Some(e);
+                                return Ok(false);
+                            }
+                        }
                     }
                     progress.update(counts.total(), consumed, None);
                 }
-                read_chunk(&mut reader, &mut next, &mut line_no).map_err(read_error)
+                if super::stop::requested().is_some() {
+                    // The chunk being solved is written (up to where it was cut), no more.
+                    return Ok(false);
+                }
+                read_chunk(&mut reader, &mut next, &mut line_no, &mut skip).map_err(read_error)
             })();
         });
         more = io?;
-        pending = solved;
+        pending = if stop.is_none() { solved } else { None };
         std::mem::swap(&mut chunk, &mut next);
     }
-    for d in pending.into_iter().flatten() {
-        emit(d, &label, out, &mut counts, &progress)?;
+    if stop.is_none() {
+        for d in pending.into_iter().flatten() {
+            match emit(d, &label, out, &mut counts, &progress) {
+                Ok(true) => {}
+                Ok(false) => {
+                    stop = super::stop::requested().map(Stop::Signal);
+                    break;
+                }
+                Err(e) => {
+                    stop = Some(e);
+                    break;
+                }
+            }
+        }
     }
-    out.flush()?;
+    if stop.is_none()
+        && let Some(sig) = super::stop::requested()
+    {
+        stop = Some(Stop::Signal(sig));
+    }
     progress.finish();
+    if stop.is_none() && skip > 0 {
+        anyhow::bail!(
+            "--skip {}: {label} has only {} inputs",
+            settings.skip,
+            settings.skip - skip
+        );
+    }
+    let code = stopped(stop, &counts, Some((&label, settings.skip)), None);
     finish(task, settings, &counts);
-    Ok(counts.worst())
+    code
 }
 
 fn finish<T: Task>(task: &T, settings: &Settings, c: &Counts) {

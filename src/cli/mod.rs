@@ -8,7 +8,9 @@ pub mod batch;
 pub mod drawing;
 pub mod input;
 pub mod output;
+pub mod resume;
 pub mod schema;
+pub mod stop;
 pub mod synth_out;
 
 use anyhow::Result;
@@ -16,7 +18,7 @@ use batch::{Good, Input, Settings, Task};
 use clap::{CommandFactory, Parser, Subcommand};
 use input::{EdgeSel, InputFormat, LoadOptions};
 use output::{Format, Precision, Record};
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -238,6 +240,22 @@ struct Common {
     /// stderr at the end.
     #[arg(long)]
     summary: bool,
+    /// No progress bar and no notes: only the records, and errors on stderr.
+    #[arg(long, short = 'q')]
+    quiet: bool,
+    /// With --lines: skip the first N inputs (non-blank lines), e.g. those an interrupted run
+    /// wrote; their line numbers still count. Without a header in CSV when N > 0.
+    #[arg(long, value_name = "N", requires = "lines", conflicts_with = "resume")]
+    skip: Option<u64>,
+    /// With --lines: continue the interrupted run whose output is OUTPUT (JSON or CSV): skip
+    /// as many inputs as OUTPUT has whole records, drop a partial last line, and append the
+    /// rest to OUTPUT (nothing on stdout), so that OUTPUT ends as an uninterrupted run's.
+    #[arg(long, value_name = "OUTPUT", requires = "lines")]
+    resume: Option<PathBuf>,
+    /// Write each record's `file` relative to DIR instead of as typed (e.g. `--relative-to .`
+    /// with absolute inputs; paths are resolved lexically, without following links).
+    #[arg(long, value_name = "DIR")]
+    relative_to: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Debug)]
@@ -427,26 +445,77 @@ pub fn man_pages() -> Vec<(String, Vec<u8>)> {
 }
 
 fn print_bytes(bytes: &[u8]) -> Result<ExitCode> {
-    let mut out = std::io::stdout().lock();
-    out.write_all(bytes)?;
-    out.flush()?;
+    use anyhow::Context;
+    let mut out = stdout_raw()?;
+    out.write_all(bytes)
+        .and_then(|()| out.flush())
+        .context("writing standard output")?;
     Ok(ExitCode::from(0))
 }
 
+/// Standard output, unbuffered: on Unix a duplicate of descriptor 1, so that a closed
+/// standard output (`grasp4 … >&-`) is an error ("Bad file descriptor") rather than the
+/// silent success the standard library makes of it, and every write reaches the system.
+fn stdout_raw() -> Result<Box<dyn Write>> {
+    #[cfg(unix)]
+    {
+        use anyhow::Context;
+        use std::os::fd::AsFd;
+        let fd = std::io::stdout()
+            .as_fd()
+            .try_clone_to_owned()
+            .context("writing standard output: it is closed")?;
+        Ok(Box::new(std::fs::File::from(fd)))
+    }
+    #[cfg(not(unix))]
+    {
+        Ok(Box::new(std::io::stdout()))
+    }
+}
+
 fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {
-    let settings = Settings {
+    let relative_to = c
+        .relative_to
+        .as_deref()
+        .map(batch::absolute_dir)
+        .transpose()?;
+    let mut settings = Settings {
         format: c.format,
         jobs: c.jobs.map(|j| j as usize).unwrap_or(0),
         summary: c.summary,
         stdin_format: c.input_format,
+        quiet: c.quiet,
+        skip: c.skip.unwrap_or(0),
+        relative_to,
     };
-    let stdout = std::io::stdout();
-    let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
-    let worst = match &c.lines {
-        Some(path) => batch::run_lines(task, &settings, path, &mut out)?,
-        None => batch::run_files(task, &settings, &c.files, &mut out)?,
+    // SIGINT / SIGTERM end a batch on a whole record, with a count on stderr (stop.rs).
+    stop::install();
+    let code = match &c.resume {
+        Some(path) => {
+            let (done, mut file) = resume::open(path, c.format)?;
+            settings.skip = done;
+            let mut sink = batch::Sink::new(&mut file, path.display().to_string());
+            run_batch(task, &settings, c, &mut sink)?
+        }
+        None => {
+            let mut stdout = stdout_raw()?;
+            let mut sink = batch::Sink::new(&mut *stdout, "standard output");
+            run_batch(task, &settings, c, &mut sink)?
+        }
     };
-    Ok(ExitCode::from(worst as u8))
+    Ok(ExitCode::from(code))
+}
+
+fn run_batch<T: Task>(
+    task: &T,
+    settings: &Settings,
+    c: &Common,
+    sink: &mut batch::Sink,
+) -> Result<u8> {
+    match &c.lines {
+        Some(path) => batch::run_lines(task, settings, path, sink),
+        None => batch::run_files(task, settings, &c.files, sink),
+    }
 }
 
 /// How a command writes its records: the format and the `--precision` settings.
@@ -719,10 +788,7 @@ fn write_picture(path: &std::path::Path, format: PictureFormat, svg: &str) -> Re
 fn write_bytes(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     use anyhow::Context;
     if path.as_os_str() == "-" {
-        let mut out = std::io::stdout().lock();
-        out.write_all(bytes)?;
-        out.flush()?;
-        Ok(())
+        print_bytes(bytes).map(|_| ())
     } else {
         std::fs::write(path, bytes)
             .with_context(|| format!("{}: cannot write the picture", path.display()))
@@ -890,12 +956,7 @@ fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
         })
     })();
     match result {
-        Ok(text) => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
-            out.flush()?;
-            Ok(ExitCode::SUCCESS)
-        }
+        Ok(text) => print_bytes(text.as_bytes()),
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
             Ok(ExitCode::from(2))

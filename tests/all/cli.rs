@@ -1923,7 +1923,7 @@ fn without(v: &Value, key: &str) -> Value {
 /// Seeded random problems, one JSON object per line: polygon mode (star-shaped polygons,
 /// contacts by `at` or `point`, margins, gyration) and wrench mode, with a bad line every
 /// `bad_every` lines.
-fn generated_lines(n: usize, seed: u64, bad_every: usize) -> Vec<String> {
+pub(crate) fn generated_lines(n: usize, seed: u64, bad_every: usize) -> Vec<String> {
     use std::f64::consts::TAU;
     let mut rng = crate::rng::Rng::new(seed);
     let r6 = |x: f64| (x * 1e6).round() / 1e6;

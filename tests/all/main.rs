@@ -1,5 +1,6 @@
 //! The integration-test binary (one binary keeps link time low).
 
+mod batch_stop;
 mod cli;
 mod cross_check;
 mod dd;
