@@ -3,7 +3,7 @@
 
 use crate::cli::batch::Good;
 use crate::cli::input::LoadedSynth;
-use crate::cli::output::{Num, Precision, Record};
+use crate::cli::output::{Num, Precision, Record, cells, columns, fmt_num, title, unit_of};
 use grasp4::synth::SynthResult;
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::Serialize;
@@ -104,6 +104,11 @@ impl Record for SynthReport<'_> {
     /// Appends the JSON record (one line).
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let r = &self.result;
+        let p = p.with_unit(
+            unit_of(r.contacts.iter().map(|c| &c.point))
+                .max(unit_of([&self.loaded.problem.center]))
+                .max(self.loaded.problem.lambda.abs()),
+        );
         let rec = SynthJson {
             file: self.file,
             line,
@@ -151,7 +156,7 @@ impl Record for SynthReport<'_> {
                     })
                     .collect(),
             }),
-            lambda: p.num(self.loaded.problem.lambda),
+            lambda: p.length(self.loaded.problem.lambda),
             center: p.point(self.loaded.problem.center),
             margin: p.num(self.loaded.problem.margin),
             seconds: self.timings.then_some(self.seconds),
@@ -162,32 +167,33 @@ impl Record for SynthReport<'_> {
         out.push(b'\n');
     }
 
-    /// The text report, numbers with `prec` decimals (timings included).
+    /// The text report, numbers with `prec` decimals (timings included); columns as wide as
+    /// their widest number.
     fn to_table(&self, prec: u32) -> String {
-        let p = prec as usize;
+        let f = fmt_num(prec);
         let r = &self.result;
         let mut o = String::new();
-        let title = self.loaded.name.as_deref().unwrap_or(self.file);
-        let _ = writeln!(o, "grasp4 synth: {title}");
+        let _ = writeln!(
+            o,
+            "grasp4 synth: {}",
+            title(self.file, self.loaded.name.as_deref())
+        );
         if r.force_closure {
-            let _ = writeln!(
-                o,
-                "  finger  edge        at             point       alpha         tau"
-            );
+            let mut rows = vec![cells(["finger", "edge", "at", "point", "alpha", "tau"])];
             for (i, c) in r.contacts.iter().enumerate() {
-                let _ = writeln!(
-                    o,
-                    "  {:>6}  {:>4}  {:>8.p$}  ({:>8.p$}, {:>8.p$})  {:>10.p$}  {:>10.p$}",
-                    i + 1,
-                    c.edge,
-                    c.at,
-                    c.point[0],
-                    c.point[1],
-                    c.alpha,
-                    c.tau
-                );
+                rows.push(vec![
+                    (i + 1).to_string(),
+                    c.edge.to_string(),
+                    f(c.at),
+                    format!("({}, {})", f(c.point[0]), f(c.point[1])),
+                    f(c.alpha),
+                    f(c.tau),
+                ]);
             }
-            let _ = writeln!(o, "  Q = {:.p$}", r.quality);
+            for l in columns(&rows, &[6, 4, 8, 20, 10, 10]) {
+                let _ = writeln!(o, "{l}");
+            }
+            let _ = writeln!(o, "  Q = {}", f(r.quality));
         } else {
             let _ = writeln!(o, "  no force-closure grasp on the usable edges");
         }
@@ -198,8 +204,8 @@ impl Record for SynthReport<'_> {
         };
         let _ = writeln!(
             o,
-            "  upper bound = {:.p$}  ({cert}: gap {:.1e} <= tol {:.1e})",
-            r.upper_bound,
+            "  upper bound = {}  ({cert}: gap {:.1e} <= tol {:.1e})",
+            f(r.upper_bound),
             r.upper_bound - r.quality,
             r.tol
         );
@@ -215,20 +221,23 @@ impl Record for SynthReport<'_> {
         if !r.top.is_empty() {
             let _ = writeln!(o, "  best edge multisets:");
             for (e, q) in &r.top {
-                let _ = writeln!(o, "    {:?}  Q = {q:.p$}", e);
+                let _ = writeln!(o, "    {:?}  Q = {}", e, f(*q));
             }
         }
         if let Some(g) = &r.regions {
             let _ = writeln!(
                 o,
-                "  regions (every placement inside keeps Q >= {} x Q; exact minimum {:.p$}):",
-                g.fraction, g.min_quality
+                "  regions (every placement inside keeps Q >= {} x Q; exact minimum {}):",
+                g.fraction,
+                f(g.min_quality)
             );
             for s in &g.segments {
                 let _ = writeln!(
                     o,
-                    "    edge {:>3}: at in [{:.p$}, {:.p$}]",
-                    s.edge, s.at_min, s.at_max
+                    "    edge {:>3}: at in [{}, {}]",
+                    s.edge,
+                    f(s.at_min),
+                    f(s.at_max)
                 );
             }
         }

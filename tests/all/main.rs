@@ -16,6 +16,7 @@ mod props;
 mod quality_hull;
 mod rng;
 mod scale;
+mod scripts;
 mod shell;
 mod synth;
 mod synth_big;

@@ -7,6 +7,7 @@
 
 mod table;
 pub use table::write_error_table;
+pub(crate) use table::{cells, columns, fmt_num, title};
 
 use crate::cli::batch::Good;
 use crate::cli::input::{Kind, Loaded, LoadedGrasp};
@@ -34,26 +35,61 @@ pub enum Format {
     Table,
 }
 
-/// `--precision`: the scale `10^N` by which numbers are rounded, or none.
+/// `--precision`: the scale `10^N` by which numbers are rounded, or none; and the scale of
+/// lengths in the record being written (see [`Precision::with_unit`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Precision(Option<f64>);
+pub struct Precision(Option<f64>, f64);
+
+/// Values within this many ulps of their scale from 0 are written as 0: they are 0 up to
+/// rounding (`cos(π/2)` = 6.1e-17 for an internal bound meant as 0; a torque of −5.6e-17).
+/// Dimensionless values (qualities, torques over λ, angles, `at`, distances) have scale 1;
+/// lengths (points, λ) the record's [`Precision::with_unit`], so that the snapping does not
+/// depend on the unit a part is drawn in.
+pub(crate) const ZERO_ULPS: f64 = 4.0;
+
+/// `x`, or 0 when it is within [`ZERO_ULPS`] ulps of `scale` from 0 (and never −0).
+pub(crate) fn snap(x: f64, scale: f64) -> f64 {
+    if x.abs() <= ZERO_ULPS * f64::EPSILON * scale {
+        0.0
+    } else {
+        x
+    }
+}
 
 impl Precision {
     /// Rounding to `decimals` places, or none.
     pub fn new(decimals: Option<u32>) -> Self {
-        Precision(decimals.map(|d| 10f64.powi(d as i32)))
+        Precision(decimals.map(|d| 10f64.powi(d as i32)), 1.0)
     }
 
+    /// The same rounding, with `unit` (> 0; the largest coordinate magnitude of the record's
+    /// points, say) as the scale of lengths.
+    pub fn with_unit(self, unit: f64) -> Self {
+        let unit = if unit.is_finite() && unit > 0.0 {
+            unit
+        } else {
+            1.0
+        };
+        Precision(self.0, unit)
+    }
+
+    /// A dimensionless number.
     pub(crate) fn num(self, x: f64) -> Num {
-        Num(x, self.0)
+        Num(snap(x, 1.0), self.0)
+    }
+
+    /// A length (scale: the unit).
+    pub(crate) fn length(self, x: f64) -> Num {
+        Num(snap(x, self.1), self.0)
     }
 
     fn opt(self, x: Option<f64>) -> Option<Num> {
         x.map(|x| self.num(x))
     }
 
+    /// A point (its coordinates are lengths).
     pub(crate) fn point(self, p: [f64; 2]) -> [Num; 2] {
-        [self.num(p[0]), self.num(p[1])]
+        [self.length(p[0]), self.length(p[1])]
     }
 
     fn interval(self, i: Interval) -> Iv {
@@ -64,8 +100,18 @@ impl Precision {
     }
 }
 
+/// The largest coordinate magnitude of `points` (the unit of a record's lengths).
+pub(crate) fn unit_of<'a>(points: impl IntoIterator<Item = &'a [f64; 2]>) -> f64 {
+    points
+        .into_iter()
+        .flat_map(|p| [p[0].abs(), p[1].abs()])
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+}
+
 /// A number as written: null when not finite, −0 as 0, rounded to the precision (a value whose
-/// rounding overflows is written unrounded).
+/// rounding overflows is written unrounded); values that are 0 up to rounding are already
+/// snapped to 0 ([`snap`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Num(f64, Option<f64>);
 
@@ -394,7 +440,7 @@ impl ToJson for Candidate {
 struct StepJson {
     step: Named<Step>,
     tau: Num,
-    q: Num,
+    quality: Num,
     in_r_fc: bool,
 }
 
@@ -404,7 +450,7 @@ impl ToJson for PaperCandidate {
         StepJson {
             step: Named(self.step),
             tau: p.num(self.tau),
-            q: p.num(self.q),
+            quality: p.num(self.q),
             in_r_fc: self.in_range,
         }
     }
@@ -740,10 +786,18 @@ impl<'a> Report<'a> {
     /// record) and a newline to `out`.
     fn json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let s = &self.sol;
+        let p = match self.ctx {
+            Ctx::Polygon { prepared, .. } => p.with_unit(
+                unit_of(prepared.contacts.iter().map(|c| &c.point))
+                    .max(unit_of([&prepared.center]))
+                    .max(prepared.lambda.abs()),
+            ),
+            Ctx::Wrench(_) => p,
+        };
         let (mode, lambda, center) = match self.ctx {
             Ctx::Polygon { prepared, .. } => (
                 "polygon",
-                Some(p.num(prepared.lambda)),
+                Some(p.length(prepared.lambda)),
                 Some(p.point(prepared.center)),
             ),
             Ctx::Wrench(_) => ("wrench", None, None),
@@ -855,6 +909,12 @@ impl<'a> GraspReport<'a> {
     /// Appends the JSON record and a newline to `out`.
     fn json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let q = &self.q;
+        let p = p.with_unit(unit_of(
+            self.loaded
+                .fingers
+                .iter()
+                .filter_map(|f| f.contact.as_ref().map(|c| &c.point)),
+        ));
         let rec = GraspJson {
             file: self.file,
             line,

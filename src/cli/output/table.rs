@@ -14,21 +14,26 @@ impl Report<'_> {
             format!("{lo}{}, {}{hi}", f(i.min), f(i.max))
         };
         let mut o = String::new();
-        let title = self.name.unwrap_or(self.file);
-        let _ = writeln!(o, "grasp4 solve: {title}");
-        let _ = writeln!(o, "  finger       alpha         tau");
+        let _ = writeln!(o, "grasp4 solve: {}", title(self.file, self.name));
         let fixed = self.fixed();
+        let mut rows = vec![cells(["finger", "alpha", "tau"])];
         for (i, w) in fixed.fixed.iter().enumerate() {
-            let _ = writeln!(o, "  {:>6}  {:>10}  {:>10}", i + 1, f(w.alpha), f(w.tau));
+            rows.push(vec![(i + 1).to_string(), f(w.alpha), f(w.tau)]);
         }
-        let _ = writeln!(
-            o,
-            "  {:>6}  {:>10}  {:>10}   R_edge = {}",
-            4,
+        rows.push(vec![
+            "4".into(),
             f(fixed.alpha),
             s.tau().map(f).unwrap_or_else(|| "?".into()),
-            iv(s.r_edge)
-        );
+        ]);
+        let lines = columns(&rows, &[6, 10, 10]);
+        let tau_width = lines[0].len() - 2 - 6 - 2 - 10 - 2;
+        for (k, l) in lines.iter().enumerate() {
+            if k == lines.len() - 1 {
+                let _ = writeln!(o, "{l}   R_edge = {}", iv(s.r_edge));
+            } else {
+                let _ = writeln!(o, "{l}");
+            }
+        }
         let _ = writeln!(o, "Procedure:");
         let mut n = 1;
         match s.r_fc {
@@ -102,7 +107,7 @@ impl Report<'_> {
             for c in &s.candidates {
                 let _ = writeln!(
                     o,
-                    "       {:<16} tau4 = {:>10}  Q = {}",
+                    "       {:<16} tau4 = {:>tau_width$}  Q = {}",
                     source(c.source),
                     f(c.tau),
                     f(c.quality)
@@ -166,31 +171,31 @@ impl GraspReport<'_> {
     pub(super) fn table(&self, prec: u32) -> String {
         let f = fmt_num(prec);
         let mut o = String::new();
-        let title = self.loaded.name.as_deref().unwrap_or(self.file);
-        let _ = writeln!(o, "grasp4 quality: {title}");
-        if self.loaded.polygon {
-            let _ = writeln!(o, "  finger  edge          at       alpha         tau");
+        let _ = writeln!(
+            o,
+            "grasp4 quality: {}",
+            title(self.file, self.loaded.name.as_deref())
+        );
+        let polygon = self.loaded.polygon;
+        let mut rows = vec![if polygon {
+            cells(["finger", "edge", "at", "alpha", "tau"])
         } else {
-            let _ = writeln!(o, "  finger       alpha         tau");
-        }
+            cells(["finger", "alpha", "tau"])
+        }];
         for (i, fi) in self.loaded.fingers.iter().enumerate() {
             let (a, t) = (f(fi.wrench.alpha), f(fi.wrench.tau));
-            match fi.contact {
-                Some(c) => {
-                    let _ = writeln!(
-                        o,
-                        "  {:>6}  {:>4}  {:>10}  {:>10}  {:>10}",
-                        i + 1,
-                        c.edge,
-                        f(c.at),
-                        a,
-                        t
-                    );
-                }
-                None => {
-                    let _ = writeln!(o, "  {:>6}  {a:>10}  {t:>10}", i + 1);
-                }
-            }
+            rows.push(match fi.contact {
+                Some(c) if polygon => vec![(i + 1).to_string(), c.edge.to_string(), f(c.at), a, t],
+                _ => vec![(i + 1).to_string(), a, t],
+            });
+        }
+        let min: &[usize] = if polygon {
+            &[6, 4, 10, 10, 10]
+        } else {
+            &[6, 10, 10]
+        };
+        for l in columns(&rows, min) {
+            let _ = writeln!(o, "{l}");
         }
         let q = &self.q;
         let _ = writeln!(o, "Q_f = {}", f(q.q_f));
@@ -214,24 +219,64 @@ impl GraspReport<'_> {
 
 /// Appends the table-format block of a bad input to `out`.
 pub fn write_error_table(
-    title: &str,
+    command: &str,
     file: &str,
     line: Option<u64>,
     error: &str,
     out: &mut String,
 ) {
     let at = line.map(|l| format!(":{l}")).unwrap_or_default();
-    let _ = writeln!(out, "grasp4 {title}: {file}{at}");
+    let _ = writeln!(out, "grasp4 {command}: {file}{at}");
     for l in error.lines() {
         let _ = writeln!(out, "  error: {l}");
     }
     let _ = writeln!(out);
 }
 
-/// Formats a number with `prec` decimals; no "-0.000"; ±inf for infinities.
-fn fmt_num(prec: u32) -> impl Fn(f64) -> String + Copy {
+/// A block's title: the input's `file` (as in its JSON record), then its `name` if it has one
+/// (a batch's blocks are told apart by file; names need not be unique).
+pub(crate) fn title(file: &str, name: Option<&str>) -> String {
+    match name {
+        Some(n) => format!("{file} ({n})"),
+        None => file.to_string(),
+    }
+}
+
+pub(crate) fn cells<const N: usize>(c: [&str; N]) -> Vec<String> {
+    c.iter().map(|s| s.to_string()).collect()
+}
+
+/// Right-aligned columns separated by two spaces (and indented by two): each column as wide as
+/// its widest cell and at least `min`, so that they stay aligned at any `--precision`.
+pub(crate) fn columns(rows: &[Vec<String>], min: &[usize]) -> Vec<String> {
+    let n = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let width: Vec<usize> = (0..n)
+        .map(|j| {
+            rows.iter()
+                .filter_map(|r| r.get(j))
+                .map(|c| c.chars().count())
+                .chain(min.get(j).copied())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    rows.iter()
+        .map(|r| {
+            let mut l = String::new();
+            for (c, w) in r.iter().zip(&width) {
+                let _ = write!(l, "  {c:>w$}");
+            }
+            l
+        })
+        .collect()
+}
+
+/// Formats a number with `prec` decimals; 0 up to rounding ([`snap`]) as 0, no "-0.000";
+/// ±inf for infinities.
+pub(crate) fn fmt_num(prec: u32) -> impl Fn(f64) -> String + Copy {
     let p = prec as usize;
     move |x: f64| {
+        let x = snap(x, 1.0);
         if x.is_finite() {
             let s = format!("{x:.p$}");
             // A roundoff-sized negative (-5.6e-17) would print as "-0.0000".

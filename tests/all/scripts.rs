@@ -1,0 +1,201 @@
+//! Output for scripts and CI (issue 12): `--quiet`, error records with their position as
+//! keys, tables labelled by file and aligned at any precision, CSV, `--relative-to`, values
+//! meant as 0 written as 0, the progress bar's first frame.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::Command;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn grasp4(args: &[&str]) -> (Option<i32>, String, String) {
+    grasp4_in(root(), args)
+}
+
+fn grasp4_in(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(assert_cmd::cargo::cargo_bin!("grasp4"))
+        .current_dir(dir)
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn examples() -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(root().join("polygons"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| format!("polygons/{}", p.file_name().unwrap().to_str().unwrap()))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Every number of `v` with its key path.
+fn numbers(v: &Value, path: &str, out: &mut Vec<(String, f64)>) {
+    match v {
+        Value::Number(n) => out.push((path.to_string(), n.as_f64().unwrap())),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(i, x)| numbers(x, &format!("{path}[{i}]"), out)),
+        Value::Object(o) => o
+            .iter()
+            .for_each(|(k, x)| numbers(x, &format!("{path}.{k}"), out)),
+        _ => {}
+    }
+}
+
+/// `internal_bound.value` was 6.123e-17 (cos π/2) and qualities 2.7e-17 for values meant as 0.
+#[test]
+fn values_meant_as_zero_are_written_as_zero() {
+    for f in examples() {
+        for cmd in ["solve", "quality", "synth"] {
+            let (_, out, _) = grasp4(&[cmd, &f]);
+            for line in out.lines() {
+                let v: Value = serde_json::from_str(line).unwrap();
+                let mut nums = Vec::new();
+                numbers(&v, "", &mut nums);
+                for (k, x) in nums {
+                    assert!(
+                        x == 0.0 || x.abs() > 1e-15,
+                        "{cmd} {f}: {k} = {x:e} is 0 up to rounding"
+                    );
+                }
+            }
+        }
+    }
+    // A real value of that size in a part drawn small is kept: lengths snap relative to the
+    // part's size, not to 1.
+    let (_, out, _) = grasp4(&["solve", "polygons/square.toml"]);
+    let big: Value = serde_json::from_str(&out).unwrap();
+    let text = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
+    let mut t: toml::Table = toml::from_str(&text).unwrap();
+    let s = 1e-20;
+    let verts: Vec<Vec<f64>> = t["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            p.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_float().or(x.as_integer().map(|i| i as f64)).unwrap() * s)
+                .collect()
+        })
+        .collect();
+    t.insert("vertices".into(), toml::Value::try_from(verts).unwrap());
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("tiny.toml"), toml::to_string(&t).unwrap()).unwrap();
+    let (_, out, err) = grasp4_in(dir.path(), &["solve", "tiny.toml"]);
+    let tiny: Value = serde_json::from_str(&out).unwrap_or_else(|_| panic!("{err}"));
+    let (bp, tp) = (&big["contact"]["point"], &tiny["contact"]["point"]);
+    for i in 0..2 {
+        let (b, t) = (bp[i].as_f64().unwrap(), tp[i].as_f64().unwrap());
+        assert!(
+            (t - b * s).abs() <= 1e-9 * s,
+            "point[{i}]: {t:e} vs {b} x {s:e}"
+        );
+    }
+}
+
+/// The synth table printed `-0.0000` (a roundoff-sized negative `at`).
+#[test]
+fn synth_table_prints_no_negative_zero() {
+    for f in examples() {
+        let (_, out, _) = grasp4(&["synth", &f, "--format", "table"]);
+        let neg_zero = out
+            .split(|c: char| c.is_whitespace() || "(),[]".contains(c))
+            .any(|w| w.starts_with("-0.") && w[3..].bytes().all(|b| b == b'0'));
+        assert!(!neg_zero, "{f}:\n{out}");
+    }
+}
+
+/// `paper.steps` said `q` where everything else says `quality`.
+#[test]
+fn paper_steps_say_quality() {
+    let (_, out, _) = grasp4(&["solve", "polygons/square.toml"]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let steps = v["paper"]["steps"].as_array().unwrap();
+    assert!(!steps.is_empty());
+    for s in steps {
+        let s = s.as_object().unwrap();
+        assert!(s.contains_key("quality") && !s.contains_key("q"), "{s:?}");
+    }
+}
+
+/// The finger tables: every row ends where the header ends (right-aligned columns), at any
+/// `--precision` (at 8 the numbers overflowed their 10-character columns).
+#[test]
+fn table_columns_stay_aligned_at_any_precision() {
+    for prec in ["0", "4", "8", "12", "17"] {
+        for (cmd, f) in [
+            ("solve", "polygons/paper-case1.toml"),
+            ("quality", "polygons/square.toml"),
+            ("synth", "polygons/square.toml"),
+        ] {
+            let (_, out, _) = grasp4(&[cmd, f, "--format", "table", "--precision", prec]);
+            let lines: Vec<&str> = out.lines().collect();
+            let header = lines
+                .iter()
+                .position(|l| l.starts_with("  finger"))
+                .unwrap();
+            let rows: Vec<&str> = lines[header..]
+                .iter()
+                .take_while(|l| {
+                    l.trim_start()
+                        .starts_with(|c: char| c.is_ascii_digit() || c == 'f')
+                })
+                .map(|l| l.split("   R_edge").next().unwrap())
+                .collect();
+            assert!(rows.len() >= 4, "{cmd} --precision {prec}:\n{out}");
+            // Each column's right edge: the ends of the non-blank runs.
+            let edges = |l: &str| -> Vec<usize> {
+                let b = l.as_bytes();
+                (0..b.len())
+                    .filter(|&i| b[i] != b' ' && (i + 1 == b.len() || b[i + 1] == b' '))
+                    .collect()
+            };
+            let want = edges(rows[0]);
+            for r in &rows[1..] {
+                // The synth table's point column is one cell with a space inside.
+                let got: Vec<usize> = edges(r);
+                assert!(
+                    want.iter().all(|e| got.contains(e)),
+                    "{cmd} --precision {prec}: misaligned\n{}\n{r}",
+                    rows[0]
+                );
+            }
+        }
+    }
+}
+
+/// `--format table` on a batch labelled each block by `name` (two files with the same name
+/// could not be told apart): the label is the file, then the name.
+#[test]
+fn table_blocks_are_labelled_by_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let sq = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
+    std::fs::write(dir.path().join("a.toml"), &sq).unwrap();
+    std::fs::write(dir.path().join("b.toml"), &sq).unwrap();
+    for cmd in ["solve", "quality", "synth"] {
+        let (_, out, _) = grasp4_in(dir.path(), &[cmd, "a.toml", "b.toml", "--format", "table"]);
+        let titles: Vec<&str> = out.lines().filter(|l| l.starts_with("grasp4 ")).collect();
+        assert_eq!(
+            titles,
+            [
+                format!("grasp4 {cmd}: a.toml (square)"),
+                format!("grasp4 {cmd}: b.toml (square)")
+            ],
+            "{out}"
+        );
+    }
+}
