@@ -264,6 +264,48 @@ enum Stop {
     Write(anyhow::Error),
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The progress bar's first frame showed an empty field: `3.71 MiB/4.53 MiB, , eta 0s`.
+    #[test]
+    fn the_first_frame_of_the_progress_bar_has_no_empty_field() {
+        for (len, bytes) in [(Some(100), true), (Some(100), false), (None, true)] {
+            let p = Progress::new(len, bytes, false);
+            assert!(!p.bar.message().is_empty(), "{len:?} {bytes}");
+        }
+    }
+
+    #[test]
+    fn error_positions_are_read_from_the_messages() {
+        let toml =
+            "TOML parse error at line 3, column 7\n  |\n3 | x = \n  |       ^\nexpected a value";
+        assert_eq!(
+            locate(toml),
+            Located {
+                line: Some(3),
+                column: Some(7),
+                field: None
+            }
+        );
+        let json = "JSON parse error at line 12, column 40\n...\nunknown field `colour`, expected one of `name`";
+        assert_eq!(
+            locate(json),
+            Located {
+                line: Some(12),
+                column: Some(40),
+                field: Some("colour".into())
+            }
+        );
+        assert_eq!(
+            locate("invalid problem: fingers[0].at: expected a fraction in [0, 1]").field,
+            Some("fingers[0].at".into())
+        );
+        assert_eq!(locate("no such file or directory"), Located::default());
+    }
+}
+
 /// The progress bar: drawn on stderr only when it is a terminal, `--quiet` is not given and
 /// the batch is long (more than 1,000 inputs, or running for more than a second).
 struct Progress {
@@ -402,6 +444,7 @@ fn run_one<T: Task>(
     out: &mut Vec<u8>,
 ) -> std::result::Result<Good, String> {
     let start = out.len();
+    let source = text.as_ref().ok().copied();
     let result = text
         .and_then(|(text, format)| {
             let input = Input {
@@ -417,7 +460,20 @@ fn run_one<T: Task>(
         out.truncate(start);
         if batch {
             match settings.format {
-                Format::Json => output::write_error_json(file, line, msg, out),
+                Format::Json => {
+                    let at = locate(msg);
+                    let name = source.and_then(|(t, f)| problem_name(t, f));
+                    let info = output::ErrorInfo {
+                        file,
+                        // A JSON Lines input's line; else the line the message points at.
+                        line: line.or(at.line),
+                        column: at.column,
+                        field: at.field.as_deref(),
+                        name: name.as_deref(),
+                        error: msg,
+                    };
+                    output::write_error_json(&info, out)
+                }
                 Format::Table => {
                     let mut s = String::new();
                     output::write_error_table(task.name(), file, line, msg, &mut s);
@@ -427,6 +483,87 @@ fn run_one<T: Task>(
         }
     }
     result
+}
+
+/// Where an error message points: the position its parser gave (`… at line L, column C` on
+/// its first line; a value error's `line L`), and the input field it names (`invalid
+/// problem: FIELD: …`, or serde's ``unknown field `x` `` / ``missing field `x` ``).
+#[derive(Debug, Default, PartialEq)]
+pub(crate) struct Located {
+    pub line: Option<u64>,
+    pub column: Option<u64>,
+    pub field: Option<String>,
+}
+
+/// The [`Located`] of a formatted error message (the messages of input.rs and of the TOML and
+/// JSON parsers, as the error records repeat them).
+pub(crate) fn locate(msg: &str) -> Located {
+    let first = msg.lines().next().unwrap_or("");
+    let number_after = |word: &str| -> Option<u64> {
+        let i = first.find(word)? + word.len();
+        let digits: String = first[i..]
+            .chars()
+            .take_while(|c| c.is_ascii_digit())
+            .collect();
+        digits.parse().ok()
+    };
+    let mut field = None;
+    for prefix in ["invalid problem: ", "invalid grasp: "] {
+        if let Some(rest) = first.find(prefix).map(|i| &first[i + prefix.len()..])
+            && let Some(end) = rest.find(": ")
+            && !rest[..end].contains(' ')
+        {
+            field = Some(rest[..end].to_string());
+        }
+    }
+    if field.is_none() {
+        for word in ["unknown field `", "missing field `", "duplicate field `"] {
+            if let Some(i) = msg.find(word) {
+                let rest = &msg[i + word.len()..];
+                if let Some(end) = rest.find('`') {
+                    field = Some(rest[..end].to_string());
+                    break;
+                }
+            }
+        }
+    }
+    Located {
+        line: number_after("line "),
+        column: number_after("column "),
+        field,
+    }
+}
+
+/// The problem's `name` (for error records): from the parsed text, else from a top-level
+/// `name = "…"` line (TOML) or the first `"name": "…"` (JSON) of a text that does not parse.
+fn problem_name(text: &str, format: InputFormat) -> Option<String> {
+    let parsed = match format {
+        InputFormat::Json => serde_json::from_str::<serde_json::Value>(text)
+            .ok()
+            .map(|v| v.get("name").and_then(|n| n.as_str()).map(str::to_string)),
+        InputFormat::Toml => toml::from_str::<toml::Table>(text)
+            .ok()
+            .map(|t| t.get("name").and_then(|n| n.as_str()).map(str::to_string)),
+    };
+    if let Some(name) = parsed {
+        return name;
+    }
+    match format {
+        InputFormat::Toml => text
+            .lines()
+            .take_while(|l| !l.trim_start().starts_with('['))
+            .filter(|l| l.trim_start().starts_with("name"))
+            .find_map(|l| toml::from_str::<toml::Table>(l).ok())
+            .and_then(|t| t.get("name")?.as_str().map(str::to_string)),
+        InputFormat::Json => {
+            let rest = text[text.find("\"name\"")? + 6..].trim_start();
+            let rest = rest.strip_prefix(':')?;
+            serde_json::Deserializer::from_str(rest)
+                .into_iter::<String>()
+                .next()?
+                .ok()
+        }
+    }
 }
 
 /// A file input, or one that failed before reading (an empty or unreadable directory).

@@ -1328,9 +1328,13 @@ fn several_files_bad_one_in_the_middle_keeps_the_others_worst_code_wins() {
             "polygons/paper-case1.toml"
         ]
     );
-    // The bad file's line is an error record: `file` and `error` only.
+    // The bad file's line is an error record (its position and field as keys: see
+    // scripts::error_records_carry_name_and_position).
     let rec = lines[1].as_object().unwrap();
-    assert_eq!(rec.keys().collect::<Vec<_>>(), ["file", "error"]);
+    assert_eq!(
+        rec.keys().collect::<Vec<_>>(),
+        ["file", "line", "column", "field", "name", "error"]
+    );
     let msg = rec["error"].as_str().unwrap();
     assert!(msg.contains("fourth.edge"), "{msg}");
     assert_eq!(r.stderr, format!("grasp4: {bad}: {msg}\n"));
@@ -2109,9 +2113,12 @@ fn lines_bad_line_in_the_middle() {
     for x in &v {
         assert_eq!(x["file"], "in.jsonl");
     }
-    // The error record: file, line, error; the message gives the line of the file.
+    // The error record: file, line, position, error; the message gives the line of the file.
     let rec = v[1].as_object().unwrap();
-    assert_eq!(rec.keys().collect::<Vec<_>>(), ["file", "line", "error"]);
+    assert_eq!(
+        rec.keys().collect::<Vec<_>>(),
+        ["file", "line", "column", "field", "name", "error"]
+    );
     let msg = rec["error"].as_str().unwrap();
     assert!(msg.contains("JSON parse error at line 3, column"), "{msg}");
     assert!(msg.contains("3 | {\"vertices\""), "{msg}");

@@ -199,3 +199,138 @@ fn table_blocks_are_labelled_by_file() {
         );
     }
 }
+
+/// Error records carry `name`, `line`, `column` and `field` as keys beside the message, so
+/// that a script can group them without parsing text.
+#[test]
+fn error_records_carry_name_and_position() {
+    let dir = tempfile::tempdir().unwrap();
+    let sq = std::fs::read_to_string(root().join("polygons/square.toml")).unwrap();
+    // A syntax error on line 3 (TOML), a value error, an unknown key.
+    std::fs::write(
+        dir.path().join("a.toml"),
+        "name = \"broken\"\n\nvertices = [[0, 0],\n= 3\n",
+    )
+    .unwrap();
+    let bad_edge = sq.replace("edge = 3", "edge = 17");
+    assert_ne!(bad_edge, sq);
+    std::fs::write(dir.path().join("b.toml"), bad_edge).unwrap();
+    std::fs::write(
+        dir.path().join("c.json"),
+        "{\"name\": \"c\",\n  \"colour\": 1}\n",
+    )
+    .unwrap();
+    let (code, out, _) = grasp4_in(dir.path(), &["solve", "a.toml", "b.toml", "c.json"]);
+    assert_eq!(code, Some(2));
+    let recs: Vec<Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for r in &recs {
+        let keys: Vec<&String> = r.as_object().unwrap().keys().collect();
+        assert_eq!(
+            keys,
+            ["file", "line", "column", "field", "name", "error"],
+            "{r}"
+        );
+    }
+    assert_eq!(recs[0]["name"], "broken");
+    assert_eq!(recs[0]["line"], 4, "{}", recs[0]);
+    assert!(recs[0]["column"].as_u64().is_some(), "{}", recs[0]);
+    assert_eq!(recs[1]["name"], "square");
+    assert_eq!(recs[1]["field"], "fourth.edge", "{}", recs[1]);
+    assert_eq!(recs[2]["name"], "c");
+    assert_eq!(recs[2]["field"], "colour", "{}", recs[2]);
+    assert_eq!(recs[2]["line"], 2, "{}", recs[2]);
+    // --lines: `line` is the input's line, the column the parser's.
+    let lines = "{\"name\": \"ok\"}\n\n{\"name\": \"x\", \"vertices\": oops}\n";
+    std::fs::write(dir.path().join("in.jsonl"), lines).unwrap();
+    let (_, out, _) = grasp4_in(dir.path(), &["solve", "--lines", "in.jsonl"]);
+    let recs: Vec<Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(recs[1]["line"], 3);
+    assert!(recs[1]["column"].as_u64().unwrap() > 20, "{}", recs[1]);
+    assert_eq!(recs[1]["name"], "x", "read from a line that does not parse");
+}
+
+/// `--quiet`: no progress bar (drawn on a terminal: run under `script`, which gives the child
+/// a pseudo-terminal), only records and errors.
+#[cfg(target_os = "linux")]
+#[test]
+fn quiet_draws_no_progress_bar() {
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("skipped: no `script` (util-linux) to give the run a terminal");
+        return;
+    }
+    // More than 1,000 inputs: the bar is drawn from the first chunk on.
+    let dir = tempfile::tempdir().unwrap();
+    let hex = std::fs::read_to_string(root().join("polygons/hexagon.json")).unwrap();
+    for i in 0..1100 {
+        std::fs::write(dir.path().join(format!("h{i:04}.json")), &hex).unwrap();
+    }
+    let bin = assert_cmd::cargo::cargo_bin!("grasp4")
+        .display()
+        .to_string();
+    let stderr_of = |quiet: &str| {
+        let cmd = format!("{bin} solve . {quiet} >/dev/null");
+        let out = Command::new("script")
+            .current_dir(dir.path())
+            .args(["-qec", &cmd, "/dev/null"])
+            .stdin(std::process::Stdio::null())
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout).to_string()
+    };
+    let loud = stderr_of("");
+    assert!(
+        loud.contains("/1100"),
+        "a progress bar without --quiet: {loud:?}"
+    );
+    let quiet = stderr_of("--quiet");
+    assert_eq!(quiet.trim(), "", "--quiet printed {quiet:?}");
+}
+
+/// `file` is the path as typed; `--relative-to DIR` writes it relative to DIR (for golden
+/// files that do not depend on the working directory).
+#[test]
+fn relative_to_rewrites_file() {
+    let abs = root().join("polygons/square.toml");
+    let abs = abs.to_str().unwrap();
+    let file = |args: &[&str], dir: &Path| {
+        let (_, out, err) = grasp4_in(dir, args);
+        let v: Value = serde_json::from_str(out.lines().next().unwrap_or(""))
+            .unwrap_or_else(|_| panic!("{err}"));
+        v["file"].as_str().unwrap().to_string()
+    };
+    assert_eq!(file(&["solve", abs], root()), abs, "as typed");
+    assert_eq!(
+        file(&["solve", abs, "--relative-to", "."], root()),
+        "polygons/square.toml"
+    );
+    assert_eq!(
+        file(
+            &[
+                "solve",
+                "./polygons/../polygons/square.toml",
+                "--relative-to",
+                "polygons"
+            ],
+            root()
+        ),
+        "square.toml"
+    );
+    let docs = root().join("docs");
+    assert_eq!(
+        file(&["quality", abs, "--relative-to", "."], &docs),
+        "../polygons/square.toml"
+    );
+    assert_eq!(
+        file(
+            &["synth", "../polygons/square.toml", "--relative-to", ".."],
+            &docs
+        ),
+        "polygons/square.toml"
+    );
+}

@@ -553,22 +553,32 @@ struct VerifiedJson {
     better: Option<f64>,
 }
 
-/// The record of a bad input in a batch.
+/// The record of a bad input in a batch: every key is always there (null when unknown), so
+/// that a script can group errors by `field` or `line` without reading the message.
 #[derive(Serialize, JsonSchema)]
 #[schemars(deny_unknown_fields, rename = "ErrorRecord")]
-struct ErrorJson<'r> {
-    file: &'r str,
-    /// With `--lines` only: the input's line (1-based).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    #[schemars(with = "u64", range(min = 1))]
-    line: Option<u64>,
-    error: &'r str,
+pub struct ErrorInfo<'r> {
+    /// The input's path as typed (or relative to `--relative-to`).
+    pub file: &'r str,
+    /// With `--lines`, the input's line (1-based); else the line the error points at, when the
+    /// parser gives one.
+    #[schemars(range(min = 1))]
+    pub line: Option<u64>,
+    /// The column the error points at (1-based), when the parser gives one.
+    #[schemars(range(min = 1))]
+    pub column: Option<u64>,
+    /// The input field at fault (`fingers[0].at`, `fourth.edge`, `colour`), when known.
+    pub field: Option<&'r str>,
+    /// The problem's `name`, when the input parses far enough to have one.
+    pub name: Option<&'r str>,
+    /// What is wrong (the message also printed on stderr).
+    pub error: &'r str,
 }
 
 /// Appends the JSON error record of a bad input (and a newline) to `out`.
-pub fn write_error_json(file: &str, line: Option<u64>, error: &str, out: &mut Vec<u8>) {
+pub fn write_error_json(info: &ErrorInfo, out: &mut Vec<u8>) {
     // Writing to a `Vec` cannot fail, and these types always serialize.
-    let _ = serde_json::to_writer(&mut *out, &ErrorJson { file, line, error });
+    let _ = serde_json::to_writer(&mut *out, info);
     out.push(b'\n');
 }
 
@@ -954,5 +964,5 @@ pub fn schema_quality(g: &mut SchemaGenerator) -> Schema {
 
 /// The JSON Schema of a bad input's error record.
 pub fn schema_error(g: &mut SchemaGenerator) -> Schema {
-    g.root_schema_for::<ErrorJson<'static>>()
+    g.root_schema_for::<ErrorInfo<'static>>()
 }
