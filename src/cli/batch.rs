@@ -75,6 +75,8 @@ impl Input<'_> {
 
 /// One command's work on one input.
 pub trait Task: Sync {
+    /// The header of its CSV output (the columns, comma-separated).
+    fn csv_header(&self) -> &'static str;
     /// The command's name (`solve`, `quality`), for the table format's error blocks.
     fn name(&self) -> &'static str;
     /// The summary's word for [`Outcome::Solved`].
@@ -102,6 +104,8 @@ pub struct Settings {
     pub skip: u64,
     /// `--relative-to DIR`: `file` is written relative to this directory (absolute).
     pub relative_to: Option<PathBuf>,
+    /// The CSV header to write first (none after `--skip N` or when resuming a CSV output).
+    pub header: Option<&'static str>,
 }
 
 impl Settings {
@@ -479,6 +483,19 @@ fn run_one<T: Task>(
                     output::write_error_table(task.name(), file, line, msg, &mut s);
                     out.extend_from_slice(s.as_bytes());
                 }
+                Format::Csv => {
+                    let at = locate(msg);
+                    let name = source.and_then(|(t, f)| problem_name(t, f));
+                    let info = output::ErrorInfo {
+                        file,
+                        line: line.or(at.line),
+                        column: at.column,
+                        field: at.field.as_deref(),
+                        name: name.as_deref(),
+                        error: msg,
+                    };
+                    output::write_error_csv(&info, task.csv_header(), out)
+                }
             }
         }
     }
@@ -730,8 +747,11 @@ pub fn run_files<T: Task>(
     let total = sources.len() as u64;
     let mut progress = Progress::new(Some(total), false, settings.quiet);
     let mut counts = Counts::default();
-    let mut stop = None;
+    let mut stop = write_header(settings, out);
     'chunks: for chunk in sources.chunks(FILES_PER_CHUNK) {
+        if stop.is_some() {
+            break;
+        }
         if let Some(sig) = super::stop::requested() {
             stop = Some(Stop::Signal(sig));
             break;
@@ -789,6 +809,15 @@ pub fn run_files<T: Task>(
     let code = stopped(stop, &counts, None, Some(total));
     finish(task, settings, &counts);
     code
+}
+
+/// Writes the CSV header, if any: `Some` when that fails.
+fn write_header(settings: &Settings, out: &mut Sink) -> Option<Stop> {
+    let h = settings.header?;
+    let (_, r) = out.write_counted(format!("{h}\n").as_bytes());
+    let what = format!("writing {}", out.name);
+    r.err()
+        .map(|e| Stop::Write(anyhow::Error::new(e).context(what)))
 }
 
 /// After a stop, says on stderr how many inputs are done (their records written) and how to
@@ -967,7 +996,7 @@ pub fn run_lines<T: Task>(
     let mut more =
         read_chunk(&mut reader, &mut chunk, &mut line_no, &mut skip).map_err(read_error)?;
     let mut pending: Option<Vec<Done>> = None;
-    let mut stop: Option<Stop> = None;
+    let mut stop: Option<Stop> = write_header(settings, out);
     // A pipeline of three stages: while the workers solve chunk k, this thread writes the
     // results of chunk k - 1 and reads chunk k + 1.
     while more && stop.is_none() {

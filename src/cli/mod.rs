@@ -41,7 +41,9 @@ Examples:
 Exit codes:
   0  every input has a force-closure grasp (or the command succeeded)
   1  some valid input has no force-closure grasp
-  2  bad input or usage (the worst code of a batch wins)";
+  2  bad input or usage (the worst code of a batch wins), or the output cannot be written
+  130  a batch stopped by SIGINT after the records written
+  143  a batch stopped by SIGTERM";
 
 const SOLVE_HELP: &str = "\
 Examples:
@@ -52,7 +54,9 @@ Examples:
 Exit codes:
   0  every input has an optimum (force closure)
   1  some valid input has no force-closure position of the fourth finger
-  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins), or the output cannot be written
+  130  stopped by SIGINT: the output ends on a whole record (--resume continues it)
+  143  stopped by SIGTERM: likewise";
 
 const QUALITY_HELP: &str = "\
 Examples:
@@ -62,7 +66,9 @@ Examples:
 Exit codes:
   0  every grasp is force closure
   1  some valid grasp is not force closure (Q = 0)
-  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins), or the output cannot be written
+  130  stopped by SIGINT: the output ends on a whole record (--resume continues it)
+  143  stopped by SIGTERM: likewise";
 
 const SYNTH_HELP: &str = "\
 Examples:
@@ -72,7 +78,9 @@ Examples:
 Exit codes:
   0  every input has a force-closure grasp (certified optimum in the record)
   1  some valid input has no force-closure grasp on its usable edges
-  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins), or the output cannot be written
+  130  stopped by SIGINT: the output ends on a whole record (--resume continues it)
+  143  stopped by SIGTERM: likewise";
 
 const PLOT_HELP: &str = "\
 Examples:
@@ -487,17 +495,22 @@ fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {
         quiet: c.quiet,
         skip: c.skip.unwrap_or(0),
         relative_to,
+        header: None,
     };
+    let header = |written: bool| (c.format == Format::Csv && !written).then(|| task.csv_header());
     // SIGINT / SIGTERM end a batch on a whole record, with a count on stderr (stop.rs).
     stop::install();
     let code = match &c.resume {
         Some(path) => {
-            let (done, mut file) = resume::open(path, c.format)?;
+            let (done, written, mut file) = resume::open(path, c.format)?;
             settings.skip = done;
+            settings.header = header(written);
             let mut sink = batch::Sink::new(&mut file, path.display().to_string());
             run_batch(task, &settings, c, &mut sink)?
         }
         None => {
+            // After `--skip N`, the header came with the first N records.
+            settings.header = header(settings.skip > 0);
             let mut stdout = stdout_raw()?;
             let mut sink = batch::Sink::new(&mut *stdout, "standard output");
             run_batch(task, &settings, c, &mut sink)?
@@ -543,6 +556,7 @@ impl Emit {
             Format::Table => {
                 out.extend_from_slice(record.to_table(self.decimals.unwrap_or(4)).as_bytes())
             }
+            Format::Csv => record.write_csv(line, self.precision, out),
         }
         record.good()
     }
@@ -559,6 +573,10 @@ struct SolveTask {
 }
 
 impl Task for SolveTask {
+    fn csv_header(&self) -> &'static str {
+        output::csv::SOLVE
+    }
+
     fn name(&self) -> &'static str {
         "solve"
     }
@@ -590,6 +608,10 @@ struct QualityTask {
 }
 
 impl Task for QualityTask {
+    fn csv_header(&self) -> &'static str {
+        output::csv::QUALITY
+    }
+
     fn name(&self) -> &'static str {
         "quality"
     }
@@ -643,6 +665,10 @@ struct SynthTask {
 }
 
 impl Task for SynthTask {
+    fn csv_header(&self) -> &'static str {
+        output::csv::SYNTH
+    }
+
     fn name(&self) -> &'static str {
         "synth"
     }

@@ -12,8 +12,8 @@ use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
 /// Opens OUTPUT for appending after its last whole record; returns the number of records it
-/// holds (the inputs to skip) and the file.
-pub fn open(path: &Path, format: Format) -> Result<(u64, File)> {
+/// holds (the inputs to skip), whether it holds anything (a CSV header, then), and the file.
+pub fn open(path: &Path, format: Format) -> Result<(u64, bool, File)> {
     let name = path.display();
     if format == Format::Table {
         bail!(
@@ -46,5 +46,10 @@ pub fn open(path: &Path, format: Format) -> Result<(u64, File)> {
     file.seek(SeekFrom::Start(whole as u64))
         .with_context(|| format!("--resume {name}: cannot seek"))?;
     let lines = bytes[..whole].iter().filter(|&&b| b == b'\n').count() as u64;
-    Ok((lines, file))
+    let records = match format {
+        // The first line is the header.
+        Format::Csv => lines.saturating_sub(1),
+        _ => lines,
+    };
+    Ok((records, lines > 0, file))
 }

@@ -3,7 +3,7 @@
 
 use crate::cli::batch::Good;
 use crate::cli::input::LoadedSynth;
-use crate::cli::output::{Num, Precision, Record, cells, columns, fmt_num, title, unit_of};
+use crate::cli::output::{Num, Precision, Record, cells, columns, csv, fmt_num, title, unit_of};
 use grasp4::synth::SynthResult;
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::Serialize;
@@ -99,6 +99,22 @@ pub struct SynthReport<'a> {
 impl Record for SynthReport<'_> {
     fn good(&self) -> Good {
         Good::new(self.result.force_closure, None)
+    }
+
+    /// The CSV row ([`csv::SYNTH`]): the four contacts' edges and `at`.
+    fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        let r = &self.result;
+        let mut row = csv::Row::new(self.file, line, self.loaded.name.as_deref());
+        row.bool(r.force_closure);
+        row.num(Some(p.num(r.quality)));
+        row.num(Some(p.num(r.upper_bound)));
+        row.bool(r.certified);
+        for k in 0..4 {
+            let c = r.contacts.get(k);
+            row.int(c.map(|c| c.edge));
+            row.num(c.map(|c| p.num(c.at)));
+        }
+        row.write(csv::count(csv::SYNTH), out);
     }
 
     /// Appends the JSON record (one line).

@@ -367,3 +367,55 @@ fn full_disk_is_an_error_naming_standard_output() {
         }
     }
 }
+
+/// CSV: `--resume` keeps the one header and counts rows after it; `--skip N` (N > 0) writes no
+/// header, so the interrupted output followed by it is the full output.
+#[test]
+fn csv_output_resumes_and_skips_without_a_second_header() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = input(dir.path(), 200);
+    let (full, code, _) = full_run(&input, &["--format", "csv"]);
+    assert_eq!(records(&full), 201, "a header and a row per input");
+    for k in [0, 1, 57, 200] {
+        // The header and k rows, and a partial row.
+        let cut = nth_end(&full, b"\n", k + 1);
+        let mut partial = full[..cut].to_vec();
+        partial.extend_from_slice(&full[cut..(cut + 5).min(full.len())]);
+        let out = dir.path().join("out.csv");
+        std::fs::write(&out, &partial).unwrap();
+        let st = Command::new(bin())
+            .args(["solve", "--format", "csv", "--lines"])
+            .arg(&input)
+            .arg("--resume")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(st.status.code().is_some_and(|c| c <= code));
+        assert!(
+            std::fs::read(&out).unwrap() == full,
+            "resumed after {k} rows"
+        );
+        let st = Command::new(bin())
+            .args(["solve", "--format", "csv", "--lines"])
+            .arg(&input)
+            .args(["--skip", &k.to_string()])
+            .output()
+            .unwrap();
+        let skipped = if k == 0 { 0 } else { cut };
+        assert!(
+            full[..skipped].iter().chain(&st.stdout).eq(full.iter()),
+            "--skip {k}"
+        );
+    }
+    // An empty OUTPUT gets the header.
+    let out = dir.path().join("fresh.csv");
+    let st = Command::new(bin())
+        .args(["solve", "--format", "csv", "--lines"])
+        .arg(&input)
+        .arg("--resume")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(st.status.code().is_some_and(|c| c <= code));
+    assert!(std::fs::read(&out).unwrap() == full);
+}

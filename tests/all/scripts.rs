@@ -334,3 +334,76 @@ fn relative_to_rewrites_file() {
         "polygons/square.toml"
     );
 }
+
+/// Fields of one CSV line (RFC 4180 quoting).
+fn csv_fields(line: &str) -> Vec<String> {
+    let (mut out, mut cur, mut quoted) = (Vec::new(), String::new(), false);
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(std::mem::take(&mut cur)),
+            (c, _) => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
+/// `--format csv`: a header (the one docs/formats.md documents), then one row per input with
+/// as many fields, the same `file`, `name`, `force_closure` and `quality` as the JSON records;
+/// a bad input's row carries its message in `error`.
+#[test]
+fn csv_has_the_documented_header_and_one_row_per_input() {
+    let doc = std::fs::read_to_string(root().join("docs/formats.md")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for f in examples() {
+        let to = dir.path().join(Path::new(&f).file_name().unwrap());
+        std::fs::copy(root().join(&f), to).unwrap();
+    }
+    std::fs::write(
+        dir.path().join("zz-bad.toml"),
+        "name = \"bad, \\\"quoted\\\"\"\nvertices = [[0, 0],\n= 3\n",
+    )
+    .unwrap();
+    for cmd in ["solve", "quality", "synth"] {
+        let (_, csv, _) = grasp4_in(dir.path(), &[cmd, ".", "--format", "csv"]);
+        let (_, json, _) = grasp4_in(dir.path(), &[cmd, "."]);
+        let rows: Vec<&str> = csv.lines().collect();
+        let header = csv_fields(rows[0]);
+        assert!(
+            doc.contains(&format!("`{}`", rows[0])),
+            "{cmd}: header {} not in docs/formats.md",
+            rows[0]
+        );
+        let recs: Vec<Value> = json
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(rows.len() - 1, recs.len(), "{cmd}: one row per input");
+        let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+        for (row, rec) in rows[1..].iter().zip(&recs) {
+            let r = csv_fields(row);
+            assert_eq!(r.len(), header.len(), "{cmd}: {row}");
+            assert_eq!(r[col("file")], rec["file"].as_str().unwrap());
+            assert_eq!(r[col("name")], rec["name"].as_str().unwrap_or(""), "{row}");
+            if let Some(e) = rec.get("error") {
+                assert!(!r[col("error")].is_empty(), "{row}");
+                assert!(
+                    e.as_str()
+                        .unwrap()
+                        .starts_with(r[col("error")].split(": ").next().unwrap())
+                );
+            } else {
+                assert_eq!(r[col("force_closure")], rec["force_closure"].to_string());
+                let q: f64 = r[col("quality")].parse().unwrap();
+                assert_eq!(q, rec["quality"].as_f64().unwrap(), "{cmd}: {row}");
+                assert_eq!(r[col("error")], "");
+            }
+        }
+    }
+}

@@ -259,7 +259,7 @@ fn help_of_each_subcommand_has_examples_and_exit_codes_and_the_examples_run() {
     assert!(ran >= 15, "{ran} examples ran");
     // The top-level help has the exit codes too.
     let top = stdout_of(&["--help"], &[0]);
-    assert_eq!(documented_codes(&top), [0, 1, 2]);
+    assert_eq!(documented_codes(&top), [0, 1, 2, 130, 143]);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -496,8 +496,15 @@ fn schemas_reject_wrong_keys_missing_keys_and_wrong_types() {
     v["contacts"][0]["alpha4"] = json!(1.0);
     invalid(&synth, "synth: a wrong key in a contact", &v);
     invalid(&any, "synth: a wrong key in a contact", &v);
-    let e = json!({"file": "a.toml", "error": "bad"});
+    let e = json!({"file": "a.toml", "line": 3, "column": null, "field": "fourth.edge",
+                   "name": null, "error": "bad"});
     valid(&error, "error", &e);
+    // Every key of an error record is always there (scripts group by them).
+    invalid(
+        &error,
+        "error: no field key",
+        &json!({"file": "a.toml", "error": "bad"}),
+    );
     invalid(
         &error,
         "error: a wrong key",

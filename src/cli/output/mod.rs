@@ -5,7 +5,9 @@
 //! written straight to the output buffer; `--precision` rounding happens as each number is
 //! written ([`Num`]), so no intermediate `serde_json::Value` tree is built.
 
+pub mod csv;
 mod table;
+pub use csv::write_error_csv;
 pub use table::write_error_table;
 pub(crate) use table::{cells, columns, fmt_num, title};
 
@@ -33,6 +35,8 @@ pub enum Format {
     Json,
     /// A readable report.
     Table,
+    /// One row per input under a header, fixed columns (docs/formats.md).
+    Csv,
 }
 
 /// `--precision`: the scale `10^N` by which numbers are rounded, or none; and the scale of
@@ -654,6 +658,8 @@ pub trait Record {
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>);
     /// The text report, numbers with `prec` decimals.
     fn to_table(&self, prec: u32) -> String;
+    /// Appends the CSV row (and a newline).
+    fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>);
     /// What the batch counts (and the exit code).
     fn good(&self) -> Good;
 }
@@ -661,6 +667,10 @@ pub trait Record {
 impl Record for Report<'_> {
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         self.json(line, p, out)
+    }
+
+    fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        self.csv(line, p, out)
     }
 
     fn to_table(&self, prec: u32) -> String {
@@ -675,6 +685,10 @@ impl Record for Report<'_> {
 impl Record for GraspReport<'_> {
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         self.json(line, p, out)
+    }
+
+    fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        self.csv(line, p, out)
     }
 
     fn to_table(&self, prec: u32) -> String {
