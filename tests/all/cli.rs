@@ -2899,8 +2899,10 @@ fn quality_batches_lines_and_summary() {
         &["--format", "table"],
     );
     assert_eq!(r.code, Some(0));
+    // Titled by file, then the name.
+    let title = r.stdout.lines().next().unwrap();
     assert!(
-        r.stdout.starts_with("grasp4 quality: grasp"),
+        title.starts_with("grasp4 quality: ") && title.ends_with("t.toml (grasp)"),
         "{}",
         r.stdout
     );
