@@ -9,7 +9,9 @@ pub mod drawing;
 pub mod input;
 pub mod output;
 pub mod position;
+pub mod resume;
 pub mod schema;
+pub mod stop;
 pub mod synth_out;
 
 use anyhow::Result;
@@ -17,7 +19,7 @@ use batch::{Good, Input, Settings, Task};
 use clap::{CommandFactory, Parser, Subcommand};
 use input::{EdgeSel, InputFormat, LoadOptions};
 use output::{Format, Precision, Record};
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -40,7 +42,9 @@ Examples:
 Exit codes:
   0  every input has a force-closure grasp (or the command succeeded)
   1  some valid input has no force-closure grasp
-  2  bad input or usage (the worst code of a batch wins)";
+  2  bad input or usage (the worst code of a batch wins), or the output cannot be written
+  130  a batch stopped by SIGINT after the records written
+  143  a batch stopped by SIGTERM";
 
 const SOLVE_HELP: &str = "\
 Examples:
@@ -51,7 +55,9 @@ Examples:
 Exit codes:
   0  every input has an optimum (force closure)
   1  some valid input has no force-closure position of the fourth finger
-  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins), or the output cannot be written
+  130  stopped by SIGINT: the output ends on a whole record (--resume continues it)
+  143  stopped by SIGTERM: likewise";
 
 const QUALITY_HELP: &str = "\
 Examples:
@@ -69,7 +75,9 @@ A problem file gives its fingers and the fourth contact in [fourth]: `edge` and 
 Exit codes:
   0  every grasp is force closure
   1  some valid grasp is not force closure (Q = 0)
-  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins), or the output cannot be written
+  130  stopped by SIGINT: the output ends on a whole record (--resume continues it)
+  143  stopped by SIGTERM: likewise";
 
 const SYNTH_HELP: &str = "\
 Examples:
@@ -79,7 +87,9 @@ Examples:
 Exit codes:
   0  every input has a force-closure grasp (certified optimum in the record)
   1  some valid input has no force-closure grasp on its usable edges
-  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins)";
+  2  bad input or usage (in a batch, bad inputs get an error record; the worst code wins), or the output cannot be written
+  130  stopped by SIGINT: the output ends on a whole record (--resume continues it)
+  143  stopped by SIGTERM: likewise";
 
 const PLOT_HELP: &str = "\
 Examples:
@@ -251,6 +261,22 @@ struct Common {
     /// stderr at the end.
     #[arg(long)]
     summary: bool,
+    /// No progress bar and no notes: only the records, and errors on stderr.
+    #[arg(long, short = 'q')]
+    quiet: bool,
+    /// With --lines: skip the first N inputs (non-blank lines), e.g. those an interrupted run
+    /// wrote; their line numbers still count. Without a header in CSV when N > 0.
+    #[arg(long, value_name = "N", requires = "lines", conflicts_with = "resume")]
+    skip: Option<u64>,
+    /// With --lines: continue the interrupted run whose output is OUTPUT (JSON or CSV): skip
+    /// as many inputs as OUTPUT has whole records, drop a partial last line, and append the
+    /// rest to OUTPUT (nothing on stdout), so that OUTPUT ends as an uninterrupted run's.
+    #[arg(long, value_name = "OUTPUT", requires = "lines")]
+    resume: Option<PathBuf>,
+    /// Write each record's `file` relative to DIR instead of as typed (e.g. `--relative-to .`
+    /// with absolute inputs; paths are resolved lexically, without following links).
+    #[arg(long, value_name = "DIR")]
+    relative_to: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Debug)]
@@ -450,26 +476,82 @@ pub fn man_pages() -> Vec<(String, Vec<u8>)> {
 }
 
 fn print_bytes(bytes: &[u8]) -> Result<ExitCode> {
-    let mut out = std::io::stdout().lock();
-    out.write_all(bytes)?;
-    out.flush()?;
+    use anyhow::Context;
+    let mut out = stdout_raw()?;
+    out.write_all(bytes)
+        .and_then(|()| out.flush())
+        .context("writing standard output")?;
     Ok(ExitCode::from(0))
 }
 
+/// Standard output, unbuffered: on Unix a duplicate of descriptor 1, so that a closed
+/// standard output (`grasp4 … >&-`) is an error ("Bad file descriptor") rather than the
+/// silent success the standard library makes of it, and every write reaches the system.
+fn stdout_raw() -> Result<Box<dyn Write>> {
+    #[cfg(unix)]
+    {
+        use anyhow::Context;
+        use std::os::fd::AsFd;
+        let fd = std::io::stdout()
+            .as_fd()
+            .try_clone_to_owned()
+            .context("writing standard output: it is closed")?;
+        Ok(Box::new(std::fs::File::from(fd)))
+    }
+    #[cfg(not(unix))]
+    {
+        Ok(Box::new(std::io::stdout()))
+    }
+}
+
 fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {
-    let settings = Settings {
+    let relative_to = c
+        .relative_to
+        .as_deref()
+        .map(batch::absolute_dir)
+        .transpose()?;
+    let mut settings = Settings {
         format: c.format,
         jobs: c.jobs.map(|j| j as usize).unwrap_or(0),
         summary: c.summary,
         stdin_format: c.input_format,
+        quiet: c.quiet,
+        skip: c.skip.unwrap_or(0),
+        relative_to,
+        header: None,
     };
-    let stdout = std::io::stdout();
-    let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
-    let worst = match &c.lines {
-        Some(path) => batch::run_lines(task, &settings, path, &mut out)?,
-        None => batch::run_files(task, &settings, &c.files, &mut out)?,
+    let header = |written: bool| (c.format == Format::Csv && !written).then(|| task.csv_header());
+    // SIGINT / SIGTERM end a batch on a whole record, with a count on stderr (stop.rs).
+    stop::install();
+    let code = match &c.resume {
+        Some(path) => {
+            let (done, written, mut file) = resume::open(path, c.format)?;
+            settings.skip = done;
+            settings.header = header(written);
+            let mut sink = batch::Sink::new(&mut file, path.display().to_string());
+            run_batch(task, &settings, c, &mut sink)?
+        }
+        None => {
+            // After `--skip N`, the header came with the first N records.
+            settings.header = header(settings.skip > 0);
+            let mut stdout = stdout_raw()?;
+            let mut sink = batch::Sink::new(&mut *stdout, "standard output");
+            run_batch(task, &settings, c, &mut sink)?
+        }
     };
-    Ok(ExitCode::from(worst as u8))
+    Ok(ExitCode::from(code))
+}
+
+fn run_batch<T: Task>(
+    task: &T,
+    settings: &Settings,
+    c: &Common,
+    sink: &mut batch::Sink,
+) -> Result<u8> {
+    match &c.lines {
+        Some(path) => batch::run_lines(task, settings, path, sink),
+        None => batch::run_files(task, settings, &c.files, sink),
+    }
 }
 
 /// How a command writes its records: the format and the `--precision` settings.
@@ -497,6 +579,7 @@ impl Emit {
             Format::Table => {
                 out.extend_from_slice(record.to_table(self.decimals.unwrap_or(4)).as_bytes())
             }
+            Format::Csv => record.write_csv(line, self.precision, out),
         }
         record.good()
     }
@@ -513,6 +596,10 @@ struct SolveTask {
 }
 
 impl Task for SolveTask {
+    fn csv_header(&self) -> &'static str {
+        output::csv::SOLVE
+    }
+
     fn name(&self) -> &'static str {
         "solve"
     }
@@ -544,6 +631,10 @@ struct QualityTask {
 }
 
 impl Task for QualityTask {
+    fn csv_header(&self) -> &'static str {
+        output::csv::QUALITY
+    }
+
     fn name(&self) -> &'static str {
         "quality"
     }
@@ -597,6 +688,10 @@ struct SynthTask {
 }
 
 impl Task for SynthTask {
+    fn csv_header(&self) -> &'static str {
+        output::csv::SYNTH
+    }
+
     fn name(&self) -> &'static str {
         "synth"
     }
@@ -742,10 +837,7 @@ fn write_picture(path: &std::path::Path, format: PictureFormat, svg: &str) -> Re
 fn write_bytes(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     use anyhow::Context;
     if path.as_os_str() == "-" {
-        let mut out = std::io::stdout().lock();
-        out.write_all(bytes)?;
-        out.flush()?;
-        Ok(())
+        print_bytes(bytes).map(|_| ())
     } else {
         std::fs::write(path, bytes)
             .with_context(|| format!("{}: cannot write the picture", path.display()))
@@ -980,12 +1072,7 @@ fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
         })
     })();
     match result {
-        Ok(text) => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
-            out.flush()?;
-            Ok(ExitCode::SUCCESS)
-        }
+        Ok(text) => print_bytes(text.as_bytes()),
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "grasp4: {name}: {e:#}");
             Ok(ExitCode::from(2))

@@ -1338,9 +1338,13 @@ fn several_files_bad_one_in_the_middle_keeps_the_others_worst_code_wins() {
             "paper/paper-case1.toml"
         ]
     );
-    // The bad file's line is an error record: `file` and `error` only.
+    // The bad file's line is an error record (its position and field as keys: see
+    // scripts::error_records_carry_name_and_position).
     let rec = lines[1].as_object().unwrap();
-    assert_eq!(rec.keys().collect::<Vec<_>>(), ["file", "error"]);
+    assert_eq!(
+        rec.keys().collect::<Vec<_>>(),
+        ["file", "line", "column", "field", "name", "error"]
+    );
     let msg = rec["error"].as_str().unwrap();
     assert!(msg.contains("fourth.edge"), "{msg}");
     assert_eq!(r.stderr, format!("grasp4: {bad}: {msg}\n"));
@@ -1925,7 +1929,7 @@ fn without(v: &Value, key: &str) -> Value {
 /// Seeded random problems, one JSON object per line: polygon mode (star-shaped polygons,
 /// contacts by `at` or `point`, margins, gyration) and wrench mode, with a bad line every
 /// `bad_every` lines.
-fn generated_lines(n: usize, seed: u64, bad_every: usize) -> Vec<String> {
+pub(crate) fn generated_lines(n: usize, seed: u64, bad_every: usize) -> Vec<String> {
     use std::f64::consts::TAU;
     let mut rng = crate::rng::Rng::new(seed);
     let r6 = |x: f64| (x * 1e6).round() / 1e6;
@@ -2111,9 +2115,12 @@ fn lines_bad_line_in_the_middle() {
     for x in &v {
         assert_eq!(x["file"], "in.jsonl");
     }
-    // The error record: file, line, error; the message gives the line of the file.
+    // The error record: file, line, position, error; the message gives the line of the file.
     let rec = v[1].as_object().unwrap();
-    assert_eq!(rec.keys().collect::<Vec<_>>(), ["file", "line", "error"]);
+    assert_eq!(
+        rec.keys().collect::<Vec<_>>(),
+        ["file", "line", "column", "field", "name", "error"]
+    );
     let msg = rec["error"].as_str().unwrap();
     assert!(msg.contains("JSON parse error at line 3, column"), "{msg}");
     assert!(msg.contains("3 | {\"vertices\""), "{msg}");
@@ -2911,8 +2918,10 @@ fn quality_batches_lines_and_summary() {
         &["--format", "table"],
     );
     assert_eq!(r.code, Some(0));
+    // Titled by file, then the name.
+    let title = r.stdout.lines().next().unwrap();
     assert!(
-        r.stdout.starts_with("grasp4 quality: grasp"),
+        title.starts_with("grasp4 quality: ") && title.ends_with("t.toml (grasp)"),
         "{}",
         r.stdout
     );

@@ -1,5 +1,6 @@
 //! The integration-test binary (one binary keeps link time low).
 
+mod batch_stop;
 mod cli;
 mod cmds;
 mod cross_check;
@@ -16,6 +17,7 @@ mod props;
 mod quality_hull;
 mod rng;
 mod scale;
+mod scripts;
 mod shell;
 mod synth;
 mod synth_big;

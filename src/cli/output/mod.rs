@@ -5,8 +5,11 @@
 //! written straight to the output buffer; `--precision` rounding happens as each number is
 //! written ([`Num`]), so no intermediate `serde_json::Value` tree is built.
 
+pub mod csv;
 mod table;
+pub use csv::write_error_csv;
 pub use table::write_error_table;
+pub(crate) use table::{cells, columns, fmt_num, title};
 
 use crate::cli::batch::Good;
 use crate::cli::input::{Kind, Loaded, LoadedGrasp};
@@ -32,28 +35,65 @@ pub enum Format {
     Json,
     /// A readable report.
     Table,
+    /// One row per input under a header, fixed columns (docs/formats.md).
+    Csv,
 }
 
-/// `--precision`: the scale `10^N` by which numbers are rounded, or none.
+/// `--precision`: the scale `10^N` by which numbers are rounded, or none; and the scale of
+/// lengths in the record being written (see [`Precision::with_unit`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Precision(Option<f64>);
+pub struct Precision(Option<f64>, f64);
+
+/// Values within this many ulps of their scale from 0 are written as 0: they are 0 up to
+/// rounding (`cos(π/2)` = 6.1e-17 for an internal bound meant as 0; a torque of −5.6e-17).
+/// Dimensionless values (qualities, torques over λ, angles, `at`, distances) have scale 1;
+/// lengths (points, λ) the record's [`Precision::with_unit`], so that the snapping does not
+/// depend on the unit a part is drawn in.
+pub(crate) const ZERO_ULPS: f64 = 4.0;
+
+/// `x`, or 0 when it is within [`ZERO_ULPS`] ulps of `scale` from 0 (and never −0).
+pub(crate) fn snap(x: f64, scale: f64) -> f64 {
+    if x.abs() <= ZERO_ULPS * f64::EPSILON * scale {
+        0.0
+    } else {
+        x
+    }
+}
 
 impl Precision {
     /// Rounding to `decimals` places, or none.
     pub fn new(decimals: Option<u32>) -> Self {
-        Precision(decimals.map(|d| 10f64.powi(d as i32)))
+        Precision(decimals.map(|d| 10f64.powi(d as i32)), 1.0)
     }
 
+    /// The same rounding, with `unit` (> 0; the largest coordinate magnitude of the record's
+    /// points, say) as the scale of lengths.
+    pub fn with_unit(self, unit: f64) -> Self {
+        let unit = if unit.is_finite() && unit > 0.0 {
+            unit
+        } else {
+            1.0
+        };
+        Precision(self.0, unit)
+    }
+
+    /// A dimensionless number.
     pub(crate) fn num(self, x: f64) -> Num {
-        Num(x, self.0)
+        Num(snap(x, 1.0), self.0)
+    }
+
+    /// A length (scale: the unit).
+    pub(crate) fn length(self, x: f64) -> Num {
+        Num(snap(x, self.1), self.0)
     }
 
     fn opt(self, x: Option<f64>) -> Option<Num> {
         x.map(|x| self.num(x))
     }
 
+    /// A point (its coordinates are lengths).
     pub(crate) fn point(self, p: [f64; 2]) -> [Num; 2] {
-        [self.num(p[0]), self.num(p[1])]
+        [self.length(p[0]), self.length(p[1])]
     }
 
     fn interval(self, i: Interval) -> Iv {
@@ -64,8 +104,18 @@ impl Precision {
     }
 }
 
+/// The largest coordinate magnitude of `points` (the unit of a record's lengths).
+pub(crate) fn unit_of<'a>(points: impl IntoIterator<Item = &'a [f64; 2]>) -> f64 {
+    points
+        .into_iter()
+        .flat_map(|p| [p[0].abs(), p[1].abs()])
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
+}
+
 /// A number as written: null when not finite, −0 as 0, rounded to the precision (a value whose
-/// rounding overflows is written unrounded).
+/// rounding overflows is written unrounded); values that are 0 up to rounding are already
+/// snapped to 0 ([`snap`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Num(f64, Option<f64>);
 
@@ -394,7 +444,7 @@ impl ToJson for Candidate {
 struct StepJson {
     step: Named<Step>,
     tau: Num,
-    q: Num,
+    quality: Num,
     in_r_fc: bool,
 }
 
@@ -404,7 +454,7 @@ impl ToJson for PaperCandidate {
         StepJson {
             step: Named(self.step),
             tau: p.num(self.tau),
-            q: p.num(self.q),
+            quality: p.num(self.q),
             in_r_fc: self.in_range,
         }
     }
@@ -511,22 +561,32 @@ struct VerifiedJson {
     better: Option<f64>,
 }
 
-/// The record of a bad input in a batch.
+/// The record of a bad input in a batch: every key is always there (null when unknown), so
+/// that a script can group errors by `field` or `line` without reading the message.
 #[derive(Serialize, JsonSchema)]
 #[schemars(deny_unknown_fields, rename = "ErrorRecord")]
-struct ErrorJson<'r> {
-    file: &'r str,
-    /// With `--lines` only: the input's line (1-based).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    #[schemars(with = "u64", range(min = 1))]
-    line: Option<u64>,
-    error: &'r str,
+pub struct ErrorInfo<'r> {
+    /// The input's path as typed (or relative to `--relative-to`).
+    pub file: &'r str,
+    /// With `--lines`, the input's line (1-based); else the line the error points at, when the
+    /// parser gives one.
+    #[schemars(range(min = 1))]
+    pub line: Option<u64>,
+    /// The column the error points at (1-based), when the parser gives one.
+    #[schemars(range(min = 1))]
+    pub column: Option<u64>,
+    /// The input field at fault (`fingers[0].at`, `fourth.edge`, `colour`), when known.
+    pub field: Option<&'r str>,
+    /// The problem's `name`, when the input parses far enough to have one.
+    pub name: Option<&'r str>,
+    /// What is wrong (the message also printed on stderr).
+    pub error: &'r str,
 }
 
 /// Appends the JSON error record of a bad input (and a newline) to `out`.
-pub fn write_error_json(file: &str, line: Option<u64>, error: &str, out: &mut Vec<u8>) {
+pub fn write_error_json(info: &ErrorInfo, out: &mut Vec<u8>) {
     // Writing to a `Vec` cannot fail, and these types always serialize.
-    let _ = serde_json::to_writer(&mut *out, &ErrorJson { file, line, error });
+    let _ = serde_json::to_writer(&mut *out, info);
     out.push(b'\n');
 }
 
@@ -602,6 +662,8 @@ pub trait Record {
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>);
     /// The text report, numbers with `prec` decimals.
     fn to_table(&self, prec: u32) -> String;
+    /// Appends the CSV row (and a newline).
+    fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>);
     /// What the batch counts (and the exit code).
     fn good(&self) -> Good;
 }
@@ -609,6 +671,10 @@ pub trait Record {
 impl Record for Report<'_> {
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         self.json(line, p, out)
+    }
+
+    fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        self.csv(line, p, out)
     }
 
     fn to_table(&self, prec: u32) -> String {
@@ -623,6 +689,10 @@ impl Record for Report<'_> {
 impl Record for GraspReport<'_> {
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         self.json(line, p, out)
+    }
+
+    fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
+        self.csv(line, p, out)
     }
 
     fn to_table(&self, prec: u32) -> String {
@@ -746,10 +816,18 @@ impl<'a> Report<'a> {
     /// record) and a newline to `out`.
     fn json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let s = &self.sol;
+        let p = match self.ctx {
+            Ctx::Polygon { prepared, .. } => p.with_unit(
+                unit_of(prepared.contacts.iter().map(|c| &c.point))
+                    .max(unit_of([&prepared.center]))
+                    .max(prepared.lambda.abs()),
+            ),
+            Ctx::Wrench(_) => p,
+        };
         let (mode, lambda, center) = match self.ctx {
             Ctx::Polygon { prepared, .. } => (
                 "polygon",
-                Some(p.num(prepared.lambda)),
+                Some(p.length(prepared.lambda)),
                 Some(p.point(prepared.center)),
             ),
             Ctx::Wrench(_) => ("wrench", None, None),
@@ -870,6 +948,12 @@ impl<'a> GraspReport<'a> {
     /// Appends the JSON record and a newline to `out`.
     fn json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let q = &self.q;
+        let p = p.with_unit(unit_of(
+            self.loaded
+                .fingers
+                .iter()
+                .filter_map(|f| f.contact.as_ref().map(|c| &c.point)),
+        ));
         let rec = GraspJson {
             file: self.file,
             line,
@@ -910,5 +994,5 @@ pub fn schema_quality(g: &mut SchemaGenerator) -> Schema {
 
 /// The JSON Schema of a bad input's error record.
 pub fn schema_error(g: &mut SchemaGenerator) -> Schema {
-    g.root_schema_for::<ErrorJson<'static>>()
+    g.root_schema_for::<ErrorInfo<'static>>()
 }
