@@ -337,14 +337,17 @@ enum Source {
     Failed(PathBuf, String),
 }
 
+/// A problem file (`.toml`, `.json`) or a drawing (`.dxf`, `.svg`: a polygon without fingers,
+/// which `synth` takes and `solve` / `quality` answer with an error record saying why).
 fn is_input(p: &Path) -> bool {
-    p.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml") || e.eq_ignore_ascii_case("json"))
+    super::drawing::is_drawing(p)
+        || p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml") || e.eq_ignore_ascii_case("json"))
 }
 
-/// Every `*.toml` / `*.json` file under `dir`, recursively (not following links to
-/// directories), sorted by path.
+/// Every `*.toml` / `*.json` / `*.dxf` / `*.svg` file under `dir`, recursively (not following
+/// links to directories), sorted by path.
 fn walk(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
     for entry in std::fs::read_dir(dir)? {
         let entry = entry?;
@@ -370,7 +373,7 @@ fn expand(args: &[PathBuf]) -> Vec<Source> {
                 )),
                 Ok(()) if found.is_empty() => sources.push(Source::Failed(
                     a.clone(),
-                    "no .toml or .json files in this directory".into(),
+                    "no .toml, .json, .dxf or .svg files in this directory".into(),
                 )),
                 Ok(()) => {
                     found.sort();

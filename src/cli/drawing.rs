@@ -132,8 +132,13 @@ pub fn outline_toml(source: &str, name: &str, o: &Outline) -> String {
     let _ = writeln!(s, "# From {source} by `grasp4 outline`.");
     let _ = writeln!(
         s,
-        "# Units: {}. Part {} of {} (bounding box {} to {}, area {}), {} vertices.",
+        "# Units: {}{}. Part {} of {} (bounding box {} to {}, area {}), {} vertices.",
         o.units,
+        match o.units {
+            import::Units::Unitless => " (the DXF states no unit)",
+            import::Units::SvgPixels => " (the SVG states no physical size: CSS pixels)",
+            _ => "",
+        },
         o.part,
         o.parts.len(),
         points(&[p.min]),
@@ -201,9 +206,8 @@ pub fn outline_toml(source: &str, name: &str, o: &Outline) -> String {
     s
 }
 
-/// The outline as a ready problem file (JSON); the fingers template is under
-/// `import.fingers_template`.
-pub fn outline_json(source: &str, name: &str, o: &Outline) -> String {
+/// The `[import]` table of an outline as JSON (the holes' vertices included).
+fn import_json(source: &str, o: &Outline) -> serde_json::Map<String, serde_json::Value> {
     use serde_json::{Value, json};
     let pts = |v: &[[f64; 2]]| Value::Array(v.iter().map(|p| json!([p[0], p[1]])).collect());
     let p = &o.parts[o.part];
@@ -228,6 +232,16 @@ pub fn outline_json(source: &str, name: &str, o: &Outline) -> String {
         "holes".into(),
         Value::Array(o.holes.iter().map(|h| pts(h)).collect()),
     );
+    import
+}
+
+/// The outline as a ready problem file (JSON); the fingers template is under
+/// `import.fingers_template`. Indented two spaces a level, with every point (an array of
+/// numbers) on one line: `[x, y]`.
+pub fn outline_json(source: &str, name: &str, o: &Outline) -> String {
+    use serde_json::{Value, json};
+    let pts = |v: &[[f64; 2]]| Value::Array(v.iter().map(|p| json!([p[0], p[1]])).collect());
+    let mut import = import_json(source, o);
     import.insert(
         "fingers_template".into(),
         Value::Array(
@@ -245,9 +259,89 @@ pub fn outline_json(source: &str, name: &str, o: &Outline) -> String {
     }
     doc.insert("vertices".into(), pts(&o.vertices));
     doc.insert("import".into(), Value::Object(import));
-    let doc = Value::Object(doc);
-    let mut s = serde_json::to_string_pretty(&doc).expect("a JSON value serialises");
+    let mut s = String::new();
+    write_json(&mut s, &Value::Object(doc), 0);
     s.push('\n');
+    s
+}
+
+/// `serde_json`'s pretty form, except that an array of numbers (a point) stays on one line.
+fn write_json(out: &mut String, v: &serde_json::Value, indent: usize) {
+    use serde_json::Value;
+    let pad = |out: &mut String, n: usize| out.extend(std::iter::repeat_n(' ', 2 * n));
+    match v {
+        Value::Array(a) if a.is_empty() => out.push_str("[]"),
+        Value::Array(a) if a.iter().all(Value::is_number) => {
+            out.push('[');
+            for (i, x) in a.iter().enumerate() {
+                if i > 0 {
+                    out.push_str(", ");
+                }
+                out.push_str(&x.to_string());
+            }
+            out.push(']');
+        }
+        Value::Array(a) => {
+            out.push_str("[\n");
+            for (i, x) in a.iter().enumerate() {
+                pad(out, indent + 1);
+                write_json(out, x, indent + 1);
+                out.push_str(if i + 1 < a.len() { ",\n" } else { "\n" });
+            }
+            pad(out, indent);
+            out.push(']');
+        }
+        Value::Object(m) if m.is_empty() => out.push_str("{}"),
+        Value::Object(m) => {
+            out.push_str("{\n");
+            for (i, (k, x)) in m.iter().enumerate() {
+                pad(out, indent + 1);
+                out.push_str(&Value::String(k.clone()).to_string());
+                out.push_str(": ");
+                write_json(out, x, indent + 1);
+                out.push_str(if i + 1 < m.len() { ",\n" } else { "\n" });
+            }
+            pad(out, indent);
+            out.push('}');
+        }
+        scalar => out.push_str(&scalar.to_string()),
+    }
+}
+
+/// `grasp4 outline --format table`: what was imported, for a person (not a problem file).
+pub fn outline_table(source: &str, o: &Outline) -> String {
+    let mut note = serde_json::Value::Object(import_json(source, o));
+    if let Some(m) = note.as_object_mut() {
+        m.insert("holes".into(), serde_json::Value::from(o.holes.len()));
+    }
+    let p = &o.parts[o.part];
+    let mut s = String::new();
+    let _ = writeln!(s, "grasp4 outline: {source}");
+    s.push_str(&outline_summary(&note));
+    let _ = writeln!(
+        s,
+        "  polygon: {} vertices, x {} to {}, y {} to {}",
+        o.vertices.len(),
+        num(p.min[0]),
+        num(p.max[0]),
+        num(p.min[1]),
+        num(p.max[1])
+    );
+    for (i, q) in o.parts.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  part {i}{}: x {} to {}, y {} to {}, area {}, {} hole{}, {} vertices",
+            if i == o.part { " (taken)" } else { "" },
+            num(q.min[0]),
+            num(q.max[0]),
+            num(q.min[1]),
+            num(q.max[1]),
+            num(q.area),
+            q.holes,
+            if q.holes == 1 { "" } else { "s" },
+            q.vertices
+        );
+    }
     s
 }
 
@@ -359,6 +453,63 @@ pub fn expand_outline(text: &str, json: bool, file: &Path) -> Result<Option<Stri
     })?))
 }
 
+/// A number for a person: 6 significant digits, shortest form (`0.0001`, `2364.22`).
+fn sig(x: f64) -> String {
+    format!("{x:.5e}")
+        .parse::<f64>()
+        .map_or_else(|_| x.to_string(), |r| r.to_string())
+}
+
+/// The lines of a text table that say what an imported outline is (the record's `outline`, the
+/// `[import]` table with the holes as a count): the drawing, its units, the contour taken, the
+/// holes ignored, the skipped entities and the tolerances. Each line starts with two spaces.
+pub fn outline_summary(note: &serde_json::Value) -> String {
+    let s = |k: &str| note.get(k).and_then(|v| v.as_str());
+    let n = |k: &str| note.get(k).and_then(|v| v.as_f64());
+    let u = |k: &str| note.get(k).and_then(|v| v.as_u64());
+    let units = s("units").unwrap_or("unitless");
+    let stated = match units {
+        "unitless" => " (the DXF states no unit)",
+        "px" => " (the SVG states no physical size: CSS pixels)",
+        _ => "",
+    };
+    let mut o = String::new();
+    let _ = write!(o, "  outline: {}", s("source").unwrap_or("drawing"));
+    if let Some(l) = s("layer") {
+        let _ = write!(o, ", layer {l:?}");
+    }
+    let _ = writeln!(o, "; units {units}{stated}");
+    let holes = match note.get("holes") {
+        Some(serde_json::Value::Array(h)) => h.len() as u64,
+        Some(v) => v.as_u64().unwrap_or(0),
+        None => 0,
+    };
+    let _ = writeln!(
+        o,
+        "  contour taken: part {} of {} (area {}), {} hole{} ignored (not grasped), from {} \
+         entities",
+        u("part").unwrap_or(0),
+        u("parts").unwrap_or(1),
+        n("area").map(sig).unwrap_or_else(|| "?".into()),
+        holes,
+        if holes == 1 { "" } else { "s" },
+        u("entities").unwrap_or(0)
+    );
+    let _ = writeln!(o, "  skipped: {}", s("skipped").unwrap_or("nothing"));
+    let _ = writeln!(
+        o,
+        "  chord tolerance {}{}, gap tolerance {}",
+        n("tolerance").map(sig).unwrap_or_else(|| "?".into()),
+        if note.get("tolerance_default").and_then(|v| v.as_bool()) == Some(true) {
+            " (default: 1e-3 of the part's size)"
+        } else {
+            " (given)"
+        },
+        n("gap").map(sig).unwrap_or_else(|| "?".into())
+    );
+    o
+}
+
 /// The problem text as a JSON value (TOML converted), if it parses.
 fn as_value(text: &str, format: crate::cli::input::InputFormat) -> Option<serde_json::Value> {
     match format {
@@ -384,7 +535,7 @@ pub fn import_info(
     let pair = |p: &serde_json::Value| -> Option<[f64; 2]> {
         Some([p.get(0)?.as_f64()?, p.get(1)?.as_f64()?])
     };
-    let holes = imp
+    let holes: Vec<Vec<[f64; 2]>> = imp
         .get("holes")
         .and_then(|h| h.as_array())
         .map(|hs| {
@@ -394,17 +545,25 @@ pub fn import_info(
         })
         .unwrap_or_default();
     let caption = format!(
-        "{}: {}, chord tolerance {}",
+        "{}: {}, part {} of {}, {} hole{} (not grasped), chord tolerance {}{}",
         imp.get("source")
             .and_then(|s| s.as_str())
             .unwrap_or("drawing"),
         imp.get("units")
             .and_then(|s| s.as_str())
             .unwrap_or("unitless"),
+        imp.get("part").and_then(|p| p.as_u64()).unwrap_or(0),
+        imp.get("parts").and_then(|p| p.as_u64()).unwrap_or(1),
+        holes.len(),
+        if holes.len() == 1 { "" } else { "s" },
         imp.get("tolerance")
             .and_then(|t| t.as_f64())
             .map(|t| format!("{t:.3e}"))
-            .unwrap_or_else(|| "?".into())
+            .unwrap_or_else(|| "?".into()),
+        imp.get("skipped")
+            .and_then(|s| s.as_str())
+            .map(|s| format!("; skipped {s}"))
+            .unwrap_or_default()
     );
     (holes, Some(caption))
 }

@@ -181,6 +181,9 @@ enum OutlineFormat {
     Toml,
     /// A JSON problem file.
     Json,
+    /// What was imported, for a person: units, the contour taken, the holes ignored, the
+    /// skipped entities, the tolerances (not a problem file).
+    Table,
 }
 
 #[derive(clap::Args, Debug)]
@@ -764,6 +767,14 @@ fn plot_command(args: PlotArgs) -> Result<ExitCode> {
             return Ok(ExitCode::from(2));
         }
     };
+    if args.file.is_dir() {
+        let _ = writeln!(
+            std::io::stderr(),
+            "grasp4: {name}: is a directory: `grasp4 plot` draws one problem or drawing into one \
+             picture; give a file (`grasp4 synth {name}` takes every problem and drawing in it)"
+        );
+        return Ok(ExitCode::from(2));
+    }
     let loaded = batch::read_source(&args.file, args.input_format).and_then(|(text, format)| {
         let info = drawing::import_info(&text, format);
         // A polygon without fingers (a drawing, say), or `--synth`: the four fingers that
@@ -875,6 +886,12 @@ fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
         gap: args.gap,
     };
     let result = (|| -> Result<String> {
+        if args.file.is_dir() {
+            anyhow::bail!(
+                "is a directory: `grasp4 outline` prints one drawing's problem file; give a .dxf \
+                 or .svg file (`grasp4 synth {name}` takes every drawing in it)"
+            );
+        }
         if !drawing::is_drawing(&args.file) {
             anyhow::bail!("expected a .dxf or .svg drawing");
         }
@@ -887,6 +904,7 @@ fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
         Ok(match args.format {
             OutlineFormat::Toml => drawing::outline_toml(&name, stem, &o),
             OutlineFormat::Json => drawing::outline_json(&name, stem, &o),
+            OutlineFormat::Table => drawing::outline_table(&name, &o),
         })
     })();
     match result {

@@ -232,6 +232,9 @@ impl Record for SynthReport<'_> {
                 );
             }
         }
+        if let Some(note) = self.loaded.outline.as_ref() {
+            o.push_str(&crate::cli::drawing::outline_summary(note));
+        }
         let _ = writeln!(o);
         o
     }

@@ -190,8 +190,10 @@ impl Polygon {
     /// ([`PolygonError::SelfIntersecting`]) — and non-negligible area
     /// ([`PolygonError::ZeroArea`], see [`EPS_ZERO_AREA`]). Either orientation is accepted.
     ///
-    /// The simplicity test is O(n²) with a bounding-box pre-filter; a few thousand vertices are
-    /// fine.
+    /// The simplicity test is a Shamos–Hoey sweep, O(n log n) time and O(n) memory: a
+    /// million vertices are checked in about a second (docs/performance.md). Which pair of
+    /// edges [`PolygonError::SelfIntersecting`] names: the first (lowest `edge_a`, then
+    /// `edge_b`) for up to [`FIRST_PAIR_LIMIT`] vertices, else one the sweep met.
     ///
     /// # Points from other crates
     /// Any point type that converts into `[f64; 2]` is accepted, so the types of the Rust
@@ -533,41 +535,199 @@ fn folds_back(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> bool {
     u[0] * v[0] + u[1] * v[1] > 0.0
 }
 
-/// The first pair of edges `(i, j)`, `i < j`, that intersect other than adjacent edges at
-/// their shared vertex, if any. Requires `n >= 3` and no zero-length edge.
-fn find_self_intersection(v: &[[f64; 2]]) -> Option<(usize, usize)> {
+/// Whether edges `i < j` meet other than adjacent edges at their shared vertex (adjacent edges
+/// folding back onto each other do). Requires `n >= 3` and no zero-length edge.
+fn edges_meet(v: &[[f64; 2]], i: usize, j: usize) -> bool {
     let n = v.len();
-    let boxes: Vec<([f64; 2], [f64; 2])> = (0..n)
-        .map(|i| bounding_box(&[v[i], v[(i + 1) % n]]))
-        .collect();
-    for i in 0..n {
-        let (a, b) = (v[i], v[(i + 1) % n]);
-        for j in (i + 1)..n {
-            let (c, d) = (v[j], v[(j + 1) % n]);
-            if j == i + 1 {
-                // Edge i ends where edge j starts.
-                if folds_back(a, b, d) {
-                    return Some((i, j));
-                }
-            } else if i == 0 && j == n - 1 {
-                // Edge n−1 ends where edge 0 starts.
-                if folds_back(c, a, b) {
-                    return Some((i, j));
-                }
+    let (a, b) = (v[i], v[(i + 1) % n]);
+    let (c, d) = (v[j], v[(j + 1) % n]);
+    if j == i + 1 {
+        // Edge i ends where edge j starts.
+        folds_back(a, b, d)
+    } else if i == 0 && j == n - 1 {
+        // Edge n−1 ends where edge 0 starts.
+        folds_back(c, a, b)
+    } else {
+        let (lo_i, hi_i) = bounding_box(&[a, b]);
+        let (lo_j, hi_j) = bounding_box(&[c, d]);
+        let disjoint =
+            hi_i[0] < lo_j[0] || hi_j[0] < lo_i[0] || hi_i[1] < lo_j[1] || hi_j[1] < lo_i[1];
+        !disjoint && segments_touch(a, b, c, d)
+    }
+}
+
+/// Up to this many vertices, a polygon found not simple reports the first offending pair
+/// (lowest `edge_a`, then `edge_b`), found by the quadratic scan; beyond, the pair the sweep
+/// found. (The answer simple / not simple is always the sweep's, O(n log n).)
+pub const FIRST_PAIR_LIMIT: usize = 2048;
+
+/// A pair of edges `(i, j)`, `i < j`, that intersect other than adjacent edges at their shared
+/// vertex, if any: O(n log n) by [`sweep_self_intersection`]; for at most
+/// [`FIRST_PAIR_LIMIT`] vertices the first such pair. Requires `n >= 3` and no zero-length
+/// edge.
+fn find_self_intersection(v: &[[f64; 2]]) -> Option<(usize, usize)> {
+    match sweep_self_intersection(v) {
+        Ok(None) => None,
+        Ok(Some(pair)) if v.len() > FIRST_PAIR_LIMIT => Some(pair),
+        // The first pair (small polygons), or the safety net: the sweep's search structure saw
+        // an inconsistent order (which the cross-checks have never produced).
+        _ => quadratic_self_intersection(v),
+    }
+}
+
+/// The first pair of edges `(i, j)`, `i < j` (lowest `i`, then `j`), that intersect other than
+/// adjacent edges at their shared vertex: every pair is tested, O(n²) with a bounding-box
+/// pre-filter. The oracle of [`sweep_self_intersection`]; requires `n >= 3` and no zero-length
+/// edge.
+#[doc(hidden)]
+pub fn quadratic_self_intersection(v: &[[f64; 2]]) -> Option<(usize, usize)> {
+    let n = v.len();
+    (0..n).find_map(|i| ((i + 1)..n).find(|&j| edges_meet(v, i, j)).map(|j| (i, j)))
+}
+
+/// Lexicographic order of points (x, then y); the coordinates are finite (−0 = +0).
+fn lex(a: [f64; 2], b: [f64; 2]) -> std::cmp::Ordering {
+    let c = |x: f64, y: f64| {
+        if x < y {
+            std::cmp::Ordering::Less
+        } else if x > y {
+            std::cmp::Ordering::Greater
+        } else {
+            std::cmp::Ordering::Equal
+        }
+    };
+    c(a[0], b[0]).then(c(a[1], b[1]))
+}
+
+/// An edge in the sweep: its lexicographically smaller end `l`, larger end `r`, and index.
+#[derive(Debug, Clone, Copy)]
+struct SweepEdge {
+    l: [f64; 2],
+    r: [f64; 2],
+    id: usize,
+}
+
+impl SweepEdge {
+    fn of(v: &[[f64; 2]], id: usize) -> SweepEdge {
+        let (a, b) = (v[id], v[(id + 1) % v.len()]);
+        if lex(a, b) == std::cmp::Ordering::Greater {
+            SweepEdge { l: b, r: a, id }
+        } else {
+            SweepEdge { l: a, r: b, id }
+        }
+    }
+}
+
+impl PartialEq for SweepEdge {
+    fn eq(&self, o: &Self) -> bool {
+        self.id == o.id
+    }
+}
+impl Eq for SweepEdge {}
+impl PartialOrd for SweepEdge {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for SweepEdge {
+    /// Below / above on the sweep line, for two edges both crossing it that do not cross each
+    /// other before it: decided at the later left end with the exact orientation predicate
+    /// (which side of the earlier edge it lies on; on it, which side the later edge leaves
+    /// to). Collinear overlapping edges (an intersection the neighbour tests report) are
+    /// ordered by index.
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        use std::cmp::Ordering::*;
+        if self.id == o.id {
+            return Equal;
+        }
+        if lex(self.l, o.l) == Less {
+            return o.cmp(self).reverse();
+        }
+        let side = |x: f64| {
+            if x > 0.0 {
+                Some(Greater)
+            } else if x < 0.0 {
+                Some(Less)
             } else {
-                let (lo_i, hi_i) = boxes[i];
-                let (lo_j, hi_j) = boxes[j];
-                let disjoint = hi_i[0] < lo_j[0]
-                    || hi_j[0] < lo_i[0]
-                    || hi_i[1] < lo_j[1]
-                    || hi_j[1] < lo_i[1];
-                if !disjoint && segments_touch(a, b, c, d) {
-                    return Some((i, j));
+                None
+            }
+        };
+        side(orient(o.l, o.r, self.l))
+            .or_else(|| side(orient(o.l, o.r, self.r)))
+            .unwrap_or_else(|| self.id.cmp(&o.id))
+    }
+}
+
+/// Shamos–Hoey: a pair of edges `(i, j)`, `i < j`, that meet other than adjacent edges at
+/// their shared vertex, if any, in O(n log n) time and O(n) memory.
+///
+/// The vertices are swept in lexicographic order (x, then y: a sweep line turned an
+/// infinitesimal angle, so vertical edges need no special case). A vertex repeated anywhere is
+/// found first, from the sorted order; then every vertex is a single event where its two
+/// edges end (removed first) or start (inserted). The edges crossing the sweep line are kept
+/// in a `BTreeSet` ordered by [`SweepEdge`]'s exact comparison, and each pair that becomes
+/// adjacent in it is tested with the same exact predicate as the quadratic scan
+/// ([`quadratic_self_intersection`]): the leftmost meeting point of two edges is reached with
+/// two of the edges through it adjacent, so a polygon that is not simple is always caught.
+///
+/// `Err(())` if the set's order turned out inconsistent (an edge not found where the order
+/// says it is), which can only follow an intersection that was missed; the caller then falls
+/// back to the quadratic scan. The cross-checks against the quadratic scan never see it.
+///
+/// Requires `n >= 3`, finite coordinates and no zero-length edge.
+#[doc(hidden)]
+#[allow(clippy::result_unit_err)]
+pub fn sweep_self_intersection(v: &[[f64; 2]]) -> Result<Option<(usize, usize)>, ()> {
+    use std::collections::BTreeSet;
+    use std::ops::Bound::{Excluded, Unbounded};
+    let n = v.len();
+    let pair = |i: usize, j: usize| (i.min(j), i.max(j));
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| lex(v[i], v[j]).then(i.cmp(&j)));
+    // A repeated vertex: the edges starting at its two copies touch there (they are not
+    // adjacent, as no edge has zero length).
+    if let Some(w) = order
+        .windows(2)
+        .find(|w| lex(v[w[0]], v[w[1]]) == std::cmp::Ordering::Equal)
+    {
+        return Ok(Some(pair(w[0], w[1])));
+    }
+    let meet = |a: &SweepEdge, b: &SweepEdge| {
+        let (i, j) = pair(a.id, b.id);
+        edges_meet(v, i, j).then_some((i, j))
+    };
+    let mut set: BTreeSet<SweepEdge> = BTreeSet::new();
+    for &k in &order {
+        let p = v[k];
+        let edges = [SweepEdge::of(v, (k + n - 1) % n), SweepEdge::of(v, k)];
+        // Edges ending here leave the sweep line first: their neighbours become adjacent.
+        for e in edges.iter().filter(|e| e.r == p) {
+            let below = set.range(..*e).next_back().copied();
+            let above = set.range((Excluded(*e), Unbounded)).next().copied();
+            if !set.remove(e) {
+                return Err(());
+            }
+            if let (Some(b), Some(a)) = (below, above)
+                && let Some(found) = meet(&b, &a)
+            {
+                return Ok(Some(found));
+            }
+        }
+        // Then the edges starting here, each tested against its new neighbours.
+        for e in edges.iter().filter(|e| e.l == p) {
+            if !set.insert(*e) {
+                return Err(());
+            }
+            let below = set.range(..*e).next_back().copied();
+            let above = set.range((Excluded(*e), Unbounded)).next().copied();
+            for other in [below, above].into_iter().flatten() {
+                if let Some(found) = meet(e, &other) {
+                    return Ok(Some(found));
                 }
             }
         }
     }
-    None
+    Ok(None)
 }
 
 #[cfg(test)]

@@ -520,26 +520,58 @@ pub(crate) fn assemble(
         .gap
         .unwrap_or((DEFAULT_GAP_RELATIVE * size).max(c.gap_floor));
 
-    // Zero-length and duplicate pieces.
+    // Zero-length and duplicate pieces. A duplicate of a piece has its ends within `gap` of
+    // the piece's, so the smaller x of its two ends is within `gap` of the piece's too: only
+    // the pieces in that window of the x-sorted list are compared (not every earlier one).
     let mut kept: Vec<Piece> = Vec::new();
-    'piece: for p in pieces {
-        let closed = dist(p.start(), p.end()) <= gap;
-        if closed
+    let mut zero = vec![false; pieces.len()];
+    for (i, p) in pieces.iter().enumerate() {
+        zero[i] = dist(p.start(), p.end()) <= gap
             && p.segs
                 .iter()
                 .flat_map(Seg::samples)
-                .all(|q| dist(q, p.start()) <= gap)
-        {
+                .all(|q| dist(q, p.start()) <= gap);
+    }
+    let key: Vec<f64> = pieces
+        .iter()
+        .map(|p| p.start()[0].min(p.end()[0]))
+        .collect();
+    let mut by_key: Vec<usize> = (0..pieces.len()).collect();
+    by_key.sort_by(|&i, &j| key[i].total_cmp(&key[j]).then(i.cmp(&j)));
+    let mut rank = vec![0; pieces.len()];
+    for (r, &i) in by_key.iter().enumerate() {
+        rank[i] = r;
+    }
+    let mut is_kept = vec![false; pieces.len()];
+    for (i, p) in pieces.iter().enumerate() {
+        if zero[i] {
             c.skip(format!("zero-length {}", p.kind));
             continue;
         }
-        for k in &kept {
-            if same_piece(k, &p, gap) {
-                c.skip(format!("duplicate {}", p.kind));
-                continue 'piece;
-            }
+        // The earlier kept pieces within `gap` in key, either side in the sorted order.
+        let r = rank[i];
+        let window = by_key[..r]
+            .iter()
+            .rev()
+            .take_while(|&&j| key[i] - key[j] <= gap)
+            .chain(
+                by_key[r + 1..]
+                    .iter()
+                    .take_while(|&&j| key[j] - key[i] <= gap),
+            );
+        let dup = window
+            .copied()
+            .any(|j| j < i && is_kept[j] && same_piece(&pieces[j], p, gap));
+        if dup {
+            c.skip(format!("duplicate {}", p.kind));
+        } else {
+            is_kept[i] = true;
         }
-        kept.push(p);
+    }
+    for (i, p) in pieces.into_iter().enumerate() {
+        if is_kept[i] {
+            kept.push(p);
+        }
     }
 
     // Closed pieces stand alone; open ones are joined end to end.

@@ -1,13 +1,17 @@
-//! DXF drawings, read with the `dxf` crate (ASCII or binary DXF).
+//! DXF drawings, read with the `dxf` crate (ASCII DXF; a binary DXF is refused with
+//! [`ImportError::BinaryDxf`], before the crate sees it).
 //!
 //! Taken: LINE, ARC, CIRCLE, LWPOLYLINE (with bulges), POLYLINE (2D, R12 style, with bulges),
 //! SPLINE (rational B-splines by their control points), ELLIPSE, in model space, and INSERTed
 //! blocks expanded (insertion point, scale, rotation, arrays; entities on layer `0` inside a
 //! block take the INSERT's layer). Arcs and polylines are read in their object coordinate
 //! system: an extrusion direction of (0, 0, −1) mirrors them, as AutoCAD draws them. Everything
-//! else (TEXT, MTEXT, DIMENSION, HATCH, POINT, 3D entities, paper-space entities, …) is skipped
-//! and counted in [`Outline::skipped`](super::Outline::skipped); entity kinds that the `dxf`
-//! crate does not know (HATCH, for one) are counted from a scan of the ASCII file's group codes.
+//! else (TEXT, MTEXT, DIMENSION, HATCH, POINT, SOLID, 3D entities, paper-space entities, …) is
+//! skipped and counted by its DXF type name in [`Outline::skipped`](super::Outline::skipped).
+//! The `dxf` crate drops some entities without a word (the kinds it does not know, HATCH for
+//! one, and R12 DIMENSIONs without a subclass marker): the ASCII file's group codes are scanned
+//! too, and every entity the scan finds beyond those the crate returned is counted under its
+//! type name.
 //!
 //! `$INSUNITS` gives [`Outline::units`](super::Outline::units).
 
@@ -17,6 +21,9 @@ use ::dxf::entities::{Entity, EntityType};
 use ::dxf::enums::Units as DxfUnits;
 use ::dxf::{Block, Drawing};
 use std::collections::{BTreeSet, HashMap};
+
+/// The first bytes of a binary DXF.
+const BINARY_SENTINEL: &[u8] = b"AutoCAD Binary DXF";
 
 /// Blocks nested deeper than this are an error (a block inserting itself, directly or not).
 const MAX_BLOCK_DEPTH: usize = 32;
@@ -45,6 +52,11 @@ const MAX_BLOCK_DEPTH: usize = 32;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn read(bytes: &[u8], opts: &ImportOptions) -> Result<Outline, ImportError> {
+    // A binary DXF (or DXB) is refused before the crate sees it: the skipped-entity scan below
+    // reads ASCII group codes only, so nothing could vouch that no entity was dropped silently.
+    if bytes.starts_with(BINARY_SENTINEL) || bytes.starts_with(b"AutoCAD DXB") {
+        return Err(ImportError::BinaryDxf);
+    }
     let drawing =
         Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| ImportError::Parse {
             format: "DXF",
@@ -62,6 +74,24 @@ pub fn read(bytes: &[u8], opts: &ImportOptions) -> Result<Outline, ImportError> 
         on_layer: 0,
         c: Collected::default(),
     };
+    // What the crate returned, by kind, on the layer (by the entity's own group 8), for the
+    // comparison with the scan.
+    let on = |e: &Entity| {
+        opts.layer
+            .as_deref()
+            .is_none_or(|l| e.common.layer.eq_ignore_ascii_case(l))
+    };
+    let mut returned: HashMap<(bool, &'static str), usize> = HashMap::new();
+    for e in drawing.entities().filter(|e| on(e)) {
+        *returned.entry((false, kind_name(&e.specific))).or_insert(0) += 1;
+    }
+    for e in drawing
+        .blocks()
+        .flat_map(|b| b.entities.iter())
+        .filter(|e| on(e))
+    {
+        *returned.entry((true, kind_name(&e.specific))).or_insert(0) += 1;
+    }
     for e in drawing.entities() {
         if e.common.is_in_paper_space {
             r.c.skip("paper-space entity");
@@ -69,10 +99,19 @@ pub fn read(bytes: &[u8], opts: &ImportOptions) -> Result<Outline, ImportError> 
         }
         r.entity(e, Affine::IDENTITY, None, 0)?;
     }
-    if !bytes.starts_with(b"AutoCAD Binary DXF") {
-        for (kind, n) in unknown_entities(bytes, r.layer.as_deref()) {
-            *r.c.skipped.entry(kind).or_insert(0) += n;
-            r.on_layer += n;
+    for ((in_block, kind), n) in scan_entities(bytes, r.layer.as_deref()) {
+        let got = returned
+            .get(&(in_block, kind.as_str()))
+            .copied()
+            .unwrap_or(0);
+        if n > got {
+            let name = if in_block {
+                format!("{kind} (in a block)")
+            } else {
+                kind
+            };
+            *r.c.skipped.entry(name).or_insert(0) += n - got;
+            r.on_layer += n - got;
         }
     }
     if let Some(layer) = &opts.layer
@@ -363,77 +402,46 @@ fn kind_name(e: &EntityType) -> &'static str {
         EntityType::Wipeout(_) => "WIPEOUT",
         EntityType::Shape(_) => "SHAPE",
         EntityType::Helix(_) => "HELIX",
-        _ => "other entity",
+        EntityType::ProxyEntity(_) => "ACAD_PROXY_ENTITY",
+        EntityType::ArcAlignedText(_) => "ARCALIGNEDTEXT",
+        EntityType::Light(_) => "LIGHT",
+        EntityType::OleFrame(_) => "OLEFRAME",
+        EntityType::Ole2Frame(_) => "OLE2FRAME",
+        EntityType::RText(_) => "RTEXT",
+        EntityType::Section(_) => "SECTION",
+        EntityType::Seqend(_) => "SEQEND",
+        EntityType::Vertex(_) => "VERTEX",
+        EntityType::DgnUnderlay(_) => "DGNUNDERLAY",
+        EntityType::DwfUnderlay(_) => "DWFUNDERLAY",
+        EntityType::PdfUnderlay(_) => "PDFUNDERLAY",
     }
 }
 
-/// Entity kinds the `dxf` crate reads (it drops the others without a word).
-const KNOWN: &[&str] = &[
-    "3DFACE",
-    "3DSOLID",
-    "ACAD_PROXY_ENTITY",
-    "ARC",
-    "ARCALIGNEDTEXT",
-    "ATTDEF",
-    "ATTRIB",
-    "BODY",
-    "CIRCLE",
-    "DIMENSION",
-    "ELLIPSE",
-    "HELIX",
-    "IMAGE",
-    "INSERT",
-    "LEADER",
-    "LIGHT",
-    "LINE",
-    "3DLINE",
-    "LWPOLYLINE",
-    "MLINE",
-    "MTEXT",
-    "OLEFRAME",
-    "OLE2FRAME",
-    "POINT",
-    "POLYLINE",
-    "RAY",
-    "REGION",
-    "RTEXT",
-    "SECTION",
-    "SEQEND",
-    "SHAPE",
-    "SOLID",
-    "SPLINE",
-    "TEXT",
-    "TOLERANCE",
-    "TRACE",
-    "DGNUNDERLAY",
-    "DWFUNDERLAY",
-    "PDFUNDERLAY",
-    "VERTEX",
-    "WIPEOUT",
-    "XLINE",
-    "BLOCK",
-    "ENDBLK",
-    "ENDSEC",
+/// Entity records that are parts of another entity (a POLYLINE's vertices, an INSERT's
+/// attributes) or section structure, not entities of their own.
+const NOT_ENTITIES: &[&str] = &[
+    "VERTEX", "SEQEND", "ATTRIB", "BLOCK", "ENDBLK", "ENDSEC", "EOF",
 ];
 
-/// Counts the entities of the ENTITIES and BLOCKS sections whose kind the `dxf` crate does not
-/// read (HATCH, for one), on `layer` if given, from the ASCII group codes. This reads no
-/// geometry: it only makes sure nothing is dropped silently.
-fn unknown_entities(bytes: &[u8], layer: Option<&str>) -> Vec<(String, usize)> {
+/// Counts the entities of the ENTITIES and BLOCKS sections (`(in a block, kind)`), on `layer`
+/// if given (by their own group 8), from the ASCII group codes. This reads no geometry: it only
+/// makes sure that nothing the `dxf` crate drops is dropped silently.
+fn scan_entities(bytes: &[u8], layer: Option<&str>) -> Vec<((bool, String), usize)> {
     let text = String::from_utf8_lossy(bytes);
     let mut lines = text.lines().map(str::trim);
-    let mut out: HashMap<String, usize> = HashMap::new();
+    let mut out: HashMap<(bool, String), usize> = HashMap::new();
     let mut section = String::new();
-    let mut current: Option<(String, Option<String>)> = None;
-    let flush = |cur: &mut Option<(String, Option<String>)>, out: &mut HashMap<String, usize>| {
-        if let Some((kind, l)) = cur.take() {
+    let mut current: Option<((bool, String), Option<String>)> = None;
+    type Current = Option<((bool, String), Option<String>)>;
+    let flush = |cur: &mut Current, out: &mut HashMap<(bool, String), usize>| {
+        if let Some((key, l)) = cur.take() {
             let on = match (layer, l) {
                 (None, _) => true,
                 (Some(want), Some(l)) => l.eq_ignore_ascii_case(want),
                 (Some(_), None) => false,
             };
             if on {
-                *out.entry(kind).or_insert(0) += 1;
+                *out.entry(key).or_insert(0) += 1;
             }
         }
     };
@@ -446,15 +454,14 @@ fn unknown_entities(bytes: &[u8], layer: Option<&str>) -> Vec<(String, usize)> {
                 if value == "ENDSEC" {
                     section.clear();
                 }
-                if (section == "ENTITIES" || section == "BLOCKS") && !KNOWN.contains(&value) {
-                    current = Some((
-                        if section == "BLOCKS" {
-                            format!("{value} (in a block)")
-                        } else {
-                            value.to_string()
-                        },
-                        None,
-                    ));
+                if (section == "ENTITIES" || section == "BLOCKS")
+                    && !expect_section_name
+                    && !NOT_ENTITIES.contains(&value)
+                    && !value.is_empty()
+                {
+                    // The crate reads 3DLINE as a LINE.
+                    let kind = if value == "3DLINE" { "LINE" } else { value };
+                    current = Some(((section == "BLOCKS", kind.to_string()), None));
                 }
             }
             "2" if expect_section_name => {

@@ -68,18 +68,33 @@ pub enum Units {
     Unitless,
     /// A DXF `$INSUNITS` unit (its name, e.g. `millimeters`, `inches`).
     Dxf(&'static str),
-    /// SVG user units after the document's transforms: CSS pixels, 96 per inch.
+    /// SVG canvas units when the document states no physical size (no `width`, or one in
+    /// pixels): CSS pixels, 96 per inch.
     SvgPixels,
+    /// The physical unit of an SVG's `width` (`millimeters`, `centimeters`, `inches`, `points`,
+    /// `picas`): the coordinates are converted to it.
+    Svg(&'static str),
 }
 
 impl Units {
     /// The name written in outputs (`millimeters`, `inches`, `unitless`, `px`).
+    ///
+    /// `unitless` (a DXF without `$INSUNITS`) and `px` (an SVG without a physical size) say
+    /// that the drawing states no physical unit; [`Units::is_physical`] tells which.
     pub fn name(&self) -> &'static str {
         match self {
             Units::Unitless => "unitless",
-            Units::Dxf(n) => n,
+            Units::Dxf(n) | Units::Svg(n) => n,
             Units::SvgPixels => "px",
         }
+    }
+}
+
+impl Units {
+    /// Whether the drawing states a physical unit (not [`Units::Unitless`] or
+    /// [`Units::SvgPixels`]).
+    pub fn is_physical(&self) -> bool {
+        matches!(self, Units::Dxf(_) | Units::Svg(_))
     }
 }
 
@@ -195,6 +210,8 @@ pub enum ImportError {
         /// The reader's message.
         message: String,
     },
+    /// A binary DXF (or DXB): only ASCII DXF is read (every CAD package can save one).
+    BinaryDxf,
     /// No entity on the requested layer (or no element with that id).
     EmptyLayer {
         /// The layer asked for.
@@ -325,6 +342,10 @@ impl fmt::Display for ImportError {
             ImportError::Parse { format, message } => {
                 write!(f, "cannot read the {format}: {message}")
             }
+            ImportError::BinaryDxf => f.write_str(
+                "this is a binary DXF, which is not read: save the drawing as an ASCII DXF (the \
+                 usual `DXF` choice of any CAD package) and try again",
+            ),
             ImportError::EmptyLayer { layer, layers } => {
                 write!(f, "layer {layer:?} is empty or missing")?;
                 if layers.is_empty() {

@@ -7,8 +7,14 @@
 //! skipped and counted; elements that draw nothing (no fill and no stroke, `display="none"`) are
 //! dropped by usvg before this module sees them.
 //!
-//! Coordinates are SVG user units of the canvas (CSS pixels, [`Units::SvgPixels`]), with y
-//! turned upwards (`y' = height − y`) so that the part is not mirrored. usvg stores
+//! Coordinates are those of the canvas, with y turned upwards (`y' = height − y`) so that the
+//! part is not mirrored. When the root `<svg>` states its `width` (or else its `height`) in a
+//! physical unit (`mm`, `cm`, `in`, `pt`, `pc`, `Q`), the canvas is measured in that unit
+//! ([`Units::Svg`]: `width="100mm" viewBox="0 0 100 50"` gives coordinates in millimetres, a
+//! user unit being 1 mm; `width="100mm"` without a viewBox gives user units of 1 CSS pixel,
+//! converted to millimetres at 96 pixels per inch). Otherwise (no width, a bare number, `px`,
+//! `%`, `em`) the coordinates are CSS pixels ([`Units::SvgPixels`]), and the outputs say that
+//! the drawing states no physical unit. usvg stores
 //! coordinates in single precision; the default gap tolerance is never below the resulting
 //! rounding (16 ε₃₂ × the largest coordinate).
 
@@ -28,7 +34,10 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
         message: e.to_string(),
     })?;
     let height = f64::from(tree.size().height());
-    let flip = Affine([1.0, 0.0, 0.0, -1.0, 0.0, height]);
+    let (units, px_per_unit) = physical_units(text);
+    let k = 1.0 / px_per_unit;
+    // Canvas pixels to the document's unit, y turned upwards.
+    let flip = Affine([k, 0.0, 0.0, -k, 0.0, k * height]);
     let mut c = Collected::default();
     match &opts.layer {
         Some(id) => {
@@ -79,7 +88,52 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
         })
         .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
     c.gap_floor = 16.0 * f64::from(f32::EPSILON) * largest;
-    assemble(c, Units::SvgPixels, opts)
+    assemble(c, units, opts)
+}
+
+/// The unit of the document and the CSS pixels in one of it, from the root element's `width`
+/// (else `height`): `(Units::SvgPixels, 1)` when neither states a physical unit.
+fn physical_units(text: &str) -> (Units, f64) {
+    let Ok(doc) = usvg::roxmltree::Document::parse(text) else {
+        return (Units::SvgPixels, 1.0);
+    };
+    let root = doc.root_element();
+    for attr in ["width", "height"] {
+        if let Some(v) = root.attribute(attr)
+            && let Some(u) = unit_of(v)
+        {
+            return u;
+        }
+    }
+    (Units::SvgPixels, 1.0)
+}
+
+/// The physical unit of a length like `100mm` (CSS: 96 px per inch), if it has one.
+fn unit_of(length: &str) -> Option<(Units, f64)> {
+    let v = length.trim();
+    let split = v
+        .find(|c: char| c.is_ascii_alphabetic() || c == '%')
+        .unwrap_or(v.len());
+    let (num, unit) = v.split_at(split);
+    if num
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .is_none_or(|x| !(x.is_finite() && x > 0.0))
+    {
+        return None;
+    }
+    let (name, px) = match unit.trim() {
+        "mm" => ("millimeters", 96.0 / 25.4),
+        // A quarter-millimetre: reported in millimetres.
+        "Q" | "q" => ("millimeters", 96.0 / 25.4),
+        "cm" => ("centimeters", 96.0 / 2.54),
+        "in" => ("inches", 96.0),
+        "pt" => ("points", 96.0 / 72.0),
+        "pc" => ("picas", 16.0),
+        _ => return None,
+    };
+    Some((Units::Svg(name), px))
 }
 
 fn group_ids(g: &usvg::Group, out: &mut Vec<String>) {

@@ -922,12 +922,12 @@ fn bad_empty_directory_is_an_error_record() {
         v["error"]
             .as_str()
             .unwrap()
-            .contains("no .toml or .json files"),
+            .contains("no .toml, .json, .dxf or .svg files"),
         "{v}"
     );
     assert!(
         r.stderr
-            .starts_with("grasp4: dir.toml: no .toml or .json files"),
+            .starts_with("grasp4: dir.toml: no .toml, .json, .dxf or .svg files"),
         "{}",
         r.stderr
     );

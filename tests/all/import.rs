@@ -619,7 +619,7 @@ fn layers_empty_or_missing_and_skipped_entities_are_named() {
 }
 
 #[test]
-fn binary_dxf_reads_as_the_ascii_one_and_garbage_is_a_parse_error() {
+fn a_binary_dxf_is_refused_before_the_crate_reads_it_and_garbage_is_a_parse_error() {
     let mut d = drawings::drawing(Units::Millimeters);
     for e in bracket(1.0) {
         d.add_entity(e);
@@ -627,10 +627,21 @@ fn binary_dxf_reads_as_the_ascii_one_and_garbage_is_a_parse_error() {
     let mut bin = Vec::new();
     d.save_binary(&mut bin).unwrap();
     assert!(bin.starts_with(b"AutoCAD Binary DXF"));
-    let a = read(&drawings::bytes(&d));
-    let b = read(&bin);
-    assert_eq!(a.vertices, b.vertices);
-    assert_eq!(a.holes, b.holes);
+    // The ASCII drawing reads; the same drawing in binary is refused, whatever follows the
+    // sentinel (the crate never sees it).
+    read(&drawings::bytes(&d));
+    for bytes in [
+        bin.clone(),
+        bin[..40].to_vec(),
+        b"AutoCAD Binary DXF\r\n\x1a\0".to_vec(),
+    ] {
+        let e = idxf::read(&bytes, &ImportOptions::default()).unwrap_err();
+        assert_eq!(e, ImportError::BinaryDxf);
+        assert!(
+            e.to_string().contains("binary DXF") && e.to_string().contains("ASCII"),
+            "{e}"
+        );
+    }
     for bad in [
         &b"not a drawing at all"[..],
         &b"  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n 10\nx\n"[..],
@@ -642,6 +653,105 @@ fn binary_dxf_reads_as_the_ascii_one_and_garbage_is_a_parse_error() {
             "{e}"
         );
     }
+    // On the command line: exit 2, the file named, what to do said.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("bin.dxf");
+    std::fs::write(&f, &bin).unwrap();
+    for cmd in [&["outline"][..], &["synth"][..]] {
+        let out = grasp4().args(cmd).arg(&f).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("bin.dxf") && err.contains("binary DXF"),
+            "{err}"
+        );
+    }
+}
+
+/// A drawing's text with raw entities spliced in before its first LINE (entities the crate's
+/// writer cannot write: a HATCH, an R12 DIMENSION without a subclass marker).
+fn splice_before_first_line(bytes: &[u8], raw: &[&str]) -> Vec<u8> {
+    let text = String::from_utf8(bytes.to_vec()).unwrap();
+    let nl = if text.contains("\r\n") { "\r\n" } else { "\n" };
+    let at = text.find(&format!("{nl}  0{nl}LINE")).unwrap();
+    let mut extra = String::new();
+    for r in raw {
+        extra.push_str(&r.replace('\n', nl));
+    }
+    format!("{}{nl}{}{}", &text[..at], extra.trim_end(), &text[at..]).into_bytes()
+}
+
+#[test]
+fn every_skipped_entity_kind_is_counted_under_its_own_name() {
+    use dxf::entities::{ModelPoint, RotatedDimension, Solid, Text};
+    let mut ents = square(0.0, 0.0, 10.0);
+    ents.push(Entity::new(EntityType::Text(Text::default())));
+    ents.push(Entity::new(EntityType::Text(Text::default())));
+    ents.push(Entity::new(EntityType::MText(Default::default())));
+    ents.push(Entity::new(EntityType::RotatedDimension(
+        RotatedDimension::default(),
+    )));
+    ents.push(Entity::new(EntityType::ModelPoint(ModelPoint::default())));
+    ents.push(Entity::new(EntityType::Solid(Solid::default())));
+    let bytes = splice_before_first_line(
+        &dxf_of(Units::Millimeters, ents),
+        &[
+            "  0\nHATCH\n  8\n0\n",
+            "  0\nHATCH\n  8\n0\n",
+            // R12: no subclass marker; the dxf crate drops it without a word.
+            "  0\nDIMENSION\n  8\n0\n  2\n*D1\n 70\n0\n",
+            "  0\nWIPEOUT_UNKNOWN_KIND\n  8\n0\n",
+        ],
+    );
+    let o = read(&bytes);
+    assert_eq!(o.vertices.len(), 4);
+    let want: &[(&str, usize)] = &[
+        ("TEXT", 2),
+        ("MTEXT", 1),
+        ("DIMENSION", 2),
+        ("HATCH", 2),
+        ("POINT", 1),
+        ("SOLID", 1),
+        ("WIPEOUT_UNKNOWN_KIND", 1),
+    ];
+    for (k, n) in want {
+        assert_eq!(o.skipped.get(*k), Some(n), "{k}: {:?}", o.skipped);
+    }
+    assert_eq!(o.skipped.len(), want.len(), "{:?}", o.skipped);
+    // The note names them all.
+    let note = grasp4::import::skipped_note(&o.skipped);
+    assert!(
+        note.contains("2 DIMENSION") && note.contains("2 HATCH"),
+        "{note}"
+    );
+    // On another layer they are not counted (they are not on the layer read).
+    let mut ents = square(0.0, 0.0, 10.0);
+    for e in &mut ents {
+        e.common.layer = "CUT".into();
+    }
+    ents.push(on("NOTES", EntityType::Text(Text::default())));
+    let bytes = splice_before_first_line(
+        &dxf_of(Units::Millimeters, ents),
+        &[
+            "  0\nDIMENSION\n  8\nNOTES\n 70\n0\n",
+            "  0\nHATCH\n  8\nCUT\n",
+        ],
+    );
+    let o = idxf::read(
+        &bytes,
+        &ImportOptions {
+            layer: Some("cut".into()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        o.skipped
+            .iter()
+            .map(|(k, n)| (k.as_str(), *n))
+            .collect::<Vec<_>>(),
+        vec![("HATCH", 1)]
+    );
 }
 
 #[test]
@@ -719,6 +829,176 @@ fn svg_without_a_closed_shape_and_bad_svg_are_errors() {
     let o = isvg::read(poly, &ImportOptions::default()).unwrap();
     assert_eq!(o.vertices.len(), 4);
     assert!((area(&o.vertices) - 100.0).abs() < 1e-9);
+}
+
+/// The plate of `plate_svg` in another document: root `width`/`height`, an optional viewBox,
+/// and a transform on the drawing's group.
+fn plate_in(width: &str, height: &str, view_box: Option<&str>, transform: &str) -> String {
+    let body = drawings::plate_svg();
+    let start = body.find("<g id=\"cut\"").unwrap();
+    let end = body.rfind("</svg>").unwrap();
+    let vb = view_box
+        .map(|v| format!(" viewBox=\"{v}\""))
+        .unwrap_or_default();
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\"{vb}>\n\
+         <g transform=\"{transform}\">{}</g>\n</svg>",
+        &body[start..end]
+    )
+}
+
+/// Solves one problem on the plate with fingers given by points (in nominal plate units × s):
+/// the bottom, the right and the left side, the fourth on the top.
+fn plate_q(o: &Outline, s: f64) -> (f64, [f64; 2]) {
+    let polygon = Polygon::new(o.vertices.clone()).unwrap();
+    // The nearest boundary point (usvg's single precision leaves the straight sides a few
+    // 1e-7 of the size off the nominal lines): the edge and the fraction along it.
+    let nearest = |q: [f64; 2]| -> (usize, f64) {
+        (0..polygon.len())
+            .map(|i| {
+                let (a, b) = polygon.edge(i);
+                let d = [b[0] - a[0], b[1] - a[1]];
+                let t = (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1])
+                    / (d[0] * d[0] + d[1] * d[1]))
+                    .clamp(0.0, 1.0);
+                let e = [a[0] + t * d[0] - q[0], a[1] + t * d[1] - q[1]];
+                (e[0].hypot(e[1]), i, t)
+            })
+            .min_by(|x, y| x.0.total_cmp(&y.0))
+            .map(|(_, i, t)| (i, t))
+            .unwrap()
+    };
+    let fourth_edge = nearest([60.0 * s, 90.0 * s]).0;
+    let p = |x: f64, y: f64| {
+        let (edge, at) = nearest([x * s, y * s]);
+        ContactSpec::At { edge, at }
+    };
+    let problem = PolygonProblem {
+        polygon: polygon.clone(),
+        lambda: Lambda::Gyration,
+        center: None,
+        fingers: [p(70.0, 10.0), p(130.0, 45.0), p(10.0, 55.0)],
+        fourth_edge,
+        margin: 0.0,
+    };
+    let prepared = prepare(&problem).unwrap();
+    let sol = solve(&prepared.problem);
+    assert!(sol.force_closure());
+    let c = prepared.fourth_contact(&polygon, sol.tau().unwrap());
+    (sol.quality(), c.point)
+}
+
+#[test]
+fn svg_physical_units_are_converted_and_reported_and_q_is_the_same_in_every_unit() {
+    let px_per_mm = 96.0 / 25.4;
+    // (width, height, viewBox, transform, reported unit, plate units per reported unit).
+    let families: Vec<(String, String, Option<&str>, String, &str, f64)> = vec![
+        (
+            "140".into(),
+            "100".into(),
+            Some("0 0 140 100"),
+            String::new(),
+            "px",
+            1.0,
+        ),
+        (
+            "140mm".into(),
+            "100mm".into(),
+            Some("0 0 140 100"),
+            String::new(),
+            "millimeters",
+            1.0,
+        ),
+        (
+            "14cm".into(),
+            "10cm".into(),
+            Some("0 0 140 100"),
+            String::new(),
+            "centimeters",
+            0.1,
+        ),
+        // The same canvas in centimetres, drawn in centimetre user units by a scale.
+        (
+            "14cm".into(),
+            "10cm".into(),
+            Some("0 0 14 10"),
+            "scale(0.1)".into(),
+            "centimeters",
+            0.1,
+        ),
+        (
+            format!("{}in", 140.0 / 25.4),
+            format!("{}in", 100.0 / 25.4),
+            Some("0 0 140 100"),
+            String::new(),
+            "inches",
+            1.0 / 25.4,
+        ),
+        (
+            format!("{}pt", 140.0 * 72.0 / 25.4),
+            format!("{}pt", 100.0 * 72.0 / 25.4),
+            Some("0 0 140 100"),
+            String::new(),
+            "points",
+            72.0 / 25.4,
+        ),
+        // No viewBox: user units are CSS pixels; the plate scaled to 96 px per inch is the
+        // same millimetres.
+        (
+            "140mm".into(),
+            "100mm".into(),
+            None,
+            format!("scale({px_per_mm})"),
+            "millimeters",
+            1.0,
+        ),
+        // Pixels, scaled: no physical unit, coordinates twice the plate's.
+        (
+            "280".into(),
+            "200px".into(),
+            None,
+            "scale(2)".into(),
+            "px",
+            2.0,
+        ),
+        (
+            "100%".into(),
+            "100%".into(),
+            Some("0 0 140 100"),
+            String::new(),
+            "px",
+            1.0,
+        ),
+    ];
+    let reference = isvg::read(&drawings::plate_svg(), &ImportOptions::default()).unwrap();
+    let (q0, c0) = plate_q(&reference, 1.0);
+    for (w, h, vb, t, unit, s) in &families {
+        let text = plate_in(w, h, *vb, t);
+        let o = isvg::read(&text, &ImportOptions::default())
+            .unwrap_or_else(|e| panic!("{w} {h} {vb:?} {t}: {e}"));
+        assert_eq!(o.units.name(), *unit, "{w} {h} {vb:?} {t}");
+        assert_eq!(o.units.is_physical(), *unit != "px");
+        assert_eq!(o.vertices.len(), reference.vertices.len(), "{w} {vb:?} {t}");
+        // The coordinates are the plate's, in the reported unit (usvg works in single
+        // precision: to its accuracy).
+        for (a, b) in reference.vertices.iter().zip(&o.vertices) {
+            for k in 0..2 {
+                assert!(
+                    (a[k] * s - b[k]).abs() <= 2e-5 * 140.0 * s,
+                    "{w} {vb:?} {t}: {a:?} x {s} vs {b:?}"
+                );
+            }
+        }
+        assert!((o.tolerance - reference.tolerance * s).abs() <= 1e-5 * reference.tolerance * s);
+        let (q, c) = plate_q(&o, *s);
+        assert!((q - q0).abs() <= 1e-6 * q0, "{w} {vb:?} {t}: Q {q} vs {q0}");
+        for k in 0..2 {
+            assert!(
+                (c[k] / s - c0[k]).abs() <= 1e-4,
+                "{w} {vb:?} {t}: contact {c:?} / {s} vs {c0:?}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -1290,4 +1570,197 @@ fn a_mirrored_insert_mirrors_arcs_and_islands_in_holes_are_counted() {
     assert_eq!(o.holes.len(), 1);
     assert_eq!(o.skipped.get("contour inside a hole"), Some(&1));
     assert_eq!(o.parts.len(), 1);
+}
+
+#[test]
+fn table_output_states_what_was_imported_as_json_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let dxf = dir.path().join("bracket.dxf");
+    std::fs::write(&dxf, dxf_of(Units::Millimeters, bracket(1.0))).unwrap();
+    let direct = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    let expect = |t: &str| {
+        for want in [
+            "outline: ",
+            "bracket.dxf; units millimeters",
+            "contour taken: part 0 of 1",
+            "2 holes ignored (not grasped), from 14 entities",
+            "skipped: 1 DIMENSION, 1 TEXT",
+            "chord tolerance 0.1 (default: 1e-3 of the part's size), gap tolerance 0.0001",
+        ] {
+            assert!(t.contains(want), "{want:?} not in\n{t}");
+        }
+    };
+    // synth on the drawing itself.
+    let t = stdout(grasp4().args(["synth", "--format", "table"]).arg(&dxf));
+    expect(&t);
+    // solve on a problem file that names the drawing.
+    let by_ref = dir.path().join("by-ref.toml");
+    std::fs::write(
+        &by_ref,
+        "outline = \"bracket.dxf\"\n[fourth]\nedge = \"any\"\n\
+         [[fingers]]\npoint = [40.0, 0.0]\n[[fingers]]\npoint = [80.0, 10.0]\n[[fingers]]\npoint = [0.0, 30.0]\n",
+    )
+    .unwrap();
+    let t = stdout(grasp4().args(["solve", "--format", "table"]).arg(&by_ref));
+    expect(&t);
+    assert!(t.contains("Solution:"), "{t}");
+    // `grasp4 outline --format table`: the same, and the parts.
+    let t = stdout(grasp4().args(["outline", "--format", "table"]).arg(&dxf));
+    expect(&t);
+    assert!(
+        t.contains(&format!("polygon: {} vertices", direct.vertices.len())),
+        "{t}"
+    );
+    assert!(
+        t.contains("part 0 (taken): x 0.0 to 80.0, y 0.0 to 60.0"),
+        "{t}"
+    );
+    // A typed-in polygon says nothing of the kind.
+    let sq = dir.path().join("sq.toml");
+    std::fs::write(
+        &sq,
+        "vertices = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]\n",
+    )
+    .unwrap();
+    let t = stdout(grasp4().args(["synth", "--format", "table"]).arg(&sq));
+    assert!(
+        !t.contains("outline:") && !t.contains("chord tolerance"),
+        "{t}"
+    );
+    // An SVG without a physical size says so; one in millimetres says millimeters.
+    let svg = dir.path().join("plate.svg");
+    std::fs::write(&svg, drawings::plate_svg()).unwrap();
+    let t = stdout(grasp4().args(["outline", "--format", "table"]).arg(&svg));
+    assert!(
+        t.contains("units px (the SVG states no physical size: CSS pixels)")
+            && t.contains("3 holes ignored")
+            && t.contains("skipped: 1 text"),
+        "{t}"
+    );
+    let toml_text = stdout(grasp4().arg("outline").arg(&svg));
+    assert!(
+        toml_text.contains("# Units: px (the SVG states no physical size: CSS pixels)."),
+        "{toml_text}"
+    );
+    let mm = dir.path().join("plate-mm.svg");
+    std::fs::write(&mm, plate_in("140mm", "100mm", Some("0 0 140 100"), "")).unwrap();
+    let t = stdout(grasp4().args(["synth", "--format", "table"]).arg(&mm));
+    assert!(t.contains("plate-mm.svg; units millimeters\n"), "{t}");
+}
+
+#[test]
+fn outline_json_prints_one_point_per_line_and_reads_back_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let dxf = dir.path().join("bracket.dxf");
+    std::fs::write(&dxf, dxf_of(Units::Millimeters, bracket(1.0))).unwrap();
+    let direct = read(&dxf_of(Units::Millimeters, bracket(1.0)));
+    let text = stdout(grasp4().args(["outline", "--format", "json"]).arg(&dxf));
+    // Deterministic.
+    assert_eq!(
+        text,
+        stdout(grasp4().args(["outline", "--format", "json"]).arg(&dxf))
+    );
+    let point_lines: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with('[') && l.trim_end_matches(',').ends_with(']'))
+        .collect();
+    // Every vertex, of the outline and of the holes, is one `[x, y]` line.
+    let hole_points: usize = direct.holes.iter().map(Vec::len).sum();
+    assert!(
+        point_lines.len() >= direct.vertices.len() + hole_points,
+        "{} point lines",
+        point_lines.len()
+    );
+    for v in &direct.vertices {
+        let line = format!("[{:?}, {:?}]", v[0], v[1]);
+        assert!(
+            point_lines.iter().any(|l| l.trim_end_matches(',') == line),
+            "{line} not a line of\n{text}"
+        );
+    }
+    // No line holds a lone number.
+    assert!(
+        !text
+            .lines()
+            .any(|l| l.trim().trim_end_matches(',').parse::<f64>().is_ok()),
+        "{text}"
+    );
+    // It is JSON, with the vertices exactly.
+    let j: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let got: Vec<[f64; 2]> = j["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect();
+    assert_eq!(got, direct.vertices);
+    assert_eq!(j["import"]["holes"].as_array().unwrap().len(), 2);
+    assert!(text.starts_with("{\n  \"name\": \"bracket\",\n"), "{text}");
+    // And `grasp4 solve` reads it back (as a polygon without fingers, `synth` does).
+    let f = dir.path().join("bracket.json");
+    std::fs::write(&f, &text).unwrap();
+    let rec: serde_json::Value =
+        serde_json::from_str(&stdout(grasp4().arg("synth").arg(&f))).unwrap();
+    assert_eq!(rec["force_closure"], true, "{rec}");
+}
+
+#[test]
+fn a_directory_of_problems_and_drawings_is_a_batch_for_synth_and_solve_says_why_per_drawing() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("a-bracket.dxf"),
+        dxf_of(Units::Millimeters, bracket(1.0)),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("b-plate.svg"), drawings::plate_svg()).unwrap();
+    std::fs::write(
+        dir.path().join("c-square.toml"),
+        "vertices = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]\n\
+         [[fingers]]\nedge = 0\nat = 0.3\n[[fingers]]\nedge = 1\nat = 0.6\n\
+         [[fingers]]\nedge = 2\nat = 0.5\n[fourth]\nedge = 3\n",
+    )
+    .unwrap();
+    // Not an input: ignored.
+    std::fs::write(dir.path().join("notes.txt"), "not a problem").unwrap();
+    let records = |cmd: &str| -> (Option<i32>, Vec<serde_json::Value>) {
+        let out = grasp4().arg(cmd).arg(dir.path()).output().unwrap();
+        let recs = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        (out.status.code(), recs)
+    };
+    // synth: all three, in path order, the drawings with their import notes.
+    let (code, recs) = records("synth");
+    assert_eq!(code, Some(0), "{recs:?}");
+    assert_eq!(recs.len(), 3);
+    assert!(recs[0]["file"].as_str().unwrap().ends_with("a-bracket.dxf"));
+    assert_eq!(recs[0]["outline"]["units"], "millimeters");
+    assert!(recs[1]["file"].as_str().unwrap().ends_with("b-plate.svg"));
+    assert_eq!(recs[1]["outline"]["holes"], 3);
+    assert!(recs.iter().all(|r| r["force_closure"] == true), "{recs:?}");
+    // solve: the square is solved; each drawing's own record says why it is not.
+    let (code, recs) = records("solve");
+    assert_eq!(code, Some(2));
+    assert_eq!(recs.len(), 3);
+    for r in &recs[..2] {
+        let e = r["error"].as_str().unwrap();
+        assert!(
+            e.contains("a drawing is a polygon without fingers") && e.contains("grasp4 outline"),
+            "{e}"
+        );
+    }
+    assert_eq!(recs[2]["force_closure"], true, "{:?}", recs[2]);
+    // outline and plot write one document: a directory is refused, saying what to do.
+    for cmd in [&["outline"][..], &["plot", "-o", "-"][..]] {
+        let out = grasp4().args(cmd).arg(dir.path()).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("is a directory") && err.contains("grasp4 synth"),
+            "{err}"
+        );
+    }
 }

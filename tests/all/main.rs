@@ -16,6 +16,7 @@ mod quality_hull;
 mod rng;
 mod scale;
 mod shell;
+mod simplicity;
 mod synth;
 mod synth_big;
 mod synth_cross;

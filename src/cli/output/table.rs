@@ -156,6 +156,9 @@ impl Report<'_> {
                 }
             }
         }
+        if let Some(note) = self.outline {
+            o.push_str(&crate::cli::drawing::outline_summary(note));
+        }
         let _ = writeln!(o);
         o
     }
