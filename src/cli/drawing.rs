@@ -487,13 +487,14 @@ pub fn outline_summary(note: &serde_json::Value) -> String {
     let _ = writeln!(
         o,
         "  contour taken: part {} of {} (area {}), {} hole{} ignored (not grasped), from {} \
-         entities",
+         entit{}",
         u("part").unwrap_or(0),
         u("parts").unwrap_or(1),
         n("area").map(sig).unwrap_or_else(|| "?".into()),
         holes,
         if holes == 1 { "" } else { "s" },
-        u("entities").unwrap_or(0)
+        u("entities").unwrap_or(0),
+        if u("entities") == Some(1) { "y" } else { "ies" }
     );
     let _ = writeln!(o, "  skipped: {}", s("skipped").unwrap_or("nothing"));
     let _ = writeln!(

@@ -213,8 +213,9 @@ struct OutlineArgs {
 /// Inputs, output and batch flags shared by the commands.
 #[derive(clap::Args, Debug)]
 struct Common {
-    /// Problem files (.toml or .json) or directories (every .toml/.json file under it,
-    /// recursively, sorted by path); `-` reads standard input.
+    /// Problem files (.toml or .json), drawings (.dxf or .svg: a polygon without fingers) or
+    /// directories (every .toml/.json/.dxf/.svg file under it, recursively, sorted by path);
+    /// `-` reads standard input.
     #[arg(
         required_unless_present = "lines",
         conflicts_with = "lines",

@@ -892,7 +892,8 @@ fn plate_q(o: &Outline, s: f64) -> (f64, [f64; 2]) {
 fn svg_physical_units_are_converted_and_reported_and_q_is_the_same_in_every_unit() {
     let px_per_mm = 96.0 / 25.4;
     // (width, height, viewBox, transform, reported unit, plate units per reported unit).
-    let families: Vec<(String, String, Option<&str>, String, &str, f64)> = vec![
+    type Family<'a> = (String, String, Option<&'a str>, String, &'a str, f64);
+    let families: Vec<Family> = vec![
         (
             "140".into(),
             "100".into(),

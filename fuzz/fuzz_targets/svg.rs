@@ -1,0 +1,28 @@
+//! `import::svg::read` on arbitrary bytes taken as UTF-8 text (seeded with the shipped and
+//! test-written drawings in `fuzz/seeds/svg`): never panics; an outline it returns is a valid
+//! polygon (as are its holes), with a positive chord tolerance and the chosen part among the
+//! parts listed.
+#![no_main]
+use grasp4::import::{ImportOptions, svg};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    for part in [None, Some(1)] {
+        let opts = ImportOptions {
+            part,
+            ..Default::default()
+        };
+        if let Ok(o) = svg::read(text, &opts) {
+            grasp4::Polygon::new(o.vertices.clone()).expect("the outline is a valid polygon");
+            for h in &o.holes {
+                grasp4::Polygon::new(h.clone()).expect("a hole is a valid polygon");
+            }
+            assert!(o.tolerance > 0.0 && o.tolerance.is_finite());
+            assert!(o.part < o.parts.len());
+            assert_eq!(o.parts[o.part].holes, o.holes.len());
+        }
+    }
+});
