@@ -265,3 +265,55 @@ fn large_polygons_are_checked_by_the_sweep_and_crossings_are_found() {
         ));
     }
 }
+
+/// A star of thousands of vertices with random radii (simple: the angles increase), checked
+/// directly and drawn as shuffled LINEs, each in a random direction, then imported.
+#[test]
+fn a_random_star_of_thousands_of_vertices_is_simple_directly_and_imported() {
+    let mut rng = Rng::new(4242);
+    let n = if cfg!(debug_assertions) { 1500 } else { 5000 };
+    let v: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            let r = 1.0 + rng.unit();
+            [r * t.cos(), r * t.sin()]
+        })
+        .collect();
+    assert_eq!(quadratic_self_intersection(&v), None);
+    assert_eq!(sweep_self_intersection(&v), Ok(None));
+    Polygon::new(v.clone()).unwrap();
+    let mut order: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        order.swap(i, rng.below(i + 1));
+    }
+    let mut text = String::from("  0\nSECTION\n  2\nENTITIES\n");
+    for i in order {
+        let (mut a, mut b) = (v[i], v[(i + 1) % n]);
+        if rng.below(2) == 0 {
+            std::mem::swap(&mut a, &mut b);
+        }
+        text.push_str(&format!(
+            "  0\nLINE\n  8\n0\n 10\n{:?}\n 20\n{:?}\n 11\n{:?}\n 21\n{:?}\n",
+            a[0], a[1], b[0], b[1]
+        ));
+    }
+    text.push_str("  0\nENDSEC\n  0\nEOF\n");
+    let o = grasp4::import::dxf::read(text.as_bytes(), &Default::default()).unwrap();
+    assert_eq!(o.entities, n);
+    // The same polygon but for the vertices the import merges as collinear (within 1e-9 of
+    // the size of the line through their neighbours): as many vertices, but for a few, and
+    // the same area.
+    assert!(
+        o.vertices.len() > n - n / 100,
+        "{} of {n}",
+        o.vertices.len()
+    );
+    let star = Polygon::new(v).unwrap();
+    let imported = Polygon::new(o.vertices).unwrap();
+    assert!(
+        (star.area() - imported.area()).abs() <= 1e-9 * star.area(),
+        "{} vs {}",
+        imported.area(),
+        star.area()
+    );
+}
