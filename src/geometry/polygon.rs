@@ -191,7 +191,7 @@ impl Polygon {
     /// ([`PolygonError::ZeroArea`], see [`EPS_ZERO_AREA`]). Either orientation is accepted.
     ///
     /// The simplicity test is a Shamos–Hoey sweep, O(n log n) time and O(n) memory: a
-    /// million vertices are checked in about a second (docs/performance.md). Which pair of
+    /// million vertices take 1–8 s in a release build (docs/performance.md). Which pair of
     /// edges [`PolygonError::SelfIntersecting`] names: the first (lowest `edge_a`, then
     /// `edge_b`) for up to [`FIRST_PAIR_LIMIT`] vertices, else one the sweep met.
     ///
