@@ -589,13 +589,16 @@ enum Source {
     Failed(PathBuf, String),
 }
 
+/// A problem file (`.toml`, `.json`) or a drawing (`.dxf`, `.svg`: a polygon without fingers,
+/// which `synth` takes and `solve` / `quality` answer with an error record saying why).
 fn is_input(p: &Path) -> bool {
-    p.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml") || e.eq_ignore_ascii_case("json"))
+    super::drawing::is_drawing(p)
+        || p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml") || e.eq_ignore_ascii_case("json"))
 }
 
-/// Every `*.toml` / `*.json` file under `dir`, recursively (not following links to
+/// Every `*.toml` / `*.json` / `*.dxf` / `*.svg` file under `dir`, recursively (not following links to
 /// directories), into `found`; an entry that cannot be read (a subdirectory without
 /// permission, say) goes to `failed` with the reason, and the walk goes on: one bad entry
 /// never loses the files beside it.
@@ -637,7 +640,7 @@ fn expand(args: &[PathBuf]) -> Vec<Source> {
             if found.is_empty() && failed.is_empty() {
                 sources.push(Source::Failed(
                     a.clone(),
-                    "no .toml or .json files in this directory".into(),
+                    "no .toml, .json, .dxf or .svg files in this directory".into(),
                 ));
                 continue;
             }

@@ -204,6 +204,9 @@ enum OutlineFormat {
     Toml,
     /// A JSON problem file.
     Json,
+    /// What was imported, for a person: units, the contour taken, the holes ignored, the
+    /// skipped entities, the tolerances (not a problem file).
+    Table,
 }
 
 #[derive(clap::Args, Debug)]
@@ -233,8 +236,9 @@ struct OutlineArgs {
 /// Inputs, output and batch flags shared by the commands.
 #[derive(clap::Args, Debug)]
 struct Common {
-    /// Problem files (.toml or .json) or directories (every .toml/.json file under it,
-    /// recursively, sorted by path); `-` reads standard input.
+    /// Problem files (.toml or .json), drawings (.dxf or .svg: a polygon without fingers) or
+    /// directories (every .toml/.json/.dxf/.svg file under it, recursively, sorted by path);
+    /// `-` reads standard input.
     #[arg(
         required_unless_present = "lines",
         conflicts_with = "lines",
@@ -1057,6 +1061,12 @@ fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
         gap: args.gap,
     };
     let result = (|| -> Result<String> {
+        if args.file.is_dir() {
+            anyhow::bail!(
+                "is a directory: `grasp4 outline` prints one drawing's problem file; give a .dxf \
+                 or .svg file (`grasp4 synth {name}` takes every drawing in it)"
+            );
+        }
         if !drawing::is_drawing(&args.file) {
             anyhow::bail!("expected a .dxf or .svg drawing");
         }
@@ -1069,6 +1079,7 @@ fn outline_command(args: OutlineArgs) -> Result<ExitCode> {
         Ok(match args.format {
             OutlineFormat::Toml => drawing::outline_toml(&name, stem, &o),
             OutlineFormat::Json => drawing::outline_json(&name, stem, &o),
+            OutlineFormat::Table => drawing::outline_table(&name, &o),
         })
     })();
     match result {

@@ -19,6 +19,7 @@ mod rng;
 mod scale;
 mod scripts;
 mod shell;
+mod simplicity;
 mod synth;
 mod synth_big;
 mod synth_cross;
