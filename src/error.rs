@@ -127,8 +127,8 @@ impl std::fmt::Display for ErrorKind {
                 length,
             } => write!(
                 f,
-                "margin {margin} leaves nothing of edge {edge} (length {length}; need 2 x margin \
-                 <= length)"
+                "margin {margin} leaves nothing of edge {edge} (length {length}): every point of it \
+                 is closer than that to a corner along the boundary"
             ),
             ErrorKind::Reversed { min, max } => {
                 write!(f, "reversed range [{min}, {max}]: expected min <= max")

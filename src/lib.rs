@@ -29,6 +29,8 @@
 //!     ],
 //!     fourth_edge: 3, // the left side
 //!     margin: 0.0,
+//!     separation: 0.0,
+//!     corner_angle: 20f64.to_radians(),
 //! };
 //! let prepared = prepare(&problem)?; // validated, in wrench space (§III)
 //! // A grasp, or the reason there is none.
@@ -82,6 +84,7 @@ pub mod synth;
 pub mod testing;
 
 pub use error::{Error, ErrorKind};
+pub use geometry::fingers::FingerSize;
 pub use geometry::polygon::Polygon;
 pub use interval::Interval;
 pub use method::any_edge::{AnyEdge, Ranked, Unranked, prepare_edges, solve_edges};
@@ -89,5 +92,7 @@ pub use method::quality::{QualityReport, quality};
 pub use method::solver::{Grasp, NoForceClosure, Outcome, Solution, solve, solve_optimum};
 pub use method::wrench::Wrench;
 pub use plot::{PlotInput, render};
-pub use problem::{ContactSpec, FourthFinger, Lambda, PolygonProblem, Prepared, prepare};
+pub use problem::{
+    ContactSpec, FourthFinger, Lambda, PolygonProblem, Prepared, prepare, solve_prepared,
+};
 pub use synth::{SynthOptions, SynthProblem, SynthResult, synthesize};

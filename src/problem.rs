@@ -7,8 +7,10 @@
 //! τ directly, and the range of the fourth edge (this is how the paper's tables are given).
 
 use crate::error::{Error, ErrorKind};
+use crate::geometry::fingers::{Corners, FingerSize, separated_intervals};
 use crate::geometry::polygon::{Polygon, torque};
 use crate::interval::Interval;
+use crate::method::solver::{NoForceClosure, Outcome, Solution, solve};
 use crate::method::wrench::Wrench;
 
 /// The problem of §III in wrench space: three fixed wrenches, the direction of the fourth force
@@ -125,8 +127,26 @@ pub struct PolygonProblem {
     pub fingers: [ContactSpec; 3],
     /// The edge for the fourth finger.
     pub fourth_edge: usize,
-    /// Security distance kept free at both ends of the fourth edge (object units).
+    /// The free distance kept from every corner along the boundary (object units; the paper's
+    /// security margin of §III-C when both ends of the edge are corners). See
+    /// [`crate::geometry::fingers`].
     pub margin: f64,
+    /// The smallest distance between the fourth contact and each fixed one, in the plane
+    /// (object units).
+    pub separation: f64,
+    /// A vertex where the boundary turns by more than this (radians) is a corner.
+    pub corner_angle: f64,
+}
+
+impl PolygonProblem {
+    /// The finger size of the problem.
+    pub fn finger_size(&self) -> FingerSize {
+        FingerSize {
+            margin: self.margin,
+            separation: self.separation,
+            corner_angle: self.corner_angle,
+        }
+    }
 }
 
 /// A contact resolved on the polygon.
@@ -192,6 +212,10 @@ pub struct Prepared {
     pub lambda: f64,
     /// Centre used.
     pub center: [f64; 2],
+    /// The torques of the fourth edge's points that are at least `separation` from every fixed
+    /// contact, in increasing order: pieces of `problem.edge_range` (which is shrunk by the
+    /// margin only). Empty when the separation leaves no room; see [`solve_prepared`].
+    pub pieces: Vec<Interval>,
 }
 
 impl Prepared {
@@ -221,9 +245,11 @@ fn check_edge(field: String, edge: usize, polygon: &Polygon) -> Result<usize, Er
     }
 }
 
-/// The torque map of edge `e` with a margin.
+/// The torque map of edge `e`, usable where it is at least `margin` from every corner along
+/// the boundary ([`Corners::margin_interval`]).
 pub fn edge_torque(
     polygon: &Polygon,
+    corners: &Corners,
     e: usize,
     center: [f64; 2],
     lambda: f64,
@@ -232,21 +258,20 @@ pub fn edge_torque(
     let n = polygon.inward_normal(e);
     let (a, b) = polygon.edge(e);
     let len = polygon.edge_length(e);
-    if 2.0 * margin > len {
+    let Some((at_min, at_max)) = corners.margin_interval(e, margin) else {
         return Err(ErrorKind::MarginTooLarge {
             margin,
             edge: e,
             length: len,
         });
-    }
-    let m = margin / len;
+    };
     Ok(EdgeTorque {
         edge: e,
         alpha: polygon.normal_angle(e),
         tau_start: torque(a, n, center, lambda),
         tau_end: torque(b, n, center, lambda),
-        at_min: m,
-        at_max: 1.0 - m,
+        at_min,
+        at_max,
     })
 }
 
@@ -330,6 +355,15 @@ pub fn lambda_and_center(
 /// small that the torques overflow), `center` (not finite), `margin` (negative, not finite, or
 /// leaving nothing of the fourth edge).
 pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
+    p.finger_size().validate()?;
+    prepare_with(p, &Corners::new(&p.polygon, p.corner_angle))
+}
+
+/// [`prepare`] with the polygon's corners already found (for a loop over the edges).
+///
+/// # Errors
+/// As [`prepare`]; the finger size is not validated here.
+pub fn prepare_with(p: &PolygonProblem, corners: &Corners) -> Result<Prepared, Error> {
     let polygon = &p.polygon;
     let (lambda, center) = lambda_and_center(polygon, p.lambda, p.center)?;
     let mut contacts = [Contact {
@@ -346,8 +380,8 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
     if margin < 0.0 {
         return Err(Error::new("margin", ErrorKind::Negative(margin)));
     }
-    let fourth =
-        edge_torque(polygon, e, center, lambda, margin).map_err(|k| Error::new("margin", k))?;
+    let fourth = edge_torque(polygon, corners, e, center, lambda, margin)
+        .map_err(|k| Error::new("margin", k))?;
     // τ = ((p − c) × n)/λ overflows for a tiny λ (or huge coordinates); the solver would then
     // work on infinities and report nonsense.
     let taus = contacts.iter().map(|c| c.wrench.tau);
@@ -357,6 +391,21 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
     {
         return Err(Error::torque_overflow(lambda));
     }
+    let pieces = separated_intervals(
+        polygon,
+        e,
+        (fourth.at_min, fourth.at_max),
+        p.separation,
+        &contacts.map(|c| c.point),
+    )
+    .into_iter()
+    .map(|(a, b)| {
+        let (x, y) = (fourth.tau(a), fourth.tau(b));
+        Interval::new(x.min(y), x.max(y))
+    })
+    .collect::<Vec<_>>();
+    let mut pieces = pieces;
+    pieces.sort_by(|a, b| a.min.total_cmp(&b.min));
     Ok(Prepared {
         problem: FourthFinger {
             fixed: [contacts[0].wrench, contacts[1].wrench, contacts[2].wrench],
@@ -367,7 +416,56 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
         fourth,
         lambda,
         center,
+        pieces,
     })
+}
+
+/// Solves a prepared polygon problem with the fingers' size: the optimum of Q over the pieces
+/// of the fourth edge that keep the margin from the corners and the separation from the fixed
+/// contacts ([`Prepared::pieces`]).
+///
+/// # Behaviour
+/// Q is maximised exactly on each piece by [`solve`] (the optimum over a sub-interval may be at
+/// its new end; [`solve`] evaluates the ends of the feasible interval among its candidates), and
+/// the best piece wins (the first on a tie). The returned [`Solution`] is that piece's: its
+/// `r_edge` is the piece. With one piece equal to `problem.edge_range` (no separation binds)
+/// this is exactly `solve(&prepared.problem)`. When the separation leaves no room the solution
+/// is the edge's (margin only) with the outcome [`NoForceClosure::NoRoom`] and no candidates.
+pub fn solve_prepared(prepared: &Prepared) -> Solution {
+    solve_pieces(prepared, solve)
+}
+
+/// [`solve_prepared`] with a given solver ([`solve`] or [`crate::solve_optimum`]).
+pub fn solve_pieces(prepared: &Prepared, solver: fn(&FourthFinger) -> Solution) -> Solution {
+    let problem = &prepared.problem;
+    match prepared.pieces.as_slice() {
+        [] => {
+            let mut s = solver(problem);
+            s.outcome = Outcome::NoGrasp(NoForceClosure::NoRoom);
+            s.candidates.clear();
+            s.distances = None;
+            s.feasible = None;
+            s
+        }
+        [one] if *one == problem.edge_range => solver(problem),
+        pieces => {
+            let mut best: Option<Solution> = None;
+            for piece in pieces {
+                let s = solver(&FourthFinger {
+                    edge_range: *piece,
+                    ..*problem
+                });
+                let better = match &best {
+                    None => true,
+                    Some(b) => s.quality() > b.quality(),
+                };
+                if better {
+                    best = Some(s);
+                }
+            }
+            best.unwrap_or_else(|| solver(problem))
+        }
+    }
 }
 
 /// A wrench-mode problem (the paper's tables): validates and builds the [`FourthFinger`].

@@ -29,6 +29,8 @@ pub fn star(rng: &mut SplitMix, n: usize) -> SynthProblem {
                 lambda: 1.0,
                 center,
                 margin: 0.0,
+                separation: 0.0,
+                corner_angle: 0.0,
             };
         }
     }
@@ -75,6 +77,8 @@ pub fn outline(kind: &str, n: usize, seed: u64) -> SynthProblem {
         lambda,
         center,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 0.0,
     }
 }
 

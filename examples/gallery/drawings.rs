@@ -157,6 +157,8 @@ pub fn pictures() -> Vec<(&'static str, String)> {
             lambda: m.radius_of_gyration,
             center: m.center,
             margin: 0.0,
+            separation: 0.0,
+            corner_angle: 0.0,
         };
         let r = grasp4::synthesize(&problem, &grasp4::SynthOptions::default()).expect("synth");
         let contacts: Vec<grasp4::plot::PartContact> = r

@@ -6,6 +6,7 @@
 
 use anyhow::{Result, anyhow, bail};
 use grasp4::error::{Error, ErrorKind};
+use grasp4::geometry::fingers::FingerSize;
 use grasp4::geometry::polygon::Polygon;
 use grasp4::method::any_edge;
 use grasp4::method::wrench::Wrench;
@@ -242,8 +243,15 @@ struct RawFinger {
 struct RawFourth {
     /// Polygon mode: the edge for the fourth finger, or "any".
     edge: Option<EdgeSel>,
-    /// Polygon mode: the security distance kept free at both ends of the edge (object units).
+    /// Polygon mode: the free distance kept from every corner, along the boundary (object
+    /// units; default 2 % of the part's diameter).
     margin: Option<f64>,
+    /// Polygon mode: the smallest distance between the fourth contact and each fixed one, in
+    /// the plane (object units; default 5 % of the part's diameter).
+    separation: Option<f64>,
+    /// Polygon mode: a vertex where the boundary turns by more than this many degrees is a
+    /// corner (default 20).
+    corner_angle: Option<f64>,
     /// Wrench mode: the angle of the fourth contact force, in radians.
     alpha: Option<f64>,
     /// Wrench mode: the range [min, max] of the fourth finger's torque (R_edge).
@@ -356,6 +364,48 @@ fn outline_note(import: Option<serde_json::Value>) -> Option<serde_json::Value> 
 pub struct LoadOptions {
     /// `--fourth-edge`: replaces the file's `fourth.edge`.
     pub fourth_edge: Option<EdgeSel>,
+    /// `--margin`, `--separation`, `--corner-angle`: replace the file's.
+    pub size: SizeFlags,
+}
+
+/// The finger size as the command line or a file gives it: lengths in object units, the angle
+/// in degrees; `None`: the default.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SizeFlags {
+    /// `margin`.
+    pub margin: Option<f64>,
+    /// `separation`.
+    pub separation: Option<f64>,
+    /// `corner_angle` (degrees).
+    pub corner_angle: Option<f64>,
+}
+
+impl SizeFlags {
+    /// `self` where given, else `file`.
+    pub fn over(self, file: SizeFlags) -> SizeFlags {
+        SizeFlags {
+            margin: self.margin.or(file.margin),
+            separation: self.separation.or(file.separation),
+            corner_angle: self.corner_angle.or(file.corner_angle),
+        }
+    }
+
+    /// The finger size for `polygon`: what is given, else the defaults relative to the part's
+    /// size ([`FingerSize::relative`]). `section` names the file's table for errors.
+    ///
+    /// # Errors
+    /// A value not finite, negative, or an angle outside [0, 180].
+    pub fn resolve(self, polygon: &Polygon, section: &str) -> Result<FingerSize, Error> {
+        let d = FingerSize::relative(polygon);
+        let size = FingerSize {
+            margin: self.margin.unwrap_or(d.margin),
+            separation: self.separation.unwrap_or(d.separation),
+            corner_angle: self.corner_angle.map_or(d.corner_angle, f64::to_radians),
+        };
+        size.validate()
+            .map_err(|e| Error::new(format!("{section}.{}", e.field), e.kind))?;
+        Ok(size)
+    }
 }
 
 /// One finger of a grasp to evaluate (`grasp4 quality`).
@@ -610,13 +660,23 @@ fn build(
             let specs: [ContactSpec; 3] = specs.try_into().map_err(|v: Vec<ContactSpec>| {
                 Error::new("fingers", ErrorKind::FingerCount(v.len()))
             })?;
+            let size = opts
+                .size
+                .over(SizeFlags {
+                    margin: fourth.margin,
+                    separation: fourth.separation,
+                    corner_angle: fourth.corner_angle,
+                })
+                .resolve(&polygon, "fourth")?;
             let mut problem = PolygonProblem {
                 polygon,
                 lambda: lambda.map(|l| l.0).unwrap_or_default(),
                 center,
                 fingers: specs,
                 fourth_edge: 0,
-                margin: fourth.margin.unwrap_or(0.0),
+                margin: size.margin,
+                separation: size.separation,
+                corner_angle: size.corner_angle,
             };
             match edge {
                 EdgeSel::Index(e) => {
@@ -655,10 +715,14 @@ fn build(
                     "\"any\" needs `vertices` (polygon mode); in wrench mode give `alpha` and `tau_range`",
                 ));
             }
-            if fourth.edge.is_some() || fourth.margin.is_some() {
+            if fourth.edge.is_some()
+                || fourth.margin.is_some()
+                || fourth.separation.is_some()
+                || fourth.corner_angle.is_some()
+            {
                 return Err(invalid(
                     "fourth",
-                    "`edge`/`margin` need `vertices` (polygon mode); in wrench mode give `alpha` and `tau_range`",
+                    "`edge`/`margin`/`separation`/`corner_angle` need `vertices` (polygon mode); in wrench mode give `alpha` and `tau_range`",
                 ));
             }
             let alpha = fourth
@@ -741,8 +805,15 @@ fn build_grasp(
 #[serde(deny_unknown_fields)]
 #[schemars(rename = "Synth")]
 struct RawSynth {
-    /// The distance kept free at both ends of every edge (object units).
+    /// The free distance kept from every corner, along the boundary (object units; default
+    /// 2 % of the part's diameter).
     margin: Option<f64>,
+    /// The smallest distance between two contacts, in the plane (object units; default 5 % of
+    /// the part's diameter).
+    separation: Option<f64>,
+    /// A vertex where the boundary turns by more than this many degrees is a corner (default
+    /// 20).
+    corner_angle: Option<f64>,
     /// Absolute tolerance on Q of the certificate (default 1e-9).
     tol: Option<f64>,
 }
@@ -781,6 +852,16 @@ pub struct LoadedSynth {
 
 /// Parses and validates one synthesis problem, starting at line `first_line`.
 pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedSynth> {
+    load_synth_with(text, format, first_line, SizeFlags::default())
+}
+
+/// [`load_synth_at`] with the finger size of the command line (it replaces the file's).
+pub fn load_synth_with(
+    text: &str,
+    format: InputFormat,
+    first_line: usize,
+    flags: SizeFlags,
+) -> Result<LoadedSynth> {
     let raw: RawSynthProblem = parse(text, format, first_line)?;
     if raw.outline.is_some() {
         return Err(outline_not_here());
@@ -799,16 +880,25 @@ pub fn load_synth_at(text: &str, format: InputFormat, first_line: usize) -> Resu
             raw.lambda.map(|l| l.0).unwrap_or_default(),
             pair(raw.center),
         )?;
-        let (margin, tol) = match &raw.synth {
-            Some(s) => (s.margin, s.tol),
-            None => (None, None),
+        let (file_size, tol) = match &raw.synth {
+            Some(s) => (
+                SizeFlags {
+                    margin: s.margin,
+                    separation: s.separation,
+                    corner_angle: s.corner_angle,
+                },
+                s.tol,
+            ),
+            None => (SizeFlags::default(), None),
         };
-        let margin = margin.unwrap_or(0.0);
+        let size = flags.over(file_size).resolve(&polygon, "synth")?;
         let problem = grasp4::synth::SynthProblem {
             polygon,
             lambda,
             center,
-            margin,
+            margin: size.margin,
+            separation: size.separation,
+            corner_angle: size.corner_angle,
         };
         // The library validates; its fields are named in its own terms, mapped to the file's.
         let opts = grasp4::synth::SynthOptions {

@@ -248,6 +248,8 @@ struct SolveArgs {
     /// replaces the files' `fourth.edge`.
     #[arg(long, value_name = "EDGE|any")]
     fourth_edge: Option<EdgeSel>,
+    #[command(flatten)]
+    size: SizeArgs,
     /// Also draw the grasp and its quality curves to this file (one input file only): `.svg`
     /// or `.png`, by its extension.
     #[arg(long, value_name = "OUT")]
@@ -256,6 +258,33 @@ struct SolveArgs {
     /// the reported one by more than eps (adds `verified` to the record).
     #[arg(long)]
     verify: bool,
+}
+
+/// The fingers' size (replaces the file's `fourth.*` or `synth.*` keys).
+#[derive(clap::Args, Debug, Clone, Copy)]
+struct SizeArgs {
+    /// The free distance kept from every corner, along the boundary (object units; default
+    /// 2 % of the part's diameter; 0 = point fingers).
+    #[arg(long, value_name = "M")]
+    margin: Option<f64>,
+    /// The smallest distance between two contacts, in the plane (object units; default 5 % of
+    /// the part's diameter; 0 = none).
+    #[arg(long, value_name = "S")]
+    separation: Option<f64>,
+    /// A vertex where the boundary turns by more than this many degrees is a corner (default
+    /// 20).
+    #[arg(long, value_name = "DEG")]
+    corner_angle: Option<f64>,
+}
+
+impl SizeArgs {
+    fn flags(self) -> input::SizeFlags {
+        input::SizeFlags {
+            margin: self.margin,
+            separation: self.separation,
+            corner_angle: self.corner_angle,
+        }
+    }
 }
 
 #[derive(clap::Args, Debug)]
@@ -272,6 +301,8 @@ struct SynthArgs {
     /// default 1e-9).
     #[arg(long, value_name = "T")]
     tol: Option<f64>,
+    #[command(flatten)]
+    size: SizeArgs,
     /// How many edge multisets to list in `top`.
     #[arg(long, value_name = "K", default_value_t = 5)]
     top: usize,
@@ -340,6 +371,7 @@ pub fn run() -> Result<ExitCode> {
                 emit: Emit::new(&args.common),
                 opts: LoadOptions {
                     fourth_edge: args.fourth_edge,
+                    size: args.size.flags(),
                 },
                 plot: None,
                 verify: args.verify,
@@ -557,6 +589,7 @@ fn synth_command(args: SynthArgs) -> Result<ExitCode> {
     let task = SynthTask {
         emit: Emit::new(&args.common),
         tol: args.tol,
+        size: args.size.flags(),
         top: args.top,
         regions: args.regions,
         timings: args.timings,
@@ -568,6 +601,7 @@ fn synth_command(args: SynthArgs) -> Result<ExitCode> {
 struct SynthTask {
     emit: Emit,
     tol: Option<f64>,
+    size: input::SizeFlags,
     top: usize,
     regions: Option<f64>,
     timings: bool,
@@ -580,7 +614,8 @@ impl Task for SynthTask {
 
     fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
         let (file, line) = (input.file, input.line);
-        let loaded = input::load_synth_at(input.text, input.format, input.first_line())?;
+        let loaded =
+            input::load_synth_with(input.text, input.format, input.first_line(), self.size)?;
         let opts = grasp4::synth::SynthOptions {
             tol: self
                 .tol

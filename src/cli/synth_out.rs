@@ -4,6 +4,7 @@
 use crate::cli::batch::Good;
 use crate::cli::input::LoadedSynth;
 use crate::cli::output::{Num, Precision, Record};
+use grasp4::geometry::fingers::{Clearance, Corners, clearances};
 use grasp4::synth::SynthResult;
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::Serialize;
@@ -15,6 +16,10 @@ struct ContactJson {
     edge: usize,
     at: Num,
     point: [Num; 2],
+    /// Along the boundary to the nearest corner (null: the part has none).
+    corner_distance: Option<Num>,
+    /// In the plane to the nearest other contact.
+    nearest_contact: Option<Num>,
     alpha: Num,
     tau: Num,
 }
@@ -73,6 +78,9 @@ struct SynthJson<'a> {
     lambda: Num,
     center: [Num; 2],
     margin: Num,
+    separation: Num,
+    /// Degrees.
+    corner_angle: Num,
     /// With `--timings` only.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(with = "f64")]
@@ -96,6 +104,22 @@ pub struct SynthReport<'a> {
     pub timings: bool,
 }
 
+impl SynthReport<'_> {
+    /// Each contact's distance to the nearest corner (along the boundary) and to the nearest
+    /// other contact (in the plane).
+    fn clearances(&self) -> Vec<Clearance> {
+        let pr = &self.loaded.problem;
+        let corners = Corners::new(&pr.polygon, pr.corner_angle);
+        let list: Vec<(usize, f64, [f64; 2])> = self
+            .result
+            .contacts
+            .iter()
+            .map(|c| (c.edge, c.at, c.point))
+            .collect();
+        clearances(&corners, &list)
+    }
+}
+
 impl Record for SynthReport<'_> {
     fn good(&self) -> Good {
         Good::new(self.result.force_closure, None)
@@ -104,6 +128,7 @@ impl Record for SynthReport<'_> {
     /// Appends the JSON record (one line).
     fn write_json(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>) {
         let r = &self.result;
+        let clear = self.clearances();
         let rec = SynthJson {
             file: self.file,
             line,
@@ -116,10 +141,13 @@ impl Record for SynthReport<'_> {
             contacts: r
                 .contacts
                 .iter()
-                .map(|c| ContactJson {
+                .zip(&clear)
+                .map(|(c, k)| ContactJson {
                     edge: c.edge,
                     at: p.num(c.at),
                     point: p.point(c.point),
+                    corner_distance: p.opt(k.corner),
+                    nearest_contact: p.opt(k.contact),
                     alpha: p.num(c.alpha),
                     tau: p.num(c.tau),
                 })
@@ -154,6 +182,8 @@ impl Record for SynthReport<'_> {
             lambda: p.num(self.loaded.problem.lambda),
             center: p.point(self.loaded.problem.center),
             margin: p.num(self.loaded.problem.margin),
+            separation: p.num(self.loaded.problem.separation),
+            corner_angle: p.num(self.loaded.problem.corner_angle.to_degrees()),
             seconds: self.timings.then_some(self.seconds),
             outline: self.loaded.outline.as_ref(),
         };
@@ -172,21 +202,33 @@ impl Record for SynthReport<'_> {
         if r.force_closure {
             let _ = writeln!(
                 o,
-                "  finger  edge        at             point       alpha         tau"
+                "  finger  edge        at             point       alpha         tau      corner     contact"
             );
-            for (i, c) in r.contacts.iter().enumerate() {
+            let clear = self.clearances();
+            let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.p$}"));
+            for (i, (c, k)) in r.contacts.iter().zip(&clear).enumerate() {
                 let _ = writeln!(
                     o,
-                    "  {:>6}  {:>4}  {:>8.p$}  ({:>8.p$}, {:>8.p$})  {:>10.p$}  {:>10.p$}",
+                    "  {:>6}  {:>4}  {:>8.p$}  ({:>8.p$}, {:>8.p$})  {:>10.p$}  {:>10.p$}  {:>10}  {:>10}",
                     i + 1,
                     c.edge,
                     c.at,
                     c.point[0],
                     c.point[1],
                     c.alpha,
-                    c.tau
+                    c.tau,
+                    opt(k.corner),
+                    opt(k.contact)
                 );
             }
+            let sz = &self.loaded.problem;
+            let _ = writeln!(
+                o,
+                "  margin {:.p$} from corners (turning > {:.1} deg), separation {:.p$}",
+                sz.margin,
+                sz.corner_angle.to_degrees(),
+                sz.separation
+            );
             let _ = writeln!(o, "  Q = {:.p$}", r.quality);
         } else {
             let _ = writeln!(o, "  no force-closure grasp on the usable edges");

@@ -5,9 +5,10 @@
 //! finger and ranks as infeasible (it is not an error, unlike an explicitly chosen edge).
 
 use crate::error::{Error, ErrorKind};
+use crate::geometry::fingers::Corners;
 use crate::math::EPS_QUALITY;
-use crate::method::solver::{NoForceClosure, Outcome, Solution, solve};
-use crate::problem::{PolygonProblem, Prepared, prepare};
+use crate::method::solver::{NoForceClosure, Outcome, Solution};
+use crate::problem::{PolygonProblem, Prepared, prepare_with, solve_prepared};
 
 /// Every edge resolved into wrench space: `None` for an edge too short for the margin.
 ///
@@ -15,11 +16,13 @@ use crate::problem::{PolygonProblem, Prepared, prepare};
 /// Whatever [`prepare`] reports for the problem itself (fingers, λ, centre, a negative or
 /// non-finite margin), and a margin that leaves nothing of *any* edge (field `fourth.margin`).
 pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error> {
+    p.finger_size().validate()?;
+    let corners = Corners::new(&p.polygon, p.corner_angle);
     let mut q = p.clone();
     let mut edges = Vec::with_capacity(p.polygon.len());
     for e in 0..p.polygon.len() {
         q.fourth_edge = e;
-        match prepare(&q) {
+        match prepare_with(&q, &corners) {
             Ok(prep) => edges.push(Some(prep)),
             Err(Error {
                 kind: ErrorKind::MarginTooLarge { .. },
@@ -35,8 +38,8 @@ pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error>
         return Err(Error::new(
             "margin",
             ErrorKind::Invalid(format!(
-                "margin {} leaves nothing of any edge (the longest has length {longest}; need \
-                 2 x margin <= length)",
+                "margin {} leaves nothing of any edge (the longest has length {longest}): every \
+                 point of the boundary is closer than that to a corner",
                 p.margin
             )),
         ));
@@ -47,7 +50,7 @@ pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error>
 /// Why an edge of the ranking holds no grasp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Unranked {
-    /// The edge is too short for the margin: it cannot hold the finger at all.
+    /// No point of the edge is `margin` from the corners: it cannot hold the finger at all.
     TooShort,
     /// The fourth finger fits, but no position on the edge gives force closure.
     NoGrasp(NoForceClosure),
@@ -57,7 +60,7 @@ impl Unranked {
     /// A sentence for users.
     pub fn describe(self) -> &'static str {
         match self {
-            Unranked::TooShort => "the edge is shorter than twice the margin",
+            Unranked::TooShort => "every point of the edge is closer than the margin to a corner",
             Unranked::NoGrasp(r) => r.describe(),
         }
     }
@@ -150,6 +153,8 @@ pub struct AnyEdge {
 ///     ],
 ///     fourth_edge: 0, // not used: every edge is tried
 ///     margin: 0.0,
+///     separation: 0.0,
+///     corner_angle: 20f64.to_radians(),
 /// };
 /// let any = solve_edges(&prepare_edges(&problem)?);
 /// assert_eq!(any.ranking.len(), 4); // every edge, best first
@@ -162,7 +167,7 @@ pub struct AnyEdge {
 pub fn solve_edges(edges: &[Option<Prepared>]) -> AnyEdge {
     let solutions: Vec<Option<Solution>> = edges
         .iter()
-        .map(|p| p.as_ref().map(|p| solve(&p.problem)))
+        .map(|p| p.as_ref().map(solve_prepared))
         .collect();
     let ranking = rank(&solutions.iter().map(Option::as_ref).collect::<Vec<_>>());
     let best = ranking
@@ -181,8 +186,8 @@ pub fn solve_edges(edges: &[Option<Prepared>]) -> AnyEdge {
 mod tests {
     use super::*;
     use crate::geometry::polygon::Polygon;
-    use crate::method::solver::Grasp;
-    use crate::problem::{ContactSpec, Lambda};
+    use crate::method::solver::{Grasp, solve};
+    use crate::problem::{ContactSpec, Lambda, prepare};
 
     fn square(margin: f64) -> PolygonProblem {
         PolygonProblem {
@@ -196,6 +201,8 @@ mod tests {
             ],
             fourth_edge: 0,
             margin,
+            separation: 0.0,
+            corner_angle: 20f64.to_radians(),
         }
     }
 

@@ -48,6 +48,9 @@ pub enum NoForceClosure {
     /// The problem is not valid ([`FourthFinger::validate`]): a NaN or infinite direction or
     /// torque, or an R_edge that is reversed or unbounded. Nothing is solved.
     InvalidProblem,
+    /// Every point of the fourth edge left by the margin is closer than the separation to a
+    /// fixed contact ([`crate::problem::solve_prepared`]).
+    NoRoom,
 }
 
 impl NoForceClosure {
@@ -68,6 +71,10 @@ impl NoForceClosure {
             NoForceClosure::InvalidProblem => {
                 "the problem is invalid (a non-finite direction or torque, or a reversed or \
                  unbounded R_edge): nothing was solved"
+            }
+            NoForceClosure::NoRoom => {
+                "no point of the fourth edge keeps the margin from the corners and the \
+                 separation from the fixed fingers"
             }
         }
     }

@@ -34,6 +34,7 @@ pub use lp::{LP_MAX_PIVOTS, LpStatus};
 use tree::{Arc, Node, Tree, arcs_force_bound};
 
 use crate::error::{Error, ErrorKind};
+use crate::geometry::fingers::{Corners, FingerSize, separated_intervals};
 use crate::geometry::polygon::Polygon;
 use crate::interval::Interval;
 use crate::math::{cross3, force_closure_eps, norm3, sub3, torque_scale};
@@ -58,8 +59,13 @@ pub struct SynthProblem {
     pub lambda: f64,
     /// Centre of mass.
     pub center: [f64; 2],
-    /// Kept free at both ends of every edge (object units); shorter edges are not used.
+    /// The free distance kept from every corner, along the boundary (object units); see
+    /// [`crate::geometry::fingers`].
     pub margin: f64,
+    /// The smallest distance between two contacts, in the plane (object units).
+    pub separation: f64,
+    /// A vertex where the boundary turns by more than this (radians) is a corner.
+    pub corner_angle: f64,
 }
 
 /// Search settings.
@@ -176,6 +182,19 @@ struct UEdge {
     range: Interval,
     /// `(cos α, sin α)`, as `Wrench::vector` computes it.
     force: [f64; 2],
+    /// The polygon edge.
+    id: usize,
+    /// Its start vertex and `end − start`: the contact at fraction `at` is `a + at·d`.
+    a: [f64; 2],
+    d: [f64; 2],
+}
+
+impl UEdge {
+    /// The contact point producing torque `tau`.
+    fn point(&self, tau: f64) -> [f64; 2] {
+        let at = self.map.at(tau);
+        [self.a[0] + at * self.d[0], self.a[1] + at * self.d[1]]
+    }
 }
 
 /// `max over the box of Q ≤ Q(conv of the 8 segment ends)`: every grasp in the box has its four
@@ -248,6 +267,14 @@ fn sorted_placement(mut p: [(usize, f64); 4]) -> Placement {
 
 struct Search<'a> {
     edges: &'a [UEdge],
+    polygon: &'a Polygon,
+    /// The smallest distance between two contacts (object units; 0: none).
+    separation: f64,
+    /// Per tree node, the bounding box `[x_min, y_min, x_max, y_max]` of its edges' usable
+    /// segments.
+    bbox: Vec<[f64; 4]>,
+    /// Boxes proven to hold no placement that keeps the separation.
+    separated_out: usize,
     tree: Tree,
     best_q: f64,
     best: Option<Placement>,
@@ -288,7 +315,80 @@ impl Search<'_> {
         if n.is_some() && h > eps { h } else { 0.0 }
     }
 
+    /// Whether the placement keeps every two contacts `separation` apart in the plane (the
+    /// margin holds by construction: the τ ranges are the margin's).
+    fn separated(&self, set: &[usize; 4], tau: &[f64; 4]) -> bool {
+        if self.separation <= 0.0 {
+            return true;
+        }
+        let p: [[f64; 2]; 4] = std::array::from_fn(|i| self.edges[set[i]].point(tau[i]));
+        (0..4).all(|i| {
+            (i + 1..4).all(|j| (p[i][0] - p[j][0]).hypot(p[i][1] - p[j][1]) >= self.separation)
+        })
+    }
+
+    /// The τ-intervals of usable edge `k` whose points keep the margin and are `separation`
+    /// from each of `others`.
+    fn pieces(&self, k: usize, others: &[[f64; 2]]) -> Vec<Interval> {
+        let e = &self.edges[k];
+        if self.separation <= 0.0 {
+            return vec![e.range];
+        }
+        separated_intervals(
+            self.polygon,
+            e.id,
+            (e.map.at_min, e.map.at_max),
+            self.separation,
+            others,
+        )
+        .into_iter()
+        .map(|(a, b)| {
+            let (x, y) = (e.map.tau(a), e.map.tau(b));
+            Interval::new(x.min(y), x.max(y))
+                .intersect(&e.range)
+                .unwrap_or(e.range)
+        })
+        .collect()
+    }
+
+    /// Whether some pair of the box's parts is closer than the separation wherever the two
+    /// fingers are: the largest distance between their sets (bounded by their segments' ends,
+    /// or a run's bounding box's corners — distance is convex, so its maximum over a box or a
+    /// segment is at a corner or an end) is below `separation`. Such a box holds no feasible
+    /// placement.
+    fn inseparable(&self, parts: &[Part; 4]) -> bool {
+        if self.separation <= 0.0 {
+            return false;
+        }
+        let corners = |p: &Part| -> ([[f64; 2]; 4], usize) {
+            let n = self.node(p);
+            if n.is_leaf() {
+                let e = &self.edges[n.lo as usize];
+                let (a, b) = (e.point(p.iv.min), e.point(p.iv.max));
+                ([a, b, a, b], 2)
+            } else {
+                let b = self.bbox[p.node as usize];
+                ([[b[0], b[1]], [b[2], b[1]], [b[0], b[3]], [b[2], b[3]]], 4)
+            }
+        };
+        let c: [([[f64; 2]; 4], usize); 4] = std::array::from_fn(|i| corners(&parts[i]));
+        (0..4).any(|i| {
+            (i + 1..4).any(|j| {
+                let mut far = 0.0f64;
+                for a in &c[i].0[..c[i].1] {
+                    for b in &c[j].0[..c[j].1] {
+                        far = far.max((a[0] - b[0]).hypot(a[1] - b[1]));
+                    }
+                }
+                far < self.separation
+            })
+        })
+    }
+
     fn offer(&mut self, set: [usize; 4], tau: [f64; 4], q: f64) {
+        if !self.separated(&set, &tau) {
+            return;
+        }
         let e = self.per_set.entry(set).or_insert(0.0);
         if q > *e {
             *e = q;
@@ -479,8 +579,31 @@ impl Search<'_> {
         alive
     }
 
-    /// Coordinate ascent with the one-finger analytic solver from `tau`, on the edges `set`.
+    /// Coordinate ascent with the one-finger analytic solver from `tau`, on the edges `set`,
+    /// within the constraints: each finger moves to its best position on the pieces of its edge
+    /// that keep the separation from the other three (and the margin). A start that violates
+    /// the separation is first repaired, finger by finger, to the nearest allowed position.
     fn ascend(&mut self, set: [usize; 4], mut tau: [f64; 4]) {
+        let point = |tau: &[f64; 4], j: usize| self.edges[set[j]].point(tau[j]);
+        if !self.separated(&set, &tau) {
+            for i in 0..4 {
+                let others: Vec<[f64; 2]> =
+                    (0..4).filter(|&j| j != i).map(|j| point(&tau, j)).collect();
+                let pieces = self.pieces(set[i], &others);
+                let t = tau[i];
+                let Some(near) = pieces
+                    .iter()
+                    .map(|iv| iv.clamp(t))
+                    .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
+                else {
+                    return;
+                };
+                tau[i] = near;
+            }
+            if !self.separated(&set, &tau) {
+                return;
+            }
+        }
         let mut q = self.q_at(&set, &tau);
         for _ in 0..12 {
             let mut improved = false;
@@ -491,19 +614,27 @@ impl Search<'_> {
                     Wrench::new(self.edges[set[j]].map.alpha, tau[j])
                 });
                 let e = &self.edges[set[i]];
-                let sol = solve_optimum(&FourthFinger {
-                    fixed,
-                    alpha: e.map.alpha,
-                    edge_range: e.range,
-                });
-                if let Some(t) = sol.tau() {
-                    let mut cand = tau;
-                    cand[i] = t;
-                    let qc = self.q_at(&set, &cand);
-                    if qc > q * (1.0 + 1e-15) + 1e-300 {
-                        q = qc;
-                        tau = cand;
-                        improved = true;
+                let pieces = if self.separation > 0.0 {
+                    let pts: Vec<[f64; 2]> = others.iter().map(|&j| point(&tau, j)).collect();
+                    self.pieces(set[i], &pts)
+                } else {
+                    vec![e.range]
+                };
+                for piece in pieces {
+                    let sol = solve_optimum(&FourthFinger {
+                        fixed,
+                        alpha: e.map.alpha,
+                        edge_range: piece,
+                    });
+                    if let Some(t) = sol.tau() {
+                        let mut cand = tau;
+                        cand[i] = t;
+                        let qc = self.q_at(&set, &cand);
+                        if qc > q * (1.0 + 1e-15) + 1e-300 && self.separated(&set, &cand) {
+                            q = qc;
+                            tau = cand;
+                            improved = true;
+                        }
                     }
                 }
             }
@@ -564,6 +695,11 @@ impl Search<'_> {
         if self.is_mirror(&parts) {
             return;
         }
+        if self.inseparable(&parts) {
+            // No placement of the box keeps the separation: nothing to bound.
+            self.separated_out += 1;
+            return;
+        }
         let all_leaves = parts.iter().all(|p| self.node(p).is_leaf());
         let ub = self.bound(&parts).min(parent_ub);
         self.boxes += 1;
@@ -610,12 +746,12 @@ impl SynthProblem {
             }
         }
         let margin = self.margin;
-        if !margin.is_finite() {
-            return Err(Error::new("margin", ErrorKind::NonFinite(margin)));
+        FingerSize {
+            margin,
+            separation: self.separation,
+            corner_angle: self.corner_angle,
         }
-        if margin < 0.0 {
-            return Err(Error::new("margin", ErrorKind::Negative(margin)));
-        }
+        .validate()?;
         if !opts.tol.is_finite() {
             return Err(Error::new("tol", ErrorKind::NonFinite(opts.tol)));
         }
@@ -630,15 +766,16 @@ impl SynthProblem {
                 ErrorKind::Invalid(format!("expected a fraction in (0, 1], got {f}")),
             ));
         }
+        let corners = Corners::new(polygon, self.corner_angle);
         let usable = (0..polygon.len())
-            .filter(|&e| polygon.edge_length(e) >= 2.0 * margin)
+            .filter(|&e| corners.margin_interval(e, margin).is_some())
             .count();
         if usable == 0 {
             return Err(Error::new(
                 "margin",
                 ErrorKind::Invalid(format!(
-                    "margin {margin} leaves nothing of any edge (every edge is shorter than 2 x \
-                     margin)"
+                    "margin {margin} leaves nothing of any edge (every point of the boundary is \
+                     closer than that to a corner)"
                 )),
             ));
         }
@@ -660,7 +797,14 @@ impl SynthProblem {
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let polygon = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])?;
 /// let center = polygon.centroid();
-/// let problem = SynthProblem { polygon, lambda: 1.0, center, margin: 0.0 };
+/// let problem = SynthProblem {
+///     polygon,
+///     lambda: 1.0,
+///     center,
+///     margin: 0.0,
+///     separation: 0.0,
+///     corner_angle: 20f64.to_radians(),
+/// };
 /// let r = synthesize(&problem, &SynthOptions::default())?;
 /// assert!(r.certified && r.upper_bound - r.quality <= 1e-9);
 /// assert!((r.quality - 0.125f64.sqrt()).abs() < 1e-9);
@@ -676,14 +820,26 @@ impl SynthProblem {
 pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthResult, Error> {
     problem.validate(opts)?;
     let poly = &problem.polygon;
+    let corners = Corners::new(poly, problem.corner_angle);
     let mut edges: Vec<UEdge> = Vec::new();
     let mut edge_ids: Vec<usize> = Vec::new();
     for e in 0..poly.len() {
-        if let Ok(map) = edge_torque(poly, e, problem.center, problem.lambda, problem.margin) {
+        if let Ok(map) = edge_torque(
+            poly,
+            &corners,
+            e,
+            problem.center,
+            problem.lambda,
+            problem.margin,
+        ) {
+            let (a, b) = poly.edge(e);
             edges.push(UEdge {
                 map,
                 range: map.range(),
                 force: [map.alpha.cos(), map.alpha.sin()],
+                id: e,
+                a,
+                d: [b[0] - a[0], b[1] - a[1]],
             });
             edge_ids.push(e);
         }
@@ -698,8 +854,35 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
     let alphas: Vec<f64> = edges.iter().map(|e| e.map.alpha).collect();
     let ranges: Vec<Interval> = edges.iter().map(|e| e.range).collect();
     let tree = Tree::new(&alphas, &ranges);
+    let bbox: Vec<[f64; 4]> = tree
+        .nodes
+        .iter()
+        .map(|n| {
+            let mut b = [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ];
+            for e in &edges[n.lo as usize..=n.hi as usize] {
+                for p in [e.point(e.range.min), e.point(e.range.max)] {
+                    b = [
+                        b[0].min(p[0]),
+                        b[1].min(p[1]),
+                        b[2].max(p[0]),
+                        b[3].max(p[1]),
+                    ];
+                }
+            }
+            b
+        })
+        .collect();
     let mut search = Search {
         edges: &edges,
+        polygon: poly,
+        separation: problem.separation,
+        bbox,
+        separated_out: 0,
         tree,
         best_q: 0.0,
         best: None,

@@ -93,6 +93,8 @@ fn polygon_instance(rng: &mut Rng, size: f64, offset: [f64; 2], lambda: f64) -> 
             fingers,
             fourth_edge: rng.below(n),
             margin: 0.0,
+            separation: 0.0,
+            corner_angle: 0.0,
         };
         if let Ok(p) = prepare(&problem) {
             return p.problem;

@@ -158,6 +158,8 @@ fn bracket_q_with(
         ],
         fourth_edge,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 0.0,
     };
     let prepared = prepare(&problem).unwrap();
     let sol = solve(&prepared.problem);

@@ -38,6 +38,8 @@ fn a_parry_shape_is_handed_over_directly() {
         ],
         fourth_edge: n / 2 + 1,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 0.0,
     };
     let prepared = prepare(&problem).unwrap();
     let s = solve(&prepared.problem);

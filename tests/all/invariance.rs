@@ -118,6 +118,8 @@ fn solve_is_invariant_under_motion_scaling_relabelling() {
             fingers: f,
             fourth_edge: fourth,
             margin: 0.0,
+            separation: 0.0,
+            corner_angle: 0.0,
         };
         let p0 = prepare(&make(base.clone(), fingers)).unwrap();
         let s0 = solve(&p0.problem);

@@ -5,6 +5,7 @@ mod cross_check;
 mod dd;
 mod draw;
 mod drawings;
+mod fingers;
 mod import;
 mod interop;
 mod invariance;

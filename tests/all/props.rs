@@ -57,6 +57,8 @@ fn solve_case(
         fingers,
         fourth_edge: fourth,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 0.0,
     };
     let prep = prepare(&p).ok()?;
     let s = solve(&prep.problem);

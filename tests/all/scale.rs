@@ -105,6 +105,8 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
             ],
             fourth_edge: 0,
             margin: 0.0,
+            separation: 0.0,
+            corner_angle: 0.0,
         };
         let p = prepare(&problem).unwrap();
         let sol = solve(&p.problem);
@@ -289,6 +291,8 @@ fn random_polygons_are_scale_invariant() {
                 fingers,
                 fourth_edge: fourth,
                 margin: 0.01 * s,
+                separation: 0.0,
+                corner_angle: 0.0,
             };
             let prep = prepare(&p)?;
             let sol = solve(&prep.problem);

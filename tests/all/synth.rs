@@ -90,6 +90,8 @@ fn problem(v: Vec<[f64; 2]>, lambda: f64, margin: f64) -> SynthProblem {
         lambda,
         center,
         margin,
+        separation: 0.0,
+        corner_angle: 0.0,
     }
 }
 

@@ -16,6 +16,8 @@ fn problem(v: Vec<[f64; 2]>, lambda: f64) -> SynthProblem {
         lambda,
         center,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 0.0,
     }
 }
 

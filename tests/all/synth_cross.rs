@@ -30,6 +30,8 @@ fn synth_never_beaten_by_brute_force() {
             lambda,
             center,
             margin,
+            separation: 0.0,
+            corner_angle: 0.0,
         };
         let r = synthesize(&p, &SynthOptions::default()).expect("a valid synthesis problem");
         assert!(r.certified, "seed {seed}: not certified");

@@ -10,6 +10,7 @@ pub use table::write_error_table;
 
 use crate::cli::batch::Good;
 use crate::cli::input::{Kind, Loaded, LoadedGrasp};
+use grasp4::geometry::fingers::{Clearance, Corners, clearances, violations};
 use grasp4::interval::Interval;
 use grasp4::method::any_edge::{self, Ranked};
 use grasp4::method::cases::{PaperCandidate, Step};
@@ -48,7 +49,7 @@ impl Precision {
         Num(x, self.0)
     }
 
-    fn opt(self, x: Option<f64>) -> Option<Num> {
+    pub(crate) fn opt(self, x: Option<f64>) -> Option<Num> {
         x.map(|x| self.num(x))
     }
 
@@ -142,19 +143,25 @@ struct DistancesJson {
 struct FingerJson {
     finger: usize,
     contact: Option<(usize, Option<Num>, Option<[Num; 2]>)>,
+    /// Polygon mode: the distance along the boundary to the nearest corner and in the plane to
+    /// the nearest other contact (null when there is none, or the contact is unknown).
+    clearance: Option<(Option<Num>, Option<Num>)>,
     alpha: Num,
     tau: Option<Num>,
 }
 
 impl Serialize for FingerJson {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let n = if self.contact.is_some() { 6 } else { 3 };
+        let n = if self.contact.is_some() { 8 } else { 3 };
         let mut st = s.serialize_struct("Finger", n)?;
         st.serialize_field("finger", &self.finger)?;
         if let Some((edge, at, point)) = &self.contact {
             st.serialize_field("edge", edge)?;
             st.serialize_field("at", at)?;
             st.serialize_field("point", point)?;
+            let (corner, contact) = self.clearance.unwrap_or((None, None));
+            st.serialize_field("corner_distance", &corner)?;
+            st.serialize_field("nearest_contact", &contact)?;
         }
         st.serialize_field("alpha", &self.alpha)?;
         st.serialize_field("tau", &self.tau)?;
@@ -172,19 +179,21 @@ impl JsonSchema for FingerJson {
         let num = g.subschema_for::<Num>();
         let point = g.subschema_for::<[Num; 2]>();
         json_schema!({
-            "description": "One finger (numbered from 1): in polygon mode its contact `edge`, `at` and `point` (null when unknown), then `alpha` and `tau` (null when unknown).",
+            "description": "One finger (numbered from 1): in polygon mode its contact `edge`, `at` and `point` (null when unknown), its `corner_distance` (along the boundary to the nearest corner; null without corners or contact) and `nearest_contact` (in the plane to the nearest other known contact), then `alpha` and `tau` (null when unknown).",
             "type": "object",
             "properties": {
                 "finger": { "type": "integer", "minimum": 1 },
                 "edge": { "type": "integer", "minimum": 0 },
                 "at": { "anyOf": [num.clone(), { "type": "null" }] },
                 "point": { "anyOf": [point, { "type": "null" }] },
+                "corner_distance": { "anyOf": [num.clone(), { "type": "null" }] },
+                "nearest_contact": { "anyOf": [num.clone(), { "type": "null" }] },
                 "alpha": num.clone(),
                 "tau": { "anyOf": [num, { "type": "null" }] }
             },
             "required": ["finger", "alpha", "tau"],
             "dependentRequired": {
-                "edge": ["at", "point"],
+                "edge": ["at", "point", "corner_distance", "nearest_contact"],
                 "at": ["edge", "point"],
                 "point": ["edge", "at"]
             },
@@ -197,6 +206,7 @@ fn fixed_finger(finger: usize, c: Option<&Contact>, w: Wrench, p: Precision) -> 
     FingerJson {
         finger,
         contact: c.map(|c| (c.edge, Some(p.num(c.at)), Some(p.point(c.point)))),
+        clearance: None,
         alpha: p.num(w.alpha),
         tau: Some(p.num(w.tau)),
     }
@@ -480,6 +490,20 @@ struct SolveJson<'r> {
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(with = "[Num; 2]")]
     center: Option<[Num; 2]>,
+    /// Polygon mode only: the fingers' size used (`corner_angle` in degrees).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "SizeJson")]
+    finger_size: Option<SizeJson>,
+    /// Polygon mode only: the pieces of R_edge that keep the separation from the fixed
+    /// fingers (R_edge itself when it binds nowhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Vec<Iv>")]
+    pieces: Option<Vec<Iv>>,
+    /// Polygon mode only: what the given fingers violate of the margin and the separation
+    /// (they are used as given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Vec<String>")]
+    warnings: Option<Vec<String>>,
     candidates: SeqJson<'r, Candidate>,
     paper: Option<PaperJson<'r>>,
     /// With `fourth.edge = "any"` only.
@@ -491,6 +515,15 @@ struct SolveJson<'r> {
     outline: Option<&'r serde_json::Value>,
     #[serde(skip_serializing_if = "Option::is_none")]
     verified: Option<VerifiedJson>,
+}
+
+/// The fingers' size: `margin` and `separation` in object units, `corner_angle` in degrees.
+#[derive(Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SizeJson {
+    pub(crate) margin: Num,
+    pub(crate) separation: Num,
+    pub(crate) corner_angle: Num,
 }
 
 /// `verified` (with `--verify`): what the interval bisection proved. Not rounded by
@@ -555,7 +588,7 @@ impl<'a> Solved<'a> {
         match &loaded.kind {
             Kind::Polygon { prepared, .. } => Solved {
                 loaded,
-                solution: solver::solve(&prepared.problem),
+                solution: grasp4::problem::solve_prepared(prepared),
                 any: None,
             },
             Kind::Wrench(p) => Solved {
@@ -664,11 +697,13 @@ impl<'a> Report<'a> {
     /// `--verify`: proves the reported optimum over the whole edge range (the record gains
     /// `verified`).
     pub fn verify(&mut self) {
-        self.verified = Some(verify::verify(
-            self.fixed(),
-            self.sol.tau(),
-            self.sol.quality(),
-        ));
+        // The solution's R_edge is the piece of the edge it was solved on (the margin's range,
+        // or with a binding separation the piece holding the optimum).
+        let problem = FourthFinger {
+            edge_range: self.sol.r_edge,
+            ..*self.fixed()
+        };
+        self.verified = Some(verify::verify(&problem, self.sol.tau(), self.sol.quality()));
     }
 
     /// Proposition 3's case of the optimum (with force closure only).
@@ -684,6 +719,65 @@ impl<'a> Report<'a> {
         match self.ctx {
             Ctx::Polygon { prepared, .. } => &prepared.problem,
             Ctx::Wrench(p) => p,
+        }
+    }
+
+    /// Polygon mode: the clearance of the three fixed contacts and (when there is a grasp) the
+    /// fourth, in finger order.
+    fn clearances(&self) -> Vec<Clearance> {
+        match self.ctx {
+            Ctx::Polygon { problem, prepared } => {
+                let corners = Corners::new(&problem.polygon, problem.corner_angle);
+                let mut list: Vec<(usize, f64, [f64; 2])> = prepared
+                    .contacts
+                    .iter()
+                    .map(|c| (c.edge, c.at, c.point))
+                    .collect();
+                if let Some(c) = self.contact() {
+                    list.push((c.edge, c.at, c.point));
+                }
+                clearances(&corners, &list)
+            }
+            Ctx::Wrench(_) => Vec::new(),
+        }
+    }
+
+    /// Polygon mode: what the three given fingers violate of the margin and the separation
+    /// (the fourth keeps both by construction).
+    fn warnings(&self) -> Option<Vec<String>> {
+        match self.ctx {
+            Ctx::Polygon { problem, .. } => {
+                let clear = self.clearances();
+                let given: Vec<Clearance> = clear
+                    .iter()
+                    .take(3)
+                    .map(|c| Clearance {
+                        corner: c.corner,
+                        // Between the given fingers only: the fourth keeps its distance.
+                        contact: None,
+                    })
+                    .collect();
+                let mut w = violations(&problem.finger_size(), &given);
+                if let Ctx::Polygon { prepared, .. } = self.ctx {
+                    let pts = prepared.contacts.map(|c| c.point);
+                    for i in 0..3 {
+                        for j in i + 1..3 {
+                            let d = (pts[i][0] - pts[j][0]).hypot(pts[i][1] - pts[j][1]);
+                            if d < problem.separation * (1.0 - 1e-9) {
+                                w.push(format!(
+                                    "fingers {} and {} are {d:.6} apart, less than the \
+                                     separation {:.6}",
+                                    i + 1,
+                                    j + 1,
+                                    problem.separation
+                                ));
+                            }
+                        }
+                    }
+                }
+                Some(w)
+            }
+            Ctx::Wrench(_) => None,
         }
     }
 
@@ -706,7 +800,8 @@ impl<'a> Report<'a> {
                     .sol
                     .tau()
                     .map(|t| prepared.fourth_contact(&problem.polygon, t));
-                [
+                let clear = self.clearances();
+                let mut f = [
                     fixed_finger(1, Some(&c[0]), c[0].wrench, p),
                     fixed_finger(2, Some(&c[1]), c[1].wrench, p),
                     fixed_finger(3, Some(&c[2]), c[2].wrench, p),
@@ -717,10 +812,15 @@ impl<'a> Report<'a> {
                             at.map(|c| p.num(c.at)),
                             at.map(|c| p.point(c.point)),
                         )),
+                        clearance: None,
                         alpha: p.num(f4.alpha),
                         tau: tau4,
                     },
-                ]
+                ];
+                for (k, fj) in f.iter_mut().enumerate() {
+                    fj.clearance = clear.get(k).map(|c| (p.opt(c.corner), p.opt(c.contact)));
+                }
+                f
             }
             Ctx::Wrench(w) => [
                 fixed_finger(1, None, w.fixed[0], p),
@@ -729,6 +829,7 @@ impl<'a> Report<'a> {
                 FingerJson {
                     finger: 4,
                     contact: None,
+                    clearance: None,
                     alpha: p.num(w.alpha),
                     tau: tau4,
                 },
@@ -787,6 +888,21 @@ impl<'a> Report<'a> {
             fingers: self.fingers_json(p),
             lambda,
             center,
+            finger_size: match self.ctx {
+                Ctx::Polygon { problem, .. } => Some(SizeJson {
+                    margin: p.num(problem.margin),
+                    separation: p.num(problem.separation),
+                    corner_angle: p.num(problem.corner_angle.to_degrees()),
+                }),
+                Ctx::Wrench(_) => None,
+            },
+            pieces: match self.ctx {
+                Ctx::Polygon { prepared, .. } => {
+                    Some(prepared.pieces.iter().map(|i| p.interval(*i)).collect())
+                }
+                Ctx::Wrench(_) => None,
+            },
+            warnings: self.warnings(),
             candidates: SeqJson(&s.candidates, p),
             paper: match (&s.paper, s.paper_quality) {
                 (Some(pp), Some(q)) => Some(PaperJson {

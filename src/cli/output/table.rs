@@ -136,6 +136,28 @@ impl Report<'_> {
                 let _ = writeln!(o, "No force-closure position: {}", why.describe());
             }
         }
+        if let Ctx::Polygon { problem, .. } = self.ctx {
+            let _ = writeln!(
+                o,
+                "Fingers: margin {} from corners (turning > {} deg), separation {}",
+                f(problem.margin),
+                f(problem.corner_angle.to_degrees()),
+                f(problem.separation)
+            );
+            let opt = |x: Option<f64>| x.map_or_else(|| "-".to_string(), f);
+            for (i, c) in self.clearances().iter().enumerate() {
+                let _ = writeln!(
+                    o,
+                    "  finger {}: {} from the nearest corner, {} from the nearest contact",
+                    i + 1,
+                    opt(c.corner),
+                    opt(c.contact)
+                );
+            }
+            for w in self.warnings().unwrap_or_default() {
+                let _ = writeln!(o, "  warning: {w}");
+            }
+        }
         if let Some(ranking) = self.ranking {
             let _ = writeln!(o, "Edges, best first:");
             for r in ranking {
