@@ -127,7 +127,11 @@ pub fn load(path: &Path) -> Result<Option<Loaded>, String> {
                 .try_into()
                 .map_err(|v: Vec<ContactSpec>| format!("expected 3 fingers, found {}", v.len()))?,
             fourth_edge: edge as usize,
+            // The gallery draws the paper's point fingers: the margin as given, kept from every
+            // vertex (corner angle 0), no separation.
             margin,
+            separation: 0.0,
+            corner_angle: 0.0,
         })
         .map_err(|e| e.to_string())?;
         Ok(Some(Loaded {

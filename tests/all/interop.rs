@@ -91,6 +91,8 @@ fn two_nalgebra_versions_at_once() {
         ],
         fourth_edge: 3,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 0.0,
     };
     let prepared = prepare(&problem).unwrap();
     let grasp = *solve(&prepared.problem).grasp().expect("force closure");

@@ -278,8 +278,9 @@ fn coordinate_ascent_alone_stalls_below_the_optimum() {
     use grasp4::problem::edge_torque;
     let sq = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap();
     let c = sq.centroid();
+    let corners = grasp4::geometry::fingers::Corners::new(&sq, 0.0);
     let maps: Vec<_> = (0..4)
-        .map(|e| edge_torque(&sq, e, c, 1.0, 0.0).unwrap())
+        .map(|e| edge_torque(&sq, &corners, e, c, 1.0, 0.0).unwrap())
         .collect();
     let best = 1.0 / 8f64.sqrt();
     let mut rng = Rng::new(36);

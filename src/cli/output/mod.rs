@@ -438,6 +438,12 @@ struct RankedJson {
     reason: Option<&'static str>,
     tau: Option<Num>,
     quality: Num,
+    /// The fourth contact's distance along the boundary to the nearest corner (null without a
+    /// grasp or without corners).
+    corner_distance: Option<Num>,
+    /// The fourth contact's distance in the plane to the nearest fixed contact (null without a
+    /// grasp).
+    nearest_contact: Option<Num>,
 }
 
 impl ToJson for Ranked {
@@ -449,6 +455,8 @@ impl ToJson for Ranked {
             reason: self.reason.map(|r| r.describe()),
             tau: p.opt(self.tau),
             quality: p.num(self.quality),
+            corner_distance: None,
+            nearest_contact: None,
         }
     }
 }
@@ -509,7 +517,7 @@ struct SolveJson<'r> {
     /// With `fourth.edge = "any"` only.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(with = "Vec<RankedJson>")]
-    ranking: Option<SeqJson<'r, Ranked>>,
+    ranking: Option<Vec<RankedJson>>,
     /// An imported outline's source, units, tolerances and part (`outline = "part.dxf"`).
     #[serde(skip_serializing_if = "Option::is_none")]
     outline: Option<&'r serde_json::Value>,
@@ -670,6 +678,7 @@ pub struct Report<'a> {
     ctx: Ctx<'a>,
     sol: &'a Solution,
     ranking: Option<&'a [Ranked]>,
+    loaded_kind: &'a Kind,
     outline: Option<&'a serde_json::Value>,
     verified: Option<Verification>,
 }
@@ -689,6 +698,7 @@ impl<'a> Report<'a> {
             ctx,
             sol: &solved.solution,
             ranking: solved.any.as_ref().map(|a| a.ranking.as_slice()),
+            loaded_kind: &loaded.kind,
             outline: loaded.outline.as_ref(),
             verified: None,
         }
@@ -720,6 +730,33 @@ impl<'a> Report<'a> {
             Ctx::Polygon { prepared, .. } => &prepared.problem,
             Ctx::Wrench(p) => p,
         }
+    }
+
+    /// The ranking of `fourth.edge = "any"`, each entry with its fourth contact's clearance.
+    fn ranking_json(&self, ranking: &[Ranked], p: Precision) -> Vec<RankedJson> {
+        let (Ctx::Polygon { problem, .. }, Kind::AnyEdge { edges, .. }) =
+            (self.ctx, &self.loaded_kind)
+        else {
+            return ranking.iter().map(|r| r.to_json(p)).collect();
+        };
+        let corners = Corners::new(&problem.polygon, problem.corner_angle);
+        ranking
+            .iter()
+            .map(|r| {
+                let mut j = r.to_json(p);
+                if let (Some(t), Some(Some(prep))) = (r.tau, edges.get(r.edge)) {
+                    let c = prep.fourth_contact(&problem.polygon, t);
+                    j.corner_distance = p.opt(corners.distance(c.edge, c.at));
+                    j.nearest_contact = prep
+                        .contacts
+                        .iter()
+                        .map(|f| (f.point[0] - c.point[0]).hypot(f.point[1] - c.point[1]))
+                        .reduce(f64::min)
+                        .map(|d| p.num(d));
+                }
+                j
+            })
+            .collect()
     }
 
     /// Polygon mode: the clearance of the three fixed contacts and (when there is a grasp) the
@@ -913,7 +950,7 @@ impl<'a> Report<'a> {
                 }),
                 _ => None,
             },
-            ranking: self.ranking.map(|r| SeqJson(r, p)),
+            ranking: self.ranking.map(|r| self.ranking_json(r, p)),
             outline: self.outline,
             verified: self.verified.as_ref().map(|v| VerifiedJson {
                 verified: v.verified,
