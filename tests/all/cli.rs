@@ -1603,11 +1603,12 @@ fn gyration_lambda_is_reported() {
 
 #[test]
 fn margin_shrinks_the_usable_edge() {
-    // With λ = 1 a margin of 0.1 shrinks the torque range by 0.1 at each end.
+    // With λ = 1 a margin of 0.1 shrinks the torque range by 0.1 at each end (both ends of
+    // the square's edge are corners).
     let a = json(
         &solve_text(
             "m0.toml",
-            &square("lambda = 1.0", &[F0, F1, F2], "edge = 3"),
+            &square("lambda = 1.0", &[F0, F1, F2], "edge = 3\nmargin = 0.0"),
             &[],
         )
         .stdout,
@@ -2363,12 +2364,33 @@ fn check_ranking(file: &str, v: &Value, edges: usize) {
         let keys: Vec<&String> = r.as_object().unwrap().keys().collect();
         if r["force_closure"] == false {
             // Every edge without a grasp says why (too short for the margin, or no closure).
-            assert_eq!(keys, ["edge", "force_closure", "reason", "tau", "quality"]);
+            assert_eq!(
+                keys,
+                [
+                    "edge",
+                    "force_closure",
+                    "reason",
+                    "tau",
+                    "quality",
+                    "corner_distance",
+                    "nearest_contact"
+                ]
+            );
             assert!(!r["reason"].as_str().unwrap().is_empty(), "{file}: {r}");
             assert!(r["tau"].is_null());
             assert_eq!(r["quality"], 0.0);
         } else {
-            assert_eq!(keys, ["edge", "force_closure", "tau", "quality"]);
+            assert_eq!(
+                keys,
+                [
+                    "edge",
+                    "force_closure",
+                    "tau",
+                    "quality",
+                    "corner_distance",
+                    "nearest_contact"
+                ]
+            );
         }
     }
     for w in ranking.windows(2) {
@@ -3214,7 +3236,7 @@ fn synth_lines_stream_with_a_bad_line() {
     let f = dir.path().join("p.jsonl");
     std::fs::write(
         &f,
-        "{\"vertices\": [[0,0],[1,0],[1,1],[0,1]], \"lambda\": 1}\n\
+        "{\"vertices\": [[0,0],[1,0],[1,1],[0,1]], \"lambda\": 1, \"synth\": {\"margin\": 0, \"separation\": 0}}\n\
          {\"vertices\": [[0,0],[1,0]]}\n\
          \n\
          {\"name\": \"tri\", \"vertices\": [[0,0],[4,0],[1,3]], \"synth\": {\"margin\": 0.1}}\n",

@@ -391,7 +391,8 @@ fn random_problem(rng: &mut Rng) -> Value {
                 {"edge": 1, "at": x(0.0, 1.0)},
                 {"edge": 2, "at": x(0.0, 1.0)}
             ],
-            "fourth": {"edge": 3}
+            // Point fingers: a short fourth edge of these wild shapes is no error then.
+            "fourth": {"edge": 3, "margin": 0.0}
         })
     } else {
         let e = x(-6.0, 6.0);

@@ -159,9 +159,10 @@ impl Serialize for FingerJson {
             st.serialize_field("edge", edge)?;
             st.serialize_field("at", at)?;
             st.serialize_field("point", point)?;
-            let (corner, contact) = self.clearance.unwrap_or((None, None));
-            st.serialize_field("corner_distance", &corner)?;
-            st.serialize_field("nearest_contact", &contact)?;
+            if let Some((corner, contact)) = &self.clearance {
+                st.serialize_field("corner_distance", corner)?;
+                st.serialize_field("nearest_contact", contact)?;
+            }
         }
         st.serialize_field("alpha", &self.alpha)?;
         st.serialize_field("tau", &self.tau)?;
@@ -179,7 +180,7 @@ impl JsonSchema for FingerJson {
         let num = g.subschema_for::<Num>();
         let point = g.subschema_for::<[Num; 2]>();
         json_schema!({
-            "description": "One finger (numbered from 1): in polygon mode its contact `edge`, `at` and `point` (null when unknown), its `corner_distance` (along the boundary to the nearest corner; null without corners or contact) and `nearest_contact` (in the plane to the nearest other known contact), then `alpha` and `tau` (null when unknown).",
+            "description": "One finger (numbered from 1): in polygon mode its contact `edge`, `at` and `point` (null when unknown) and, in `solve` records, its `corner_distance` (along the boundary to the nearest corner; null without corners or contact) and `nearest_contact` (in the plane to the nearest other known contact), then `alpha` and `tau` (null when unknown).",
             "type": "object",
             "properties": {
                 "finger": { "type": "integer", "minimum": 1 },
@@ -193,7 +194,7 @@ impl JsonSchema for FingerJson {
             },
             "required": ["finger", "alpha", "tau"],
             "dependentRequired": {
-                "edge": ["at", "point", "corner_distance", "nearest_contact"],
+                "edge": ["at", "point"],
                 "at": ["edge", "point"],
                 "point": ["edge", "at"]
             },
