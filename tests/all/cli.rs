@@ -2513,12 +2513,16 @@ fn any_edge_margin_makes_short_edges_infeasible_not_bad() {
         .unwrap();
     assert_eq!(short["force_closure"], false);
     assert!(short["tau"].is_null());
-    assert_eq!(short["reason"], "the edge is shorter than twice the margin");
+    assert_eq!(
+        short["reason"],
+        "every point of the edge is closer than the margin to a corner"
+    );
     // The table says it too.
     let t = solve_text("trap.toml", &text, &["--format", "table"]);
     assert!(
-        t.stdout
-            .contains("edge   2  no grasp: the edge is shorter than twice the margin"),
+        t.stdout.contains(
+            "edge   2  no grasp: every point of the edge is closer than the margin to a corner"
+        ),
         "{}",
         t.stdout
     );

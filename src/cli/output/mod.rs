@@ -856,7 +856,11 @@ impl<'a> Report<'a> {
                     },
                 ];
                 for (k, fj) in f.iter_mut().enumerate() {
-                    fj.clearance = clear.get(k).map(|c| (p.opt(c.corner), p.opt(c.contact)));
+                    fj.clearance = Some(
+                        clear
+                            .get(k)
+                            .map_or((None, None), |c| (p.opt(c.corner), p.opt(c.contact))),
+                    );
                 }
                 f
             }
