@@ -13,7 +13,7 @@ use crate::problem::{PolygonProblem, Prepared, prepare_with, solve_prepared};
 /// Every edge resolved into wrench space: `None` for an edge too short for the margin.
 ///
 /// # Errors
-/// Whatever [`prepare`] reports for the problem itself (fingers, λ, centre, a negative or
+/// Whatever [`prepare`](crate::problem::prepare) reports for the problem itself (fingers, λ, centre, a negative or
 /// non-finite margin), and a margin that leaves nothing of *any* edge (field `fourth.margin`).
 pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error> {
     p.finger_size().validate()?;
