@@ -4,6 +4,7 @@
 use crate::cli::batch::Good;
 use crate::cli::input::LoadedSynth;
 use crate::cli::output::{Num, Precision, Record, cells, columns, csv, fmt_num, title, unit_of};
+use grasp4::geometry::fingers::{Clearance, Corners, clearances};
 use grasp4::synth::SynthResult;
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::Serialize;
@@ -15,6 +16,10 @@ struct ContactJson {
     edge: usize,
     at: Num,
     point: [Num; 2],
+    /// Along the boundary to the nearest corner (null: the part has none).
+    corner_distance: Option<Num>,
+    /// In the plane to the nearest other contact.
+    nearest_contact: Option<Num>,
     alpha: Num,
     tau: Num,
 }
@@ -73,6 +78,9 @@ struct SynthJson<'a> {
     lambda: Num,
     center: [Num; 2],
     margin: Num,
+    separation: Num,
+    /// Degrees.
+    corner_angle: Num,
     /// With `--timings` only.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schemars(with = "f64")]
@@ -94,6 +102,22 @@ pub struct SynthReport<'a> {
     pub seconds: f64,
     /// `--timings`: the JSON record has `seconds` (the table always has the time).
     pub timings: bool,
+}
+
+impl SynthReport<'_> {
+    /// Each contact's distance to the nearest corner (along the boundary) and to the nearest
+    /// other contact (in the plane).
+    fn clearances(&self) -> Vec<Clearance> {
+        let pr = &self.loaded.problem;
+        let corners = Corners::new(&pr.polygon, pr.corner_angle);
+        let list: Vec<(usize, f64, [f64; 2])> = self
+            .result
+            .contacts
+            .iter()
+            .map(|c| (c.edge, c.at, c.point))
+            .collect();
+        clearances(&corners, &list)
+    }
 }
 
 impl Record for SynthReport<'_> {
@@ -125,6 +149,7 @@ impl Record for SynthReport<'_> {
                 .max(unit_of([&self.loaded.problem.center]))
                 .max(self.loaded.problem.lambda.abs()),
         );
+        let clear = self.clearances();
         let rec = SynthJson {
             file: self.file,
             line,
@@ -137,10 +162,13 @@ impl Record for SynthReport<'_> {
             contacts: r
                 .contacts
                 .iter()
-                .map(|c| ContactJson {
+                .zip(&clear)
+                .map(|(c, k)| ContactJson {
                     edge: c.edge,
                     at: p.num(c.at),
                     point: p.point(c.point),
+                    corner_distance: p.opt(k.corner),
+                    nearest_contact: p.opt(k.contact),
                     alpha: p.num(c.alpha),
                     tau: p.num(c.tau),
                 })
@@ -175,6 +203,8 @@ impl Record for SynthReport<'_> {
             lambda: p.length(self.loaded.problem.lambda),
             center: p.point(self.loaded.problem.center),
             margin: p.num(self.loaded.problem.margin),
+            separation: p.num(self.loaded.problem.separation),
+            corner_angle: p.num(self.loaded.problem.corner_angle.to_degrees()),
             seconds: self.timings.then_some(self.seconds),
             outline: self.loaded.outline.as_ref(),
         };
@@ -195,8 +225,12 @@ impl Record for SynthReport<'_> {
             title(self.file, self.loaded.name.as_deref())
         );
         if r.force_closure {
-            let mut rows = vec![cells(["finger", "edge", "at", "point", "alpha", "tau"])];
-            for (i, c) in r.contacts.iter().enumerate() {
+            let clear = self.clearances();
+            let opt = |x: Option<f64>| x.map_or("-".to_string(), &f);
+            let mut rows = vec![cells([
+                "finger", "edge", "at", "point", "alpha", "tau", "corner", "contact",
+            ])];
+            for (i, (c, k)) in r.contacts.iter().zip(&clear).enumerate() {
                 rows.push(vec![
                     (i + 1).to_string(),
                     c.edge.to_string(),
@@ -204,11 +238,21 @@ impl Record for SynthReport<'_> {
                     format!("({}, {})", f(c.point[0]), f(c.point[1])),
                     f(c.alpha),
                     f(c.tau),
+                    opt(k.corner),
+                    opt(k.contact),
                 ]);
             }
-            for l in columns(&rows, &[6, 4, 8, 20, 10, 10]) {
+            for l in columns(&rows, &[6, 4, 8, 20, 10, 10, 10, 10]) {
                 let _ = writeln!(o, "{l}");
             }
+            let sz = &self.loaded.problem;
+            let _ = writeln!(
+                o,
+                "  margin {} from corners (turning > {:.1} deg), separation {}",
+                f(sz.margin),
+                sz.corner_angle.to_degrees(),
+                f(sz.separation)
+            );
             let _ = writeln!(o, "  Q = {}", f(r.quality));
         } else {
             let _ = writeln!(o, "  no force-closure grasp on the usable edges");

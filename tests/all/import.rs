@@ -158,6 +158,8 @@ fn bracket_q_with(
         ],
         fourth_edge,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 0.0,
     };
     let prepared = prepare(&problem).unwrap();
     let sol = solve(&prepared.problem);
@@ -880,6 +882,8 @@ fn plate_q(o: &Outline, s: f64) -> (f64, [f64; 2]) {
         fingers: [p(70.0, 10.0), p(130.0, 45.0), p(10.0, 55.0)],
         fourth_edge,
         margin: 0.0,
+        separation: 0.0,
+        corner_angle: 20f64.to_radians(),
     };
     let prepared = prepare(&problem).unwrap();
     let sol = solve(&prepared.problem);

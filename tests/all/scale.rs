@@ -105,6 +105,8 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
             ],
             fourth_edge: 0,
             margin: 0.0,
+            separation: 0.0,
+            corner_angle: 0.0,
         };
         let p = prepare(&problem).unwrap();
         let sol = solve(&p.problem);
@@ -290,6 +292,8 @@ fn random_polygons_are_scale_invariant() {
                 fingers,
                 fourth_edge: fourth,
                 margin: 0.01 * s,
+                separation: 0.0,
+                corner_angle: 0.0,
             };
             let prep = prepare(&p)?;
             let sol = solve(&prep.problem);
@@ -388,7 +392,8 @@ fn random_problem(rng: &mut Rng) -> Value {
                 {"edge": 1, "at": x(0.0, 1.0)},
                 {"edge": 2, "at": x(0.0, 1.0)}
             ],
-            "fourth": {"edge": 3}
+            // Point fingers: a short fourth edge of these wild shapes is no error then.
+            "fourth": {"edge": 3, "margin": 0.0}
         })
     } else {
         let e = x(-6.0, 6.0);

@@ -90,6 +90,8 @@ fn problem(v: Vec<[f64; 2]>, lambda: f64, margin: f64) -> SynthProblem {
         lambda,
         center,
         margin,
+        separation: 0.0,
+        corner_angle: 0.0,
     }
 }
 
@@ -276,8 +278,9 @@ fn coordinate_ascent_alone_stalls_below_the_optimum() {
     use grasp4::problem::edge_torque;
     let sq = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap();
     let c = sq.centroid();
+    let corners = grasp4::geometry::fingers::Corners::new(&sq, 0.0);
     let maps: Vec<_> = (0..4)
-        .map(|e| edge_torque(&sq, e, c, 1.0, 0.0).unwrap())
+        .map(|e| edge_torque(&sq, &corners, e, c, 1.0, 0.0).unwrap())
         .collect();
     let best = 1.0 / 8f64.sqrt();
     let mut rng = Rng::new(36);
