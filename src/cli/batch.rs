@@ -463,39 +463,26 @@ fn run_one<T: Task>(
     if let Err(msg) = &result {
         out.truncate(start);
         if batch {
+            // The error record's keys (JSON and CSV): a JSON Lines input's line, else the line
+            // the message points at.
+            let at = locate(msg);
+            let name = source.and_then(|(t, f)| problem_name(t, f));
+            let info = output::ErrorInfo {
+                file,
+                line: line.or(at.line),
+                column: at.column,
+                field: at.field.as_deref(),
+                name: name.as_deref(),
+                error: msg,
+            };
             match settings.format {
-                Format::Json => {
-                    let at = locate(msg);
-                    let name = source.and_then(|(t, f)| problem_name(t, f));
-                    let info = output::ErrorInfo {
-                        file,
-                        // A JSON Lines input's line; else the line the message points at.
-                        line: line.or(at.line),
-                        column: at.column,
-                        field: at.field.as_deref(),
-                        name: name.as_deref(),
-                        error: msg,
-                    };
-                    output::write_error_json(&info, out)
-                }
+                Format::Json => output::write_error_json(&info, out),
                 Format::Table => {
                     let mut s = String::new();
                     output::write_error_table(task.name(), file, line, msg, &mut s);
                     out.extend_from_slice(s.as_bytes());
                 }
-                Format::Csv => {
-                    let at = locate(msg);
-                    let name = source.and_then(|(t, f)| problem_name(t, f));
-                    let info = output::ErrorInfo {
-                        file,
-                        line: line.or(at.line),
-                        column: at.column,
-                        field: at.field.as_deref(),
-                        name: name.as_deref(),
-                        error: msg,
-                    };
-                    output::write_error_csv(&info, task.csv_header(), out)
-                }
+                Format::Csv => output::write_error_csv(&info, task.csv_header(), out),
             }
         }
     }
