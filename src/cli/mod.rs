@@ -349,8 +349,9 @@ struct SynthArgs {
     tol: Option<f64>,
     #[command(flatten)]
     size: SizeArgs,
-    /// How many edge multisets to list in `top`.
-    #[arg(long, value_name = "K", default_value_t = 5)]
+    /// List the K best distinct edge multisets in `top`, each with its certified optimum
+    /// (every entry after the first is one more search, with the multisets above it left out).
+    #[arg(long, value_name = "K", default_value_t = 1)]
     top: usize,
     /// Independent contact regions: every placement inside them keeps Q >= F x quality
     /// (0 < F < 1).

@@ -37,6 +37,9 @@ struct EdgeSetsJson {
 struct TopJson {
     edges: [usize; 4],
     quality: Num,
+    /// No edge multiset not listed before this entry has a grasp above this.
+    upper_bound: Num,
+    certified: bool,
 }
 
 #[derive(Serialize, JsonSchema)]
@@ -182,9 +185,11 @@ impl Record for SynthReport<'_> {
             top: r
                 .top
                 .iter()
-                .map(|(e, q)| TopJson {
-                    edges: *e,
-                    quality: p.num(*q),
+                .map(|t| TopJson {
+                    edges: t.edges,
+                    quality: p.num(t.quality),
+                    upper_bound: p.num(t.upper_bound),
+                    certified: t.certified,
                 })
                 .collect(),
             regions: r.regions.as_ref().map(|g| RegionsJson {
@@ -279,9 +284,19 @@ impl Record for SynthReport<'_> {
             self.seconds * 1e3
         );
         if !r.top.is_empty() {
-            let _ = writeln!(o, "  best edge multisets:");
-            for (e, q) in &r.top {
-                let _ = writeln!(o, "    {:?}  Q = {}", e, f(*q));
+            let _ = writeln!(
+                o,
+                "  best distinct edge multisets (each certified over the ones not listed above it):"
+            );
+            for t in &r.top {
+                let _ = writeln!(
+                    o,
+                    "    {:?}  Q = {}  (upper bound {}{})",
+                    t.edges,
+                    f(t.quality),
+                    f(t.upper_bound),
+                    if t.certified { "" } else { ", not certified" }
+                );
             }
         }
         if let Some(g) = &r.regions {

@@ -44,7 +44,7 @@ use crate::method::wrench::Wrench;
 use crate::problem::FourthFinger;
 use crate::problem::{EdgeTorque, edge_torque};
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{BinaryHeap, HashSet};
 
 /// Slack allowed before the linear relaxation declares a box empty (the relaxation's values are
 /// face-normal lengths times distances, of order 1).
@@ -68,12 +68,26 @@ pub struct SynthProblem {
     pub corner_angle: f64,
 }
 
+/// One of the best distinct edge multisets ([`SynthResult::top`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopSet {
+    /// The four edges (sorted; an edge twice when two fingers share it).
+    pub edges: [usize; 4],
+    /// Q of the best grasp found on them.
+    pub quality: f64,
+    /// No multiset not listed before this entry has a grasp with Q above this.
+    pub upper_bound: f64,
+    /// `upper_bound − quality ≤ tol` (and the search was not capped).
+    pub certified: bool,
+}
+
 /// Search settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SynthOptions {
     /// Absolute tolerance on Q of the certificate.
     pub tol: f64,
-    /// How many edge multisets to list in [`SynthResult::top`].
+    /// How many edge multisets to list in [`SynthResult::top`]: the `K` best distinct ones,
+    /// each certified ([`TopSet`]); every entry after the first costs one more search.
     pub top: usize,
     /// Independent contact regions: every placement inside them keeps Q ≥ F · quality.
     pub regions: Option<f64>,
@@ -89,7 +103,7 @@ impl Default for SynthOptions {
     fn default() -> Self {
         SynthOptions {
             tol: 1e-9,
-            top: 5,
+            top: 1,
             regions: None,
             max_boxes: 20_000_000,
             lp_max_pivots: LP_MAX_PIVOTS,
@@ -165,9 +179,11 @@ pub struct SynthResult {
     pub edge_sets: EdgeSets,
     /// Boxes bounded.
     pub boxes: usize,
-    /// The best edge multisets the search evaluated, with the best Q found on each (best
-    /// first; a multiset's entry is its optimum only if its boxes were refined).
-    pub top: Vec<([usize; 4], f64)>,
+    /// The `top` best distinct edge multisets (best first), each with its certified optimum:
+    /// entry `k` is the best grasp found when the multisets of entries `0..k` are excluded,
+    /// with the upper bound of that search — so no multiset other than those of entries
+    /// `0..k` has a grasp above its `upper_bound`. Entry 0 is this result's own grasp.
+    pub top: Vec<TopSet>,
     /// Independent contact regions, when asked for.
     pub regions: Option<Regions>,
     /// How many relaxation LPs stopped at the pivot limit; their boxes were kept and refined,
@@ -267,6 +283,10 @@ fn sorted_placement(mut p: [(usize, f64); 4]) -> Placement {
 
 struct Search<'a> {
     edges: &'a [UEdge],
+    /// The polygon's edge index of each usable edge.
+    edge_ids: &'a [usize],
+    /// Multisets (sorted polygon edge indices) left out of this search (`top`'s later runs).
+    excluded: &'a HashSet<[usize; 4]>,
     polygon: &'a Polygon,
     /// The smallest distance between two contacts (object units; 0: none).
     separation: f64,
@@ -278,9 +298,6 @@ struct Search<'a> {
     tree: Tree,
     best_q: f64,
     best: Option<Placement>,
-    /// The best Q found on each edge multiset the search evaluated a placement of (a box
-    /// centre, a relaxation point or an ascent).
-    per_set: HashMap<[usize; 4], f64>,
     /// Multisets reached by an all-single-edge box.
     visited: HashSet<[usize; 4]>,
     /// `visited.len()`.
@@ -385,13 +402,19 @@ impl Search<'_> {
         })
     }
 
-    fn offer(&mut self, set: [usize; 4], tau: [f64; 4], q: f64) {
-        if !self.separated(&set, &tau) {
-            return;
+    /// Whether the multiset `set` (usable-edge indices) is left out of this search.
+    fn is_excluded(&self, set: &[usize; 4]) -> bool {
+        if self.excluded.is_empty() {
+            return false;
         }
-        let e = self.per_set.entry(set).or_insert(0.0);
-        if q > *e {
-            *e = q;
+        let mut s = set.map(|e| self.edge_ids[e]);
+        s.sort_unstable();
+        self.excluded.contains(&s)
+    }
+
+    fn offer(&mut self, set: [usize; 4], tau: [f64; 4], q: f64) {
+        if self.is_excluded(&set) || !self.separated(&set, &tau) {
+            return;
         }
         if q > self.best_q {
             self.best_q = q;
@@ -584,6 +607,9 @@ impl Search<'_> {
     /// that keep the separation from the other three (and the margin). A start that violates
     /// the separation is first repaired, finger by finger, to the nearest allowed position.
     fn ascend(&mut self, set: [usize; 4], mut tau: [f64; 4]) {
+        if self.is_excluded(&set) {
+            return;
+        }
         let point = |tau: &[f64; 4], j: usize| self.edges[set[j]].point(tau[j]);
         if !self.separated(&set, &tau) {
             for i in 0..4 {
@@ -701,6 +727,10 @@ impl Search<'_> {
             return;
         }
         let all_leaves = parts.iter().all(|p| self.node(p).is_leaf());
+        if all_leaves && !self.excluded.is_empty() && self.is_excluded(&self.centre(&parts).0) {
+            // A multiset left out of the problem: neither a grasp nor a bound of it counts.
+            return;
+        }
         let ub = self.bound(&parts).min(parent_ub);
         self.boxes += 1;
         let (set, tau) = self.centre(&parts);
@@ -711,8 +741,8 @@ impl Search<'_> {
         }
         let q = self.q_at(&set, &tau);
         if q > self.best_q || first_visit {
-            // (A multiset's first box is polished even when it cannot win, so that `top` lists
-            // the best Q found on each multiset examined.)
+            // (A multiset's first box is polished even when it cannot win: a good incumbent
+            // early prunes more.)
             // A new incumbent: polish it with the analytic one-finger solver, so that the bound
             // only has to come down to the true optimum, not to a sample.
             self.ascend(set, tau);
@@ -818,6 +848,52 @@ impl SynthProblem {
 /// # Errors
 /// The problem or the options are invalid ([`SynthProblem::validate`]).
 pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthResult, Error> {
+    let mut result = search_excluding(problem, opts, &HashSet::new())?;
+    // The runners-up: the same search with the multisets found so far left out, so that each
+    // entry is the certified optimum over the multisets not listed before it.
+    let entry = |r: &SynthResult| -> Option<TopSet> {
+        if !r.force_closure || r.contacts.len() != 4 {
+            return None;
+        }
+        let mut edges = [0; 4];
+        for (e, c) in edges.iter_mut().zip(&r.contacts) {
+            *e = c.edge;
+        }
+        edges.sort_unstable();
+        Some(TopSet {
+            edges,
+            quality: r.quality,
+            upper_bound: r.upper_bound,
+            certified: r.certified,
+        })
+    };
+    let mut top: Vec<TopSet> = entry(&result).into_iter().collect();
+    let mut excluded = HashSet::new();
+    let later = SynthOptions {
+        top: 1,
+        regions: None,
+        ..*opts
+    };
+    while top.len() < opts.top {
+        let Some(last) = top.last() else { break };
+        excluded.insert(last.edges);
+        let Some(next) = entry(&search_excluding(problem, &later, &excluded)?) else {
+            break;
+        };
+        top.push(next);
+    }
+    top.truncate(opts.top);
+    result.top = top;
+    Ok(result)
+}
+
+/// [`synthesize`] over the multisets not in `excluded` (sorted polygon edge indices), without
+/// its runners-up (`top` empty).
+fn search_excluding(
+    problem: &SynthProblem,
+    opts: &SynthOptions,
+    excluded: &HashSet<[usize; 4]>,
+) -> Result<SynthResult, Error> {
     problem.validate(opts)?;
     let poly = &problem.polygon;
     let corners = Corners::new(poly, problem.corner_angle);
@@ -879,6 +955,8 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
         .collect();
     let mut search = Search {
         edges: &edges,
+        edge_ids: &edge_ids,
+        excluded,
         polygon: poly,
         separation: problem.separation,
         bbox,
@@ -886,7 +964,6 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
         tree,
         best_q: 0.0,
         best: None,
-        per_set: HashMap::new(),
         visited: HashSet::new(),
         examined: 0,
         boxes: 0,
@@ -946,14 +1023,6 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
             .then(contacts[a].at.total_cmp(&contacts[b].at))
     });
     let contacts_sorted: Vec<SynthContact> = order.iter().map(|&i| contacts[i]).collect();
-    let mut top: Vec<([usize; 4], f64)> = search
-        .per_set
-        .iter()
-        .filter(|(_, q)| **q > 0.0)
-        .map(|(s, q)| (s.map(|e| edge_ids[e]), *q))
-        .collect();
-    top.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-    top.truncate(opts.top);
     let regions = match (opts.regions, best_set) {
         (Some(f), Some((set, tau))) if quality > 0.0 => {
             let r = grow_regions(&edges, &set, &tau, f * quality);
@@ -993,7 +1062,7 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
             pruned: total - examined.min(total),
         },
         boxes: search.boxes,
-        top,
+        top: Vec::new(),
         regions,
         lp_not_converged: search.lp_not_converged,
     })

@@ -164,12 +164,13 @@ fn solve_with_margin_and_separation_is_the_constrained_optimum() {
 /// bound, and the reported grasp keeps the margin and the separation.
 #[test]
 fn synth_with_margin_and_separation_is_certified_for_the_constrained_problem() {
-    // The synthesis takes milliseconds (release); the cost is the brute force, C(m, 4) oracle
-    // evaluations for m grid points. Debug builds (the CI's `cargo test`): 4 instances of at
-    // most 5 edges, 4 positions per edge (≤ 4,845 subsets each); release: 40, up to 6 edges, 9.
-    let debug = cfg!(debug_assertions);
-    let instances = if debug { 4 } else { 40 };
-    let per_edge = if debug { 4 } else { 9 };
+    // Debug builds (the CI's `cargo test`): 8 instances of 3 to 5 edges, 3 positions per edge
+    // (≤ 1,365 subsets each); release: 40 instances of 3 to 6 edges, 9 positions per edge. (A
+    // hexagon with a binding separation of 0.3 × its diameter, seed 3, takes 28 s in release —
+    // a slow case of the search, see docs/performance.md — and 6 minutes in debug.)
+    let debug = cfg!(debug_assertions) || std::env::var_os("GRASP4_DEBUG_SIZE").is_some();
+    let instances = if debug { 8 } else { 40 };
+    let per_edge = if debug { 3 } else { 9 };
     let mut binding = 0;
     for seed in 0..instances as u64 {
         let mut rng = Rng::new(seed ^ 0x5E_9A);
@@ -265,7 +266,7 @@ fn synth_with_margin_and_separation_is_certified_for_the_constrained_problem() {
         }
     }
     assert!(
-        binding >= if cfg!(debug_assertions) { 1 } else { 2 },
+        binding >= if debug { 1 } else { 2 },
         "the separation bound too rarely: {binding}"
     );
 }
@@ -359,4 +360,110 @@ fn default_fingers_do_not_share_a_point_or_sit_on_a_corner() {
             assert!(min_pair < 1e-9, "point fingers share a vertex: {min_pair}");
         }
     }
+}
+
+/// `synth --top K` lists the K best *distinct* edge multisets, each certified: no multiset not
+/// listed before entry k has a grid placement above entry k's Q (+ tol), and every entry is a
+/// different multiset, best first. The grid and Q are this file's brute force
+/// (`oracle::quality`), independent of the search.
+#[test]
+fn top_k_lists_the_best_distinct_multisets_each_certified() {
+    let instances = if cfg!(debug_assertions) { 4 } else { 16 };
+    let per_edge = 5;
+    let k_top = 4;
+    let mut checked = 0;
+    for seed in 0..instances as u64 {
+        let n = 3 + (seed % 3) as usize;
+        let v = random_polygon(seed + 4200, n, seed % 2 == 0);
+        let Ok(poly) = Polygon::new(v.clone()) else {
+            continue;
+        };
+        let lambda = poly.radius_of_gyration();
+        let center = poly.centroid();
+        let problem = SynthProblem {
+            polygon: poly.clone(),
+            lambda,
+            center,
+            margin: 0.0,
+            separation: 0.0,
+            corner_angle: ANGLE.to_radians(),
+        };
+        let opts = SynthOptions {
+            top: k_top,
+            ..SynthOptions::default()
+        };
+        let Ok(r) = synthesize(&problem, &opts) else {
+            continue;
+        };
+        if !r.force_closure {
+            continue;
+        }
+        assert!(!r.top.is_empty(), "seed {seed}");
+        assert_eq!(
+            r.top[0].quality, r.quality,
+            "seed {seed}: entry 0 is the result"
+        );
+        // The best grid Q of every multiset of edges.
+        let mut grid_best: std::collections::HashMap<[usize; 4], f64> = Default::default();
+        let pts: Vec<(usize, f64)> = (0..n)
+            .flat_map(|e| (0..per_edge).map(move |k| (e, (k as f64 + 0.5) / per_edge as f64)))
+            .collect();
+        let m = pts.len();
+        for a in 0..m {
+            for b in a..m {
+                for c in b..m {
+                    for d in c..m {
+                        let w: Vec<(f64, f64)> = [a, b, c, d]
+                            .iter()
+                            .map(|&x| wrench(&poly, pts[x].0, pts[x].1, center, lambda))
+                            .collect();
+                        let q = oracle::quality(&w);
+                        let mut set = [pts[a].0, pts[b].0, pts[c].0, pts[d].0];
+                        set.sort_unstable();
+                        let e = grid_best.entry(set).or_insert(0.0);
+                        *e = e.max(q);
+                    }
+                }
+            }
+        }
+        for (k, t) in r.top.iter().enumerate() {
+            assert!(t.certified, "seed {seed}: entry {k} not certified");
+            assert!(t.quality <= t.upper_bound + 1e-12, "seed {seed}: entry {k}");
+            let listed = &r.top[..k];
+            assert!(
+                listed.iter().all(|u| u.edges != t.edges),
+                "seed {seed}: entry {k} repeats a multiset"
+            );
+            if k > 0 {
+                assert!(
+                    t.quality <= r.top[k - 1].quality + 1e-9,
+                    "seed {seed}: order"
+                );
+            }
+            for (set, &q) in &grid_best {
+                if listed.iter().any(|u| u.edges == *set) {
+                    continue;
+                }
+                assert!(
+                    q <= t.quality + opts.tol + 1e-9,
+                    "seed {seed}: multiset {set:?} has a grid grasp of Q {q} above entry {k} \
+                     ({:?}, Q {})",
+                    t.edges,
+                    t.quality
+                );
+            }
+            checked += 1;
+        }
+        // Fewer than K entries only when no other multiset has a grasp.
+        if r.top.len() < k_top {
+            for (set, &q) in &grid_best {
+                assert!(
+                    q <= 1e-9 || r.top.iter().any(|u| u.edges == *set),
+                    "seed {seed}: {set:?} has Q {q} but the list stopped at {}",
+                    r.top.len()
+                );
+            }
+        }
+    }
+    assert!(checked >= instances, "only {checked} entries checked");
 }
