@@ -449,10 +449,16 @@ impl Search<'_> {
     /// which on single edges are exactly the segment ends, so that on an all-single-edge box
     /// this is `box_upper_bound`.
     fn bound(&self, parts: &[Part; 4]) -> f64 {
+        self.bound_and_direction(parts).0
+    }
+
+    /// [`Search::bound`] and the direction u whose support achieved it (B2′), or `None` when
+    /// Lemma 1 over the arcs (B1′) is the smaller (or no candidate direction exists).
+    fn bound_and_direction(&self, parts: &[Part; 4]) -> (f64, Option<[f64; 3]>) {
         let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
         let lemma1 = arcs_force_bound(&arcs);
         if lemma1 <= 0.0 {
-            return 0.0;
+            return (0.0, None);
         }
         let nodes: [&Node; 4] = std::array::from_fn(|i| self.node(&parts[i]));
         let mut pts = [[0.0f64; 3]; 8];
@@ -466,60 +472,97 @@ impl Search<'_> {
                 pts[2 * i + 1] = nodes[i].samples[1];
             }
         }
-        let support = |u: [f64; 3]| -> f64 {
-            let mut h = f64::NEG_INFINITY;
-            for i in 0..4 {
-                let v = if nodes[i].is_leaf() {
-                    let t = (u[2] * parts[i].iv.min).max(u[2] * parts[i].iv.max);
-                    arcs[i].support(u[0], u[1]) + t
-                } else {
-                    nodes[i].support(u)
-                };
-                h = h.max(v);
+        // h_i(u): the exact support of finger i's set (B2′).
+        let support = |i: usize, u: [f64; 3]| -> f64 {
+            if nodes[i].is_leaf() {
+                let t = (u[2] * parts[i].iv.min).max(u[2] * parts[i].iv.max);
+                arcs[i].support(u[0], u[1]) + t
+            } else {
+                nodes[i].support(u)
             }
-            h
         };
         // The candidate directions: triple normals of the 8 points, ranked by their support
         // over those points; the exact enclosing support is evaluated for the best few only
         // (any direction gives a bound; on single edges the 8 points are the whole set, and the
         // best candidate gives B2 exactly).
+        //
+        // The differences `pts[b] − pts[a]` and their norms are computed once per pair (the
+        // same numbers the triple loop used to recompute), and a normal and its opposite are
+        // ranked from one pass over the points: `(−u)·p = −(u·p)` exactly in floating point
+        // (negation is exact and rounding is symmetric), so the support of −u over the points
+        // is `−min_p u·p`.
         const KEEP: usize = 6;
-        let mut cand: [([f64; 3], f64); KEEP] = [([0.0; 3], f64::INFINITY); KEEP];
+        let mut diff = [[[0.0f64; 3]; 8]; 8];
+        let mut dnorm = [[0.0f64; 8]; 8];
         for a in 0..8 {
             for b in a + 1..8 {
-                let ab = sub3(pts[b], pts[a]);
+                diff[a][b] = sub3(pts[b], pts[a]);
+                dnorm[a][b] = norm3(diff[a][b]);
+            }
+        }
+        let mut cand: [([f64; 3], f64); KEEP] = [([0.0; 3], f64::INFINITY); KEEP];
+        let insert = |cand: &mut [([f64; 3], f64); KEEP], u: [f64; 3], h: f64| {
+            if h < cand[KEEP - 1].1 {
+                let mut k = KEEP - 1;
+                while k > 0 && cand[k - 1].1 > h {
+                    cand[k] = cand[k - 1];
+                    k -= 1;
+                }
+                cand[k] = (u, h);
+            }
+        };
+        for a in 0..8 {
+            for b in a + 1..8 {
+                let ab = diff[a][b];
                 for c in b + 1..8 {
-                    let ac = sub3(pts[c], pts[a]);
+                    let ac = diff[a][c];
                     let nrm = cross3(ab, ac);
                     let len = norm3(nrm);
-                    if len <= 1e-14 * norm3(ab) * norm3(ac) || len == 0.0 {
+                    if len <= 1e-14 * dnorm[a][b] * dnorm[a][c] || len == 0.0 {
                         continue;
                     }
-                    for sg in [1.0, -1.0] {
-                        let u = [sg * nrm[0] / len, sg * nrm[1] / len, sg * nrm[2] / len];
-                        let h = pts
-                            .iter()
-                            .map(|p| u[0] * p[0] + u[1] * p[1] + u[2] * p[2])
-                            .fold(f64::NEG_INFINITY, f64::max);
-                        if h < cand[KEEP - 1].1 {
-                            let mut k = KEEP - 1;
-                            while k > 0 && cand[k - 1].1 > h {
-                                cand[k] = cand[k - 1];
-                                k -= 1;
-                            }
-                            cand[k] = (u, h);
+                    let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
+                    // A sign whose running support already reaches the last kept value cannot
+                    // be kept (its support over all 8 points is at least that): its pass stops.
+                    let worst = cand[KEEP - 1].1;
+                    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
+                    for p in &pts {
+                        let v = u[0] * p[0] + u[1] * p[1] + u[2] * p[2];
+                        hi = hi.max(v);
+                        lo = lo.min(v);
+                        if hi >= worst && -lo >= worst {
+                            break;
                         }
+                    }
+                    if hi < worst {
+                        insert(&mut cand, u, hi);
+                    }
+                    if -lo < worst {
+                        insert(&mut cand, [-u[0], -u[1], -u[2]], -lo);
                     }
                 }
             }
         }
+        // min over the candidates of max_i h_i(u): a candidate's maximum over the fingers is
+        // abandoned as soon as it reaches the smallest value so far (it cannot lower it).
         let mut best = lemma1;
+        let mut best_u = None;
         for (u, h) in cand {
             if h.is_finite() {
-                best = best.min(support(u));
+                let mut m = f64::NEG_INFINITY;
+                for i in 0..4 {
+                    m = m.max(support(i, u));
+                    if m >= best {
+                        break;
+                    }
+                }
+                if m < best {
+                    best = m;
+                    best_u = Some(u);
+                }
             }
         }
-        best.max(0.0)
+        (best.max(0.0), best_u)
     }
 
     /// The box's centre placement: on a single edge the middle of its interval, on a run the

@@ -49,11 +49,19 @@ impl Arc {
     /// of `|u|` (the cosine is flat at its maximum).
     #[inline]
     pub fn support(&self, ux: f64, uy: f64) -> f64 {
+        if self.width == 0.0 {
+            return self.a[0] * ux + self.a[1] * uy;
+        }
+        self.support_with_norm(ux, uy, (ux * ux + uy * uy).sqrt())
+    }
+
+    /// [`Arc::support`] given `norm = (ux² + uy²).sqrt()` (computed once by the caller).
+    #[inline]
+    pub fn support_with_norm(&self, ux: f64, uy: f64, norm: f64) -> f64 {
         let at_a = self.a[0] * ux + self.a[1] * uy;
         if self.width == 0.0 {
             return at_a;
         }
-        let norm = (ux * ux + uy * uy).sqrt();
         if self.width >= TAU {
             return norm;
         }
@@ -89,6 +97,10 @@ pub(super) struct Node {
     pub shear: f64,
     /// The range of `τ' = τ − b (α − c)` over the run's segment ends.
     pub sheared: Interval,
+    /// c, the arc's middle `start + width/2` (unwrapped).
+    pub centre: f64,
+    /// `start − c` and `start + width − c`: the arc's ends relative to c.
+    pub end_offsets: [f64; 2],
     /// Two sample wrenches of the run (its first and last edges at their middles), from which
     /// the bound takes candidate directions.
     pub samples: [[f64; 3]; 2],
@@ -101,30 +113,35 @@ impl Node {
     /// where the maximum over the arc is at an end or where `sin(α − φ) = u_z b / r` with
     /// `cos(α − φ) > 0` (the function's local maxima).
     pub fn support(&self, u: [f64; 3]) -> f64 {
-        let t = (u[2] * self.sheared.min).max(u[2] * self.sheared.max);
+        let r2 = u[0] * u[0] + u[1] * u[1];
+        let r = r2.sqrt();
         // The plain prism arc × tau contains the run too: the smaller support is still a bound.
-        let plain = self.arc.support(u[0], u[1]) + (u[2] * self.tau.min).max(u[2] * self.tau.max);
+        let plain = self.arc.support_with_norm(u[0], u[1], r)
+            + (u[2] * self.tau.min).max(u[2] * self.tau.max);
         if self.shear == 0.0 {
             return plain;
         }
+        let t = (u[2] * self.sheared.min).max(u[2] * self.sheared.max);
         // (A shear is only set on arcs narrower than π.)
-        let (a0, a1) = (self.arc.start, self.arc.start + self.arc.width);
-        let c = self.arc.start + 0.5 * self.arc.width;
         let k = u[2] * self.shear;
         let (ea, eb) = (self.arc.a, self.arc.b);
-        let mut best = (u[0] * ea[0] + u[1] * ea[1] + k * (a0 - c))
-            .max(u[0] * eb[0] + u[1] * eb[1] + k * (a1 - c));
-        let r2 = u[0] * u[0] + u[1] * u[1];
+        let ends = (u[0] * ea[0] + u[1] * ea[1] + k * self.end_offsets[0])
+            .max(u[0] * eb[0] + u[1] * eb[1] + k * self.end_offsets[1]);
+        if ends + t >= plain {
+            // The stationary value can only raise the maximum over the arc, and rounding is
+            // monotone: the answer is `plain` whatever it is.
+            return plain;
+        }
+        let mut best = ends;
         if r2 > k * k {
             // The stationary direction d = u_xy/r turned by β, sin β = k/r, cos β > 0; the
             // value there is r cos β + k (α_d − c).
-            let r = r2.sqrt();
             let (sb, cb) = (k / r, (r2 - k * k).sqrt() / r);
             let d = [(cb * u[0] - sb * u[1]) / r, (sb * u[0] + cb * u[1]) / r];
             let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
             if cross(ea, d) >= 0.0 && cross(d, eb) >= 0.0 {
                 let off = cross(ea, d).atan2(ea[0] * d[0] + ea[1] * d[1]);
-                best = best.max(r * cb + k * (a0 + off - c));
+                best = best.max(r * cb + k * (self.arc.start + off - self.centre));
             }
         }
         (best + t).min(plain)
@@ -191,6 +208,8 @@ impl Tree {
                 tau: ranges[lo],
                 shear: 0.0,
                 sheared: ranges[lo],
+                centre: alphas[lo],
+                end_offsets: [0.0; 2],
                 samples: [[0.0; 3]; 2],
             });
             return id as u32;
@@ -204,6 +223,8 @@ impl Tree {
             tau: ranges[lo],
             shear: 0.0,
             sheared: ranges[lo],
+            centre: 0.0,
+            end_offsets: [0.0; 2],
             samples: [[0.0; 3]; 2],
         });
         let mid = lo + (hi - lo) / 2;
@@ -237,6 +258,10 @@ impl Tree {
         node.tau = Interval::new(tl.min.min(tr.min), tl.max.max(tr.max));
         node.shear = shear;
         node.sheared = Interval::new(smin, smax);
+        // The same expressions the support function evaluated per call.
+        let (a0, a1) = (node.arc.start, node.arc.start + node.arc.width);
+        node.centre = node.arc.start + 0.5 * node.arc.width;
+        node.end_offsets = [a0 - node.centre, a1 - node.centre];
         node.samples = [lo, hi].map(|j| [alphas[j].cos(), alphas[j].sin(), mid_tau(j)]);
         id as u32
     }
