@@ -249,10 +249,12 @@ struct Part {
 }
 
 #[derive(Debug, Clone, Copy)]
+/// A queued box: its bound, its insertion number and where its parts are stored
+/// ([`Search::store`]; the heap moves these 24 bytes, not the 96 of the parts).
 struct BoxNode {
     ub: f64,
     seq: u64,
-    parts: [Part; 4],
+    slot: u32,
 }
 
 impl PartialEq for BoxNode {
@@ -307,6 +309,9 @@ struct Search<'a> {
     dropped_bound: f64,
     /// Boxes still to split, best bound first.
     heap: BinaryHeap<BoxNode>,
+    /// The parts of the queued boxes, by slot; `free` lists the slots of popped boxes.
+    store: Vec<[Part; 4]>,
+    free: Vec<u32>,
     /// Insertion counter (ties in the heap go to the earlier box).
     seq: u64,
     /// The relaxation LP's pivot limit.
@@ -500,6 +505,9 @@ impl Search<'_> {
                 dnorm[a][b] = norm3(diff[a][b]);
             }
         }
+        let px: [f64; 8] = std::array::from_fn(|k| pts[k][0]);
+        let py: [f64; 8] = std::array::from_fn(|k| pts[k][1]);
+        let pz: [f64; 8] = std::array::from_fn(|k| pts[k][2]);
         let mut cand: [([f64; 3], f64); KEEP] = [([0.0; 3], f64::INFINITY); KEEP];
         let insert = |cand: &mut [([f64; 3], f64); KEEP], u: [f64; 3], h: f64| {
             if h < cand[KEEP - 1].1 {
@@ -522,37 +530,37 @@ impl Search<'_> {
                         continue;
                     }
                     let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
-                    // A sign whose running support already reaches the last kept value cannot
-                    // be kept (its support over all 8 points is at least that): its pass stops.
-                    let worst = cand[KEEP - 1].1;
-                    let (mut hi, mut lo) = (f64::NEG_INFINITY, f64::INFINITY);
-                    for p in &pts {
-                        let v = u[0] * p[0] + u[1] * p[1] + u[2] * p[2];
-                        hi = hi.max(v);
-                        lo = lo.min(v);
-                        if hi >= worst && -lo >= worst {
-                            break;
-                        }
+                    // The 8 dot products in one straight pass over the coordinates (the same
+                    // sums, in the same order, as `u·p`), reduced by comparisons.
+                    let mut v = [0.0f64; 8];
+                    for k in 0..8 {
+                        v[k] = u[0] * px[k] + u[1] * py[k] + u[2] * pz[k];
                     }
-                    if hi < worst {
-                        insert(&mut cand, u, hi);
+                    let (mut hi, mut lo) = (v[0], v[0]);
+                    for &x in &v[1..] {
+                        hi = if x > hi { x } else { hi };
+                        lo = if x < lo { x } else { lo };
                     }
-                    if -lo < worst {
-                        insert(&mut cand, [-u[0], -u[1], -u[2]], -lo);
-                    }
+                    insert(&mut cand, u, hi);
+                    insert(&mut cand, [-u[0], -u[1], -u[2]], -lo);
                 }
             }
         }
         // min over the candidates of max_i h_i(u): a candidate's maximum over the fingers is
         // abandoned as soon as it reaches the smallest value so far (it cannot lower it).
+        // The fingers are visited from the one that ended the previous candidate's pass (the
+        // maximum does not depend on the order).
         let mut best = lemma1;
         let mut best_u = None;
+        let mut start = 0;
         for (u, h) in cand {
             if h.is_finite() {
                 let mut m = f64::NEG_INFINITY;
-                for i in 0..4 {
+                for j in 0..4 {
+                    let i = (start + j) & 3;
                     m = m.max(support(i, u));
                     if m >= best {
+                        start = i;
                         break;
                     }
                 }
@@ -600,12 +608,29 @@ impl Search<'_> {
                 return;
             }
         }
+        let slot = match self.free.pop() {
+            Some(k) => {
+                self.store[k as usize] = parts;
+                k
+            }
+            None => {
+                self.store.push(parts);
+                (self.store.len() - 1) as u32
+            }
+        };
         self.heap.push(BoxNode {
             ub,
             seq: self.seq,
-            parts,
+            slot,
         });
         self.seq += 1;
+    }
+
+    /// The queued box with the largest bound (earliest on ties): its bound and parts.
+    fn pop(&mut self) -> Option<(f64, [Part; 4])> {
+        let b = self.heap.pop()?;
+        self.free.push(b.slot);
+        Some((b.ub, self.store[b.slot as usize]))
     }
 
     /// Whether the box may still hold a grasp with Q > best + tol, by the second-order tight
@@ -1012,6 +1037,8 @@ fn search_excluding(
         boxes: 0,
         dropped_bound: 0.0,
         heap: BinaryHeap::new(),
+        store: Vec::new(),
+        free: Vec::new(),
         seq: 0,
         lp_max_pivots: opts.lp_max_pivots,
         lp_not_converged: 0,
@@ -1033,9 +1060,11 @@ fn search_excluding(
             capped = true;
             break;
         }
-        let Some(node) = search.heap.pop() else { break };
-        for child in search.split(&node.parts) {
-            search.consider(child, node.ub, tol);
+        let Some((ub, parts)) = search.pop() else {
+            break;
+        };
+        for child in search.split(&parts) {
+            search.consider(child, ub, tol);
         }
     }
     let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);

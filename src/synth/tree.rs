@@ -24,6 +24,8 @@ pub(super) struct Arc {
     pub b: [f64; 2],
     /// The unit vector at the arc's middle.
     pub mid: [f64; 2],
+    /// `start.rem_euclid(2π)`, the start in [0, 2π) ([`arcs_force_bound`]).
+    pub start_mod: f64,
 }
 
 impl Arc {
@@ -36,6 +38,7 @@ impl Arc {
             a: [start.cos(), start.sin()],
             b: [end.cos(), end.sin()],
             mid: [m.cos(), m.sin()],
+            start_mod: start.rem_euclid(TAU),
         }
     }
 
@@ -272,7 +275,7 @@ impl Tree {
 /// `cos(g/2)` for the widest angular gap g the arcs leave uncovered (0 when g ≥ π: the forces
 /// cannot positively span the plane).
 pub(super) fn arcs_force_bound(arcs: &[Arc; 4]) -> f64 {
-    let mut iv: [(f64, f64); 4] = arcs.map(|a| (a.start.rem_euclid(TAU), a.width));
+    let mut iv: [(f64, f64); 4] = arcs.map(|a| (a.start_mod, a.width));
     if iv.iter().any(|&(_, w)| w >= TAU) {
         return 1.0;
     }
