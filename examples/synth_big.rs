@@ -1,9 +1,11 @@
 //! `grasp4 synth` on large outlines: flattened cams, gears, stars and filleted rectangles of
 //! 100, 1,000 and 10,000 edges (no two edges collinear), certified to tol 1e-9.
 //!
-//! `cargo run --release --example synth_big [-- RUNS [EDGES...]]` prints the table of
-//! docs/performance.md (median of RUNS seeded outlines per kind and size; default 3 runs of
-//! 100, 1000 and 10000 edges).
+//! `cargo run --release --example synth_big [-- RUNS [EDGES...] [--default-fingers]]` prints the
+//! table of docs/performance.md (median of RUNS seeded outlines per kind and size; default 3
+//! runs of 100, 1000 and 10000 edges). The outlines have point fingers (margin 0, separation
+//! 0); `--default-fingers` gives them the library's default finger size instead (margin 2 %,
+//! separation 5 % of the diameter).
 
 use grasp4::synth::{SynthOptions, synthesize};
 use std::time::Instant;
@@ -12,17 +14,22 @@ use std::time::Instant;
 mod common;
 
 fn main() {
-    let runs: usize = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(3);
-    let mut sizes: Vec<usize> = std::env::args()
-        .skip(2)
-        .filter_map(|s| s.parse().ok())
-        .collect();
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let fingers = args.iter().any(|a| a == "--default-fingers");
+    let nums: Vec<usize> = args.iter().filter_map(|s| s.parse().ok()).collect();
+    let runs: usize = nums.first().copied().unwrap_or(3);
+    let mut sizes: Vec<usize> = nums.iter().skip(1).copied().collect();
     if sizes.is_empty() {
         sizes = vec![100, 1000, 10000];
     }
+    println!(
+        "{}",
+        if fingers {
+            "default finger size (margin 2 %, separation 5 % of the diameter)"
+        } else {
+            "point fingers (margin 0, separation 0)"
+        }
+    );
     println!(
         "| outline | edges | runs | median time (s) | max time (s) | median boxes | Q (first run) | certified |"
     );
@@ -33,7 +40,10 @@ fn main() {
             let mut certified = 0;
             let mut q0 = 0.0;
             for run in 0..runs {
-                let p = common::outline(kind, n, 0xB16_0000 + run as u64);
+                let mut p = common::outline(kind, n, 0xB16_0000 + run as u64);
+                if fingers {
+                    p = common::with_default_fingers(p);
+                }
                 let t = Instant::now();
                 let r = synthesize(&p, &SynthOptions::default()).expect("valid problem");
                 times.push(t.elapsed().as_secs_f64());

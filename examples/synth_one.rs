@@ -1,5 +1,6 @@
-//! One large outline, for profiling: `cargo run --release --example synth_one -- KIND EDGES [TOL]`
-//! (KIND: cam, gear, star, fillet); prints the result's figures and the time.
+//! One large outline, for profiling: `cargo run --release --example synth_one -- KIND EDGES [TOL]
+//! [--default-fingers]` (KIND: cam, gear, star, fillet; point fingers unless
+//! `--default-fingers`); prints the result's figures and the time.
 
 use grasp4::synth::{SynthOptions, synthesize};
 use std::time::Instant;
@@ -8,11 +9,16 @@ use std::time::Instant;
 mod common;
 
 fn main() {
-    let a: Vec<String> = std::env::args().collect();
+    let mut a: Vec<String> = std::env::args().collect();
+    let fingers = a.iter().any(|s| s == "--default-fingers");
+    a.retain(|s| s != "--default-fingers");
     let kind = a.get(1).map(String::as_str).unwrap_or("cam");
     let n: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let tol: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(1e-9);
-    let p = common::outline(kind, n, 0xB16_0000);
+    let mut p = common::outline(kind, n, 0xB16_0000);
+    if fingers {
+        p = common::with_default_fingers(p);
+    }
     let t = Instant::now();
     let r = synthesize(
         &p,

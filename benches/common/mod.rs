@@ -82,6 +82,16 @@ pub fn outline(kind: &str, n: usize, seed: u64) -> SynthProblem {
     }
 }
 
+/// The same problem with the library's default finger size (`FingerSize::relative`: margin 2 %
+/// and separation 5 % of the part's diameter, corner angle 20°) instead of point fingers.
+pub fn with_default_fingers(mut p: SynthProblem) -> SynthProblem {
+    let f = grasp4::FingerSize::relative(&p.polygon);
+    p.margin = f.margin;
+    p.separation = f.separation;
+    p.corner_angle = f.corner_angle;
+    p
+}
+
 /// A 2 × 1 rounded rectangle with n vertices: corner quarter circles of radius 0.25, sides
 /// replaced by circular arcs of sagitta 0.01 (so no two edges are collinear).
 fn fillet(n: usize) -> Vec<[f64; 2]> {
