@@ -394,8 +394,21 @@ impl Search<'_> {
             }
         };
         let c: [([[f64; 2]; 4], usize); 4] = std::array::from_fn(|i| corners(&parts[i]));
+        // A cheap certain "no": a squared distance above s² by far more than its rounding
+        // (≤ 3 ulps, and `hypot` is within 1 ulp) means that pair's `hypot` is ≥ s, so the
+        // exact test below would answer "separable" for it — without calling `hypot`.
+        let s2 = self.separation * self.separation * (1.0 + 1e-10);
         (0..4).any(|i| {
             (i + 1..4).any(|j| {
+                let surely_far = c[i].0[..c[i].1].iter().any(|a| {
+                    c[j].0[..c[j].1].iter().any(|b| {
+                        let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+                        dx * dx + dy * dy > s2
+                    })
+                });
+                if surely_far {
+                    return false;
+                }
                 let mut far = 0.0f64;
                 for a in &c[i].0[..c[i].1] {
                     for b in &c[j].0[..c[j].1] {
