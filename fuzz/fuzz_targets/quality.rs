@@ -2,8 +2,8 @@
 //! at most Q_f (Lemma 1); with force closure the reported face lies at distance Q along the
 //! reported normal and no wrench is beyond that plane (Q is the smallest facet distance).
 #![no_main]
-use grasp4::method::quality::quality;
 use grasp4::Wrench;
+use grasp4::method::quality::quality;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|w: Vec<(f64, f64)>| {
@@ -22,7 +22,10 @@ fuzz_target!(|w: Vec<(f64, f64)>| {
         for x in &w {
             let p = x.vector();
             let d = u[0] * p[0] + u[1] * p[1] + u[2] * p[2];
-            assert!(d <= r.quality + 1e-9 * size, "a wrench beyond the binding plane: {r:?}");
+            assert!(
+                d <= r.quality + 1e-9 * size,
+                "a wrench beyond the binding plane: {r:?}"
+            );
         }
         assert!(r.face.len() >= 3);
     }

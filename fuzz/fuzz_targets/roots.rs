@@ -11,7 +11,11 @@ fuzz_target!(|c: ([f64; 5], f64, f64)| {
     }
     let (lo, hi) = (a.min(b), a.max(b));
     let r = real_roots_in(&c, lo, hi);
-    let size: f64 = c.iter().map(|x| x.abs()).sum::<f64>().max(f64::MIN_POSITIVE);
+    let size: f64 = c
+        .iter()
+        .map(|x| x.abs())
+        .sum::<f64>()
+        .max(f64::MIN_POSITIVE);
     for x in r.iter() {
         assert!(x >= lo && x <= hi, "{x} outside [{lo}, {hi}]");
         let s = 1.0 + x.abs();

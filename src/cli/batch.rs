@@ -10,6 +10,7 @@
 //! the input.
 
 use crate::cli::input::InputFormat;
+use crate::cli::lines;
 use crate::cli::output::{self, Format};
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -106,6 +107,8 @@ pub struct Settings {
     pub relative_to: Option<PathBuf>,
     /// The CSV header to write first (none after `--skip N` or when resuming a CSV output).
     pub header: Option<&'static str>,
+    /// The longest line of `--lines` ([`super::lines::MAX_LINE_BYTES`]).
+    pub max_line: usize,
 }
 
 impl Settings {
@@ -921,36 +924,48 @@ fn clone_err(e: &anyhow::Error) -> anyhow::Error {
     anyhow::anyhow!("{e:#}")
 }
 
-/// A chunk of JSON Lines: the bytes, and each non-blank line's range and number.
+/// A chunk of JSON Lines: the bytes, and each non-blank line's range and number (a line over
+/// the length limit: its length instead of bytes, in `too_long`).
 struct Chunk {
     buf: Vec<u8>,
     lines: Vec<(usize, usize, u64)>,
+    /// The lines over the limit: (number, length), in order among `lines` (an empty range).
+    too_long: Vec<(u64, u64)>,
+    /// The bytes read for this chunk, skipped lines included.
+    consumed: u64,
 }
 
 /// Reads up to a chunk of lines; blank lines are skipped but counted, and so are the first
-/// `*skip` inputs (`--skip`), which are dropped. False at the end.
+/// `*skip` inputs (`--skip`), which are dropped. A line longer than `max_line` bytes is not
+/// kept (an empty range, its length in `chunk.too_long`). False at the end.
 fn read_chunk(
     r: &mut impl BufRead,
     chunk: &mut Chunk,
     line_no: &mut u64,
     skip: &mut u64,
+    max_line: usize,
 ) -> Result<bool> {
     chunk.buf.clear();
     chunk.lines.clear();
+    chunk.too_long.clear();
+    chunk.consumed = 0;
     let mut any = false;
     while chunk.lines.len() < LINES_PER_CHUNK && chunk.buf.len() < BYTES_PER_CHUNK {
         let start = chunk.buf.len();
-        let n = r.read_until(b'\n', &mut chunk.buf).context("cannot read")?;
-        if n == 0 {
-            break;
-        }
+        let read = lines::read_line(r, &mut chunk.buf, max_line).context("cannot read")?;
+        let too_long = match read {
+            lines::Line::End => break,
+            lines::Line::Read => None,
+            lines::Line::TooLong(n) => Some(n),
+        };
         any = true;
         *line_no += 1;
+        chunk.consumed += too_long.map_or((chunk.buf.len() - start) as u64, |n| n + 1);
         let mut end = chunk.buf.len();
         while end > start && matches!(chunk.buf[end - 1], b'\n' | b'\r') {
             end -= 1;
         }
-        if chunk.buf[start..end].iter().all(u8::is_ascii_whitespace) {
+        if too_long.is_none() && chunk.buf[start..end].iter().all(u8::is_ascii_whitespace) {
             chunk.buf.truncate(start);
             continue;
         }
@@ -960,6 +975,9 @@ fn read_chunk(
             continue;
         }
         chunk.lines.push((start, end, *line_no));
+        if let Some(n) = too_long {
+            chunk.too_long.push((*line_no, n));
+        }
     }
     Ok(any)
 }
@@ -968,6 +986,13 @@ fn read_chunk(
 /// stop request each task ends before its next line (its buffer is marked `cut`).
 fn solve_chunk<T: Task>(task: &T, settings: &Settings, label: &str, chunk: &Chunk) -> Vec<Done> {
     let buf = &chunk.buf;
+    let too_long = |n: u64| {
+        chunk
+            .too_long
+            .binary_search_by_key(&n, |&(k, _)| k)
+            .ok()
+            .map(|i| chunk.too_long[i].1)
+    };
     chunk
         .lines
         .par_chunks(PER_TASK)
@@ -978,9 +1003,15 @@ fn solve_chunk<T: Task>(task: &T, settings: &Settings, label: &str, chunk: &Chun
                     d.cut = true;
                     break;
                 }
-                let text = std::str::from_utf8(&buf[s..e])
-                    .map(|t| (t, InputFormat::Json))
-                    .map_err(|_| anyhow::anyhow!("the line is not valid UTF-8"));
+                let text = match too_long(n) {
+                    Some(len) => Err(anyhow::anyhow!(
+                        "{}",
+                        lines::too_long_message(len, settings.max_line)
+                    )),
+                    None => std::str::from_utf8(&buf[s..e])
+                        .map(|t| (t, InputFormat::Json))
+                        .map_err(|_| anyhow::anyhow!("the line is not valid UTF-8")),
+                };
                 let r = run_one(task, settings, true, label, Some(n), text, &mut d.out);
                 d.push(r, Who::Line(n));
             }
@@ -1013,26 +1044,26 @@ pub fn run_lines<T: Task>(
     let pool = pool(settings.jobs)?;
     let mut progress = Progress::new(size, true, settings.quiet);
     let mut counts = Counts::default();
-    let mut chunk = Chunk {
+    let new_chunk = || Chunk {
         buf: Vec::with_capacity(BYTES_PER_CHUNK / 4),
         lines: Vec::with_capacity(LINES_PER_CHUNK),
+        too_long: Vec::new(),
+        consumed: 0,
     };
-    let mut next = Chunk {
-        buf: Vec::with_capacity(BYTES_PER_CHUNK / 4),
-        lines: Vec::with_capacity(LINES_PER_CHUNK),
-    };
+    let (mut chunk, mut next) = (new_chunk(), new_chunk());
+    let max_line = settings.max_line;
     let mut line_no = 0u64;
     let mut skip = settings.skip;
     let mut consumed = 0u64;
     let read_error = |e: anyhow::Error| e.context(format!("{label}: cannot read"));
-    let mut more =
-        read_chunk(&mut reader, &mut chunk, &mut line_no, &mut skip).map_err(read_error)?;
+    let mut more = read_chunk(&mut reader, &mut chunk, &mut line_no, &mut skip, max_line)
+        .map_err(read_error)?;
     let mut pending: Option<Vec<Done>> = None;
     let mut stop: Option<Stop> = write_header(settings, out);
     // A pipeline of three stages: while the workers solve chunk k, this thread writes the
     // results of chunk k - 1 and reads chunk k + 1.
     while more && stop.is_none() {
-        consumed += chunk.buf.len() as u64;
+        consumed += chunk.consumed;
         let mut solved: Option<Vec<Done>> = None;
         let mut io: Result<bool> = Ok(false);
         pool.in_place_scope(|scope| {
@@ -1059,7 +1090,8 @@ pub fn run_lines<T: Task>(
                     // The chunk being solved is written (up to where it was cut), no more.
                     return Ok(false);
                 }
-                read_chunk(&mut reader, &mut next, &mut line_no, &mut skip).map_err(read_error)
+                read_chunk(&mut reader, &mut next, &mut line_no, &mut skip, max_line)
+                    .map_err(read_error)
             })();
         });
         more = io?;

@@ -7,6 +7,7 @@
 pub mod batch;
 pub mod drawing;
 pub mod input;
+pub mod lines;
 pub mod output;
 pub mod position;
 pub mod resume;
@@ -541,6 +542,18 @@ fn stdout_raw() -> Result<Box<dyn Write>> {
     }
 }
 
+/// The line-length limit of `--lines`: [`lines::MAX_LINE_BYTES`], or (for the tests, which
+/// cannot write a 64 MiB line in a debug build's time) the undocumented environment variable
+/// `GRASP4_MAX_LINE_BYTES`.
+fn max_line_bytes() -> Result<usize> {
+    match std::env::var("GRASP4_MAX_LINE_BYTES") {
+        Ok(v) => v
+            .parse()
+            .map_err(|_| anyhow::anyhow!("GRASP4_MAX_LINE_BYTES: not a byte count: {v:?}")),
+        Err(_) => Ok(lines::MAX_LINE_BYTES),
+    }
+}
+
 fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {
     let relative_to = c
         .relative_to
@@ -556,6 +569,7 @@ fn run_task<T: Task>(task: &T, c: &Common) -> Result<ExitCode> {
         skip: c.skip.unwrap_or(0),
         relative_to,
         header: None,
+        max_line: max_line_bytes()?,
     };
     let header = |written: bool| (c.format == Format::Csv && !written).then(|| task.csv_header());
     // SIGINT / SIGTERM end a batch on a whole record, with a count on stderr (stop.rs).

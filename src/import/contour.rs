@@ -28,6 +28,12 @@ pub const EPS_COLLINEAR_RELATIVE: f64 = 1e-9;
 /// a tolerance far below the curve's size is capped rather than allowed to exhaust memory).
 const MAX_DEPTH: u32 = 20;
 
+/// Largest number of points the flattened contours of one drawing may hold, all contours
+/// together ([`ImportError::TooManyPoints`]). A real part stays far below it (a 10,000-chord
+/// fillet is 1 % of it); a tolerance far below a huge curve's size (a hostile or broken
+/// drawing) is refused at this count instead of exhausting time and memory. Never truncated.
+pub const MAX_POINTS: usize = 1_000_000;
+
 /// An affine map `x' = a·x + b·y + e`, `y' = c·x + d·y + f`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Affine(pub [f64; 6]);
@@ -357,8 +363,10 @@ impl Piece {
     }
 }
 
-/// Points of `seg` from its start, excluding its end, each chord within `tol` of the curve.
-pub fn flatten(seg: &Seg, tol: f64, out: &mut Vec<[f64; 2]>) {
+/// Points of `seg` from its start, excluding its end, each chord within `tol` of the curve,
+/// appended to `out`. Stops (with `out` holding more than `cap` points) as soon as `out` holds
+/// more than `cap`: the caller refuses the drawing then ([`MAX_POINTS`]).
+pub fn flatten(seg: &Seg, tol: f64, out: &mut Vec<[f64; 2]>, cap: usize) {
     if let Curve::Line(..) = seg.curve {
         out.push(seg.start());
         return;
@@ -370,8 +378,11 @@ pub fn flatten(seg: &Seg, tol: f64, out: &mut Vec<[f64; 2]>) {
     }
     let eval = |t: f64| seg.map.apply(seg.curve.eval(t));
     for w in cuts.windows(2) {
+        if out.len() > cap {
+            return;
+        }
         let (a, b) = (w[0], w[1]);
-        subdivide(&eval, a, eval(a), b, eval(b), tol, 0, out);
+        subdivide(&eval, a, eval(a), b, eval(b), tol, 0, out, cap);
     }
 }
 
@@ -385,15 +396,19 @@ fn subdivide(
     tol: f64,
     depth: u32,
     out: &mut Vec<[f64; 2]>,
+    cap: usize,
 ) {
+    if out.len() > cap {
+        return;
+    }
     let tm = 0.5 * (t0 + t1);
     let pm = f(tm);
     if depth >= MAX_DEPTH || dist_to_segment(pm, p0, p1) <= tol {
         out.push(p0);
         return;
     }
-    subdivide(f, t0, p0, tm, pm, tol, depth + 1, out);
-    subdivide(f, tm, pm, t1, p1, tol, depth + 1, out);
+    subdivide(f, t0, p0, tm, pm, tol, depth + 1, out, cap);
+    subdivide(f, tm, pm, t1, p1, tol, depth + 1, out, cap);
 }
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -582,15 +597,25 @@ pub(crate) fn assemble(
 
     // Flatten each contour with its own chord tolerance.
     let mut contours = Vec::with_capacity(closed.len());
+    let mut total = 0usize;
     for p in &closed {
         let b = Bbox::of(p.segs.iter().flat_map(Seg::samples));
         let tol = opts
             .tolerance
             .unwrap_or(DEFAULT_CHORD_RELATIVE * b.diagonal());
         let mut pts = Vec::new();
+        let cap = MAX_POINTS - total;
         for s in &p.segs {
-            flatten(s, tol, &mut pts);
+            flatten(s, tol, &mut pts, cap);
+            if pts.len() > cap {
+                return Err(ImportError::TooManyPoints {
+                    limit: MAX_POINTS,
+                    tolerance: Some(tol),
+                    size: b.diagonal(),
+                });
+            }
         }
+        total += pts.len();
         let pts = clean(pts, gap, EPS_COLLINEAR_RELATIVE * b.diagonal());
         let mut kinds: Vec<&'static str> = p.segs.iter().map(|_| p.kind).collect();
         kinds.dedup();
@@ -991,7 +1016,7 @@ mod tests {
         );
         for tol in [1e-1, 1e-3, 1e-6] {
             let mut pts = Vec::new();
-            flatten(&seg, tol, &mut pts);
+            flatten(&seg, tol, &mut pts, MAX_POINTS);
             pts.push(seg.at(1.0));
             for w in pts.windows(2) {
                 // The sagitta of the chord: r − distance from the centre to its midpoint.

@@ -284,6 +284,19 @@ pub enum ImportError {
     InvalidTolerance(f64),
     /// The gap tolerance is not a finite number ≥ 0.
     InvalidGap(f64),
+    /// Flattening would give more than `limit` points ([`contour::MAX_POINTS`], all contours
+    /// together; or, for an SVG, its elliptical arcs would become more than that many cubic
+    /// pieces in usvg): a chord tolerance far below the size of the curves, or a curve of
+    /// absurd size. Refused, never truncated.
+    TooManyPoints {
+        /// The limit.
+        limit: usize,
+        /// The chord tolerance in force (drawing units); `None` for an SVG's arcs (usvg's own
+        /// conversion to cubics).
+        tolerance: Option<f64>,
+        /// The size (bounding-box diagonal) of the contour or curve that hit the limit.
+        size: f64,
+    },
 }
 
 fn fmt_parts(f: &mut fmt::Formatter<'_>, parts: &[PartSummary]) -> fmt::Result {
@@ -424,6 +437,29 @@ impl fmt::Display for ImportError {
             }
             ImportError::InvalidGap(t) => {
                 write!(f, "gap must be a finite number >= 0, got {t}")
+            }
+            ImportError::TooManyPoints {
+                limit,
+                tolerance,
+                size,
+            } => {
+                write!(
+                    f,
+                    "the drawing would flatten to more than {limit} points (the limit): a curve \
+                     of size {}",
+                    g(*size)
+                )?;
+                match tolerance {
+                    None => f.write_str(
+                        " in its elliptical arcs (usvg's cubic pieces; an arc of absurd radius?)",
+                    ),
+                    Some(t) => write!(
+                        f,
+                        " with a chord tolerance of {}; give a larger `tolerance` or fix the \
+                         drawing's scale",
+                        g(*t)
+                    ),
+                }
             }
         }
     }

@@ -18,7 +18,7 @@
 //! coordinates in single precision; the default gap tolerance is never below the resulting
 //! rounding (16 ε₃₂ × the largest coordinate).
 
-use super::contour::{Affine, Collected, Curve, Piece, Seg, assemble};
+use super::contour::{Affine, Collected, Curve, MAX_POINTS, Piece, Seg, assemble};
 use super::{ImportError, ImportOptions, Outline, Units};
 use usvg::tiny_skia_path::PathSegment;
 use usvg::{Node, Tree};
@@ -29,6 +29,7 @@ use usvg::{Node, Tree};
 /// The text is not SVG ([`ImportError::Parse`]), no element has the `layer` id, the document
 /// has no closed shape, or any bad drawing of [`ImportError`].
 pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
+    arc_budget(text)?;
     let tree = Tree::from_str(text, &usvg::Options::default()).map_err(|e| ImportError::Parse {
         format: "SVG",
         message: e.to_string(),
@@ -89,6 +90,142 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
         .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
     c.gap_floor = 16.0 * f64::from(f32::EPSILON) * largest;
     assemble(c, units, opts)
+}
+
+/// The cubic pieces usvg makes of one elliptical arc, as kurbo 0.11 counts them
+/// (`Arc::append_iter` with svgtypes' tolerance 0.1): about (r / 0.1)^(1/6) per turn. It grows
+/// without bound with the radius, so an arc whose radius is absurd (an end point near 10²⁸ in a
+/// mutated path: the radii are scaled up to reach it) would take minutes and gigabytes inside
+/// usvg, before this module sees a single piece.
+/// Returns the count and the larger radius of the ellipse.
+fn arc_cubics(arc: &kurbo::SvgArc) -> (f64, f64) {
+    if arc.is_straight_line() {
+        return (0.0, 0.0);
+    }
+    let Some(a) = kurbo::Arc::from_svg_arc(arc) else {
+        return (0.0, 0.0);
+    };
+    let r = a.radii.x.max(a.radii.y);
+    let n_err = (1.1163 * r / 0.1).powf(1.0 / 6.0).max(3.999_999);
+    let n = (n_err * a.sweep_angle.abs() / std::f64::consts::TAU).ceil();
+    // NaN (a NaN radius or angle) is counted as infinitely many: refused.
+    (if n.is_nan() { f64::INFINITY } else { n }, r)
+}
+
+/// The cubic pieces of the elliptical arcs of path data `d` (those before a syntax error, as
+/// usvg reads them), tracking the current point as svgtypes' simplifying parser does; and the
+/// largest radius.
+fn path_arc_cubics(d: &str) -> (f64, f64) {
+    use svgtypes::PathSegment as S;
+    let (mut x, mut y, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut total, mut largest) = (0.0, 0.0f64);
+    for seg in svgtypes::PathParser::from(d) {
+        let Ok(seg) = seg else { break };
+        let rel = |abs: bool, px: f64, py: f64| if abs { (px, py) } else { (x + px, y + py) };
+        match seg {
+            S::MoveTo { abs, x: px, y: py } => {
+                (x, y) = rel(abs, px, py);
+                (sx, sy) = (x, y);
+            }
+            S::LineTo { abs, x: px, y: py }
+            | S::SmoothQuadratic { abs, x: px, y: py }
+            | S::Quadratic {
+                abs, x: px, y: py, ..
+            }
+            | S::SmoothCurveTo {
+                abs, x: px, y: py, ..
+            }
+            | S::CurveTo {
+                abs, x: px, y: py, ..
+            } => (x, y) = rel(abs, px, py),
+            S::HorizontalLineTo { abs, x: px } => x = if abs { px } else { x + px },
+            S::VerticalLineTo { abs, y: py } => y = if abs { py } else { y + py },
+            S::EllipticalArc {
+                abs,
+                rx,
+                ry,
+                x_axis_rotation,
+                large_arc,
+                sweep,
+                x: px,
+                y: py,
+            } => {
+                let to = rel(abs, px, py);
+                let (n, r) = arc_cubics(&kurbo::SvgArc {
+                    from: kurbo::Point::new(x, y),
+                    to: kurbo::Point::new(to.0, to.1),
+                    radii: kurbo::Vec2::new(rx, ry),
+                    x_rotation: x_axis_rotation.to_radians(),
+                    large_arc,
+                    sweep,
+                });
+                total += n;
+                largest = largest.max(r);
+                (x, y) = to;
+            }
+            S::ClosePath { .. } => (x, y) = (sx, sy),
+        }
+    }
+    (total, largest)
+}
+
+/// Refuses a document whose elliptical arcs (in `path` data, and the radii of `circle`,
+/// `ellipse` and rounded `rect`) would become more than [`MAX_POINTS`] cubic pieces in usvg:
+/// [`ImportError::TooManyPoints`] before usvg is asked to convert them. A radius given with a
+/// unit is counted as if in inches (96 px, the largest factor of the common units).
+fn arc_budget(text: &str) -> Result<(), ImportError> {
+    let Ok(doc) = usvg::roxmltree::Document::parse(text) else {
+        // usvg refuses it too, with the parser's message.
+        return Ok(());
+    };
+    let radius = |n: &usvg::roxmltree::Node, a: &str| -> f64 {
+        n.attribute(a)
+            .and_then(|v| v.parse::<svgtypes::Length>().ok())
+            .map_or(0.0, |l| {
+                l.number.abs()
+                    * if l.unit == svgtypes::LengthUnit::None {
+                        1.0
+                    } else {
+                        96.0
+                    }
+            })
+    };
+    let mut total = 0.0;
+    let mut largest = 0.0f64;
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        let (count, radius) = match n.tag_name().name() {
+            "path" => n.attribute("d").map_or((0.0, 0.0), path_arc_cubics),
+            "circle" | "ellipse" | "rect" => {
+                let r = radius(&n, "r").max(radius(&n, "rx")).max(radius(&n, "ry"));
+                if r == 0.0 {
+                    (0.0, 0.0)
+                } else {
+                    let r = r.min(f64::from(f32::MAX));
+                    // Four quarter arcs.
+                    let quarter = kurbo::SvgArc {
+                        from: kurbo::Point::new(r, 0.0),
+                        to: kurbo::Point::new(0.0, r),
+                        radii: kurbo::Vec2::new(r, r),
+                        x_rotation: 0.0,
+                        large_arc: false,
+                        sweep: true,
+                    };
+                    (4.0 * arc_cubics(&quarter).0, r)
+                }
+            }
+            _ => (0.0, 0.0),
+        };
+        total += count;
+        largest = largest.max(2.0 * radius);
+        if total.is_nan() || total > MAX_POINTS as f64 {
+            return Err(ImportError::TooManyPoints {
+                limit: MAX_POINTS,
+                tolerance: None,
+                size: largest,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The unit of the document and the CSS pixels in one of it, from the root element's `width`

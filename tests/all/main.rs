@@ -8,6 +8,7 @@ mod dd;
 mod draw;
 mod drawings;
 mod fingers;
+mod hostile;
 mod import;
 mod interop;
 mod invariance;

@@ -1,0 +1,13 @@
+//! The JSON problem reader of the command line (`src/cli/input.rs`, compiled in as it is) on
+//! arbitrary UTF-8 text (seeds: the shipped problems as JSON, solve/synth records,
+//! `fuzz/seeds/json`): never panics; a problem that parses validates or errs, and one that
+//! validates solves within the `solve` target's invariants (see `cli/mod.rs`).
+#![no_main]
+mod cli;
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(text) = std::str::from_utf8(data) {
+        cli::check_text(text, cli::input::InputFormat::Json, 1);
+    }
+});

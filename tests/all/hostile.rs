@@ -1,0 +1,183 @@
+//! Hostile input (issue 13 §2): limits that refuse at once, with a message naming the limit,
+//! what would otherwise run for minutes or exhaust memory; and inputs found by fuzzing.
+
+use crate::drawings::{circle, dxf_of, line, on};
+use dxf::enums::Units;
+use grasp4::import::contour::MAX_POINTS;
+use grasp4::import::{ImportError, ImportOptions, dxf as idxf, svg as isvg};
+use std::io::Write;
+use std::process::Command;
+
+fn grasp4_in(dir: &std::path::Path) -> Command {
+    let mut c = Command::new(assert_cmd::cargo::cargo_bin!("grasp4"));
+    c.current_dir(dir);
+    c
+}
+
+/// The fuzzer's SVG timeout: an arc whose end point is ~10⁷³ (its radii are scaled up to reach
+/// it) made usvg's arc-to-cubic conversion run for minutes and take gigabytes (about
+/// (r/0.1)^(1/6) cubics). Now refused before usvg converts it, naming the limit.
+#[test]
+fn regression_fuzz_svg_arc_of_absurd_radius_is_refused_at_once() {
+    let text = include_str!("../../fuzz/seeds/svg-timeout-1ebcb205.svg.txt");
+    let t = std::time::Instant::now();
+    let e = isvg::read(text, &ImportOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. } if limit == MAX_POINTS),
+        "{e:?}"
+    );
+    let msg = e.to_string();
+    assert!(msg.contains("1000000 points (the limit)"), "{msg}");
+    // Not a timed assertion of speed: a guard that the refusal happens before the conversion
+    // (which took > 60 s), with a margin of two orders of magnitude for a debug build.
+    assert!(t.elapsed().as_secs() < 30, "{:?}", t.elapsed());
+
+    // Through the command line: exit 2 with the message.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("arc.svg"), text).unwrap();
+    let out = grasp4_in(dir.path())
+        .args(["outline", "arc.svg"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("arc.svg") && err.contains("the limit"),
+        "{err}"
+    );
+}
+
+/// Legitimate SVG arcs and circles, large and small, still read: the pre-count is of usvg's
+/// cubics (a handful per arc), far below the limit.
+#[test]
+fn svg_arcs_of_ordinary_and_large_but_sane_size_still_read() {
+    // (Not far below 1: usvg stores single precision.)
+    for s in [1.0, 1e3, 1e6, 1e12] {
+        let svg = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 H {w} A {r} {r} 0 0 1 {w} {h} H 0 Z"/><circle cx="{cx}" cy="{cy}" r="{cr}"/></svg>"#,
+            w = 4.0 * s,
+            r = s,
+            h = 2.0 * s,
+            cx = s,
+            cy = s,
+            cr = 0.25 * s,
+        );
+        let o = isvg::read(&svg, &ImportOptions::default()).unwrap_or_else(|e| panic!("{s}: {e}"));
+        assert!(
+            o.vertices.len() > 10 && o.holes.len() == 1,
+            "{s}: {}",
+            o.vertices.len()
+        );
+    }
+}
+
+/// A DXF circle flattened to a tolerance far below its size would be ~6.7·10⁷ chords (64
+/// initial pieces, 2²⁰ each): refused at [`MAX_POINTS`], naming the tolerance; a fine but sane
+/// tolerance (a 10,000-edge circle) passes untruncated.
+#[test]
+fn dxf_flattening_is_capped_at_the_point_limit_and_fine_fillets_pass() {
+    let bytes = dxf_of(Units::Millimeters, vec![on("0", circle([0.0, 0.0], 1e6))]);
+    let opts = ImportOptions {
+        tolerance: Some(1e-12),
+        ..Default::default()
+    };
+    let e = idxf::read(&bytes, &opts).unwrap_err();
+    assert!(
+        matches!(e, ImportError::TooManyPoints { limit, tolerance: Some(t), .. } if limit == MAX_POINTS && t == 1e-12),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("tolerance"), "{e}");
+
+    // Sagitta r(1 − cos(π/n)) ≈ r·π²/(2n²): n ≈ 10⁴ chords for r = 1, tol = 5e-8.
+    let bytes = dxf_of(Units::Millimeters, vec![on("0", circle([0.0, 0.0], 1.0))]);
+    let opts = ImportOptions {
+        tolerance: Some(5e-8),
+        ..Default::default()
+    };
+    let o = idxf::read(&bytes, &opts).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        (8_000..MAX_POINTS).contains(&o.vertices.len()),
+        "{}",
+        o.vertices.len()
+    );
+    // A square whose corner is a 10,000-edge fillet of radius 5, from LINEs: reads whole
+    // (each joint turns by π/20000, leaving it 6e-8 off its neighbours' chord: not merged as
+    // collinear, 1e-9 of the diagonal).
+    let n = 10_000;
+    let mut es = vec![
+        on("0", line([0.0, 0.0], [10.0, 0.0])),
+        on("0", line([10.0, 0.0], [10.0, 5.0])),
+        on("0", line([5.0, 10.0], [0.0, 10.0])),
+        on("0", line([0.0, 10.0], [0.0, 0.0])),
+    ];
+    let p = |k: usize| {
+        let a = std::f64::consts::FRAC_PI_2 * k as f64 / n as f64;
+        [5.0 + 5.0 * a.cos(), 5.0 + 5.0 * a.sin()]
+    };
+    for k in 0..n {
+        es.push(on("0", line(p(k), p(k + 1))));
+    }
+    let o = idxf::read(&dxf_of(Units::Millimeters, es), &ImportOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(o.vertices.len() >= n, "{}", o.vertices.len());
+}
+
+fn lines_run(input: &[u8], max: Option<usize>) -> (Option<i32>, Vec<serde_json::Value>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("in.jsonl");
+    std::fs::File::create(&path)
+        .unwrap()
+        .write_all(input)
+        .unwrap();
+    let mut c = grasp4_in(dir.path());
+    c.args(["solve", "--lines", "in.jsonl", "--quiet"]);
+    if let Some(m) = max {
+        c.env("GRASP4_MAX_LINE_BYTES", m.to_string());
+    }
+    let out = c.output().unwrap();
+    let records = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    (
+        out.status.code(),
+        records,
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+/// `--lines`: a line over the length limit (64 MiB; lowered here through the undocumented
+/// `GRASP4_MAX_LINE_BYTES`) gets an error record that states its length and the limit, the
+/// lines after it are solved, and the line is never held whole (read in the reader's chunks).
+#[test]
+fn a_line_over_the_length_limit_gets_an_error_record_and_the_batch_goes_on() {
+    let good = r#"{"fingers":[{"alpha":0,"tau":0.5},{"alpha":2.0944,"tau":0.5},{"alpha":4.18879,"tau":0.5}],"fourth":{"alpha":1.0,"tau_range":[-1,1]}}"#;
+    let long = format!(r#"{{"name": "{}"}}"#, "x".repeat(3_000_000));
+    let input = format!("{good}\n{long}\n\n{good}\n{long}");
+    let (code, recs, err) = lines_run(input.as_bytes(), Some(1 << 20));
+    assert_eq!(code, Some(2), "{err}");
+    assert_eq!(recs.len(), 4, "{recs:?}");
+    for (k, line) in [(0, 1), (2, 4)] {
+        assert!(recs[k].get("error").is_none(), "{}", recs[k]);
+        assert_eq!(recs[k]["line"], line);
+    }
+    for (k, line) in [(1, 2), (3, 5)] {
+        let e = recs[k]["error"].as_str().unwrap();
+        assert_eq!(recs[k]["line"], line);
+        assert!(
+            e.contains(&format!("{} bytes long", long.len())) && e.contains("1048576 bytes"),
+            "{e}"
+        );
+    }
+    // Under the default limit the same long line is an ordinary input (its error is the
+    // problem's own: no fingers).
+    let (_, recs, _) = lines_run(format!("{long}\n{good}\n").as_bytes(), None);
+    assert_eq!(recs.len(), 2);
+    assert!(
+        !recs[0]["error"].as_str().unwrap().contains("bytes long"),
+        "{}",
+        recs[0]
+    );
+    assert!(recs[1].get("error").is_none());
+}
