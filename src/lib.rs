@@ -78,6 +78,7 @@ pub mod math;
 pub mod method;
 pub mod plot;
 pub mod problem;
+mod rigorous;
 pub mod roots;
 pub mod synth;
 #[doc(hidden)]

@@ -37,7 +37,10 @@ struct EdgeSetsJson {
 struct TopJson {
     edges: [usize; 4],
     quality: Num,
-    /// No edge multiset not listed before this entry has a grasp above this.
+    /// A proven enclosure `[q_lo, q_hi]` of the true Q of this entry's grasp (never rounded).
+    q_enclosure: [Num; 2],
+    /// No edge multiset not listed before this entry has a grasp above this (proven in
+    /// interval arithmetic).
     upper_bound: Num,
     certified: bool,
 }
@@ -70,7 +73,11 @@ struct SynthJson<'a> {
     name: Option<&'a str>,
     force_closure: bool,
     quality: Num,
+    /// A proven enclosure `[q_lo, q_hi]` of the true Q of the contacts (never rounded).
+    q_enclosure: [Num; 2],
+    /// Proven in interval arithmetic: no placement has Q above this.
     upper_bound: Num,
+    /// `upper_bound − q_lo ≤ tol`.
     certified: bool,
     tol: f64,
     contacts: Vec<ContactJson>,
@@ -134,6 +141,8 @@ impl Record for SynthReport<'_> {
         let mut row = csv::Row::new(self.file, line, self.loaded.name.as_deref());
         row.bool(r.force_closure);
         row.num(Some(p.num(r.quality)));
+        row.num(Some(Num::exact(r.q_enclosure[0])));
+        row.num(Some(Num::exact(r.q_enclosure[1])));
         row.num(Some(p.num(r.upper_bound)));
         row.bool(r.certified);
         for k in 0..4 {
@@ -159,6 +168,7 @@ impl Record for SynthReport<'_> {
             name: self.loaded.name.as_deref(),
             force_closure: r.force_closure,
             quality: p.num(r.quality),
+            q_enclosure: r.q_enclosure.map(Num::exact),
             upper_bound: p.num(r.upper_bound),
             certified: r.certified,
             tol: r.tol,
@@ -188,6 +198,7 @@ impl Record for SynthReport<'_> {
                 .map(|t| TopJson {
                     edges: t.edges,
                     quality: p.num(t.quality),
+                    q_enclosure: t.q_enclosure.map(Num::exact),
                     upper_bound: p.num(t.upper_bound),
                     certified: t.certified,
                 })
@@ -258,7 +269,13 @@ impl Record for SynthReport<'_> {
                 sz.corner_angle.to_degrees(),
                 f(sz.separation)
             );
-            let _ = writeln!(o, "  Q = {}", f(r.quality));
+            let _ = writeln!(
+                o,
+                "  Q = {}  (proven in [{:e}, {:e}])",
+                f(r.quality),
+                r.q_enclosure[0],
+                r.q_enclosure[1]
+            );
         } else {
             let _ = writeln!(o, "  no force-closure grasp on the usable edges");
         }
@@ -269,9 +286,9 @@ impl Record for SynthReport<'_> {
         };
         let _ = writeln!(
             o,
-            "  upper bound = {}  ({cert}: gap {:.1e} <= tol {:.1e})",
+            "  upper bound = {}, proven  ({cert}: gap {:.1e} <= tol {:.1e})",
             f(r.upper_bound),
-            r.upper_bound - r.quality,
+            r.upper_bound - r.q_enclosure[0],
             r.tol
         );
         let _ = writeln!(

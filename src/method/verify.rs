@@ -25,6 +25,7 @@
 use crate::interval::Interval;
 use crate::math::{force_closure_eps, torque_scale};
 use crate::problem::FourthFinger;
+use crate::rigorous::{Iv, V, cross, dot, face_distance};
 
 /// ε relative to the reported Q (floored at the force-closure threshold, so that "no τ4 has Q
 /// above ε" for an answer without force closure means "none has force closure").
@@ -51,138 +52,6 @@ pub struct Verification {
     pub tau_in_range: Option<bool>,
     /// A τ4 whose Q provably exceeds the reported one by more than ε, when one was met.
     pub better: Option<f64>,
-}
-
-/// A closed interval with outward-rounded arithmetic.
-#[derive(Debug, Clone, Copy)]
-struct Iv {
-    lo: f64,
-    hi: f64,
-}
-
-impl Iv {
-    fn pt(x: f64) -> Iv {
-        Iv { lo: x, hi: x }
-    }
-    /// A libm value widened by two ulps.
-    fn approx(x: f64) -> Iv {
-        Iv {
-            lo: x.next_down().next_down(),
-            hi: x.next_up().next_up(),
-        }
-    }
-    fn add(self, o: Iv) -> Iv {
-        Iv {
-            lo: (self.lo + o.lo).next_down(),
-            hi: (self.hi + o.hi).next_up(),
-        }
-    }
-    fn sub(self, o: Iv) -> Iv {
-        Iv {
-            lo: (self.lo - o.hi).next_down(),
-            hi: (self.hi - o.lo).next_up(),
-        }
-    }
-    fn neg(self) -> Iv {
-        Iv {
-            lo: -self.hi,
-            hi: -self.lo,
-        }
-    }
-    fn mul(self, o: Iv) -> Iv {
-        let p = [
-            self.lo * o.lo,
-            self.lo * o.hi,
-            self.hi * o.lo,
-            self.hi * o.hi,
-        ];
-        if p.iter().any(|x| x.is_nan()) {
-            return Iv {
-                lo: f64::NEG_INFINITY,
-                hi: f64::INFINITY,
-            };
-        }
-        Iv {
-            lo: p.iter().copied().fold(f64::INFINITY, f64::min).next_down(),
-            hi: p
-                .iter()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max)
-                .next_up(),
-        }
-    }
-    fn sqr(self) -> Iv {
-        let (a, b) = (self.lo.abs(), self.hi.abs());
-        let hi = (a.max(b) * a.max(b)).next_up();
-        let lo = if self.lo <= 0.0 && self.hi >= 0.0 {
-            0.0
-        } else {
-            (a.min(b) * a.min(b)).next_down().max(0.0)
-        };
-        Iv { lo, hi }
-    }
-    fn sqrt(self) -> Iv {
-        Iv {
-            lo: self.lo.max(0.0).sqrt().next_down().max(0.0),
-            hi: self.hi.sqrt().next_up(),
-        }
-    }
-    /// `|x|` for x in the interval: `[min, max]`.
-    fn abs(self) -> Iv {
-        if self.lo >= 0.0 {
-            self
-        } else if self.hi <= 0.0 {
-            self.neg()
-        } else {
-            Iv {
-                lo: 0.0,
-                hi: (-self.lo).max(self.hi),
-            }
-        }
-    }
-    fn pos(self) -> bool {
-        self.lo > 0.0
-    }
-    fn neg_strict(self) -> bool {
-        self.hi < 0.0
-    }
-}
-
-type V = [Iv; 3];
-
-fn vsub(a: V, b: V) -> V {
-    [a[0].sub(b[0]), a[1].sub(b[1]), a[2].sub(b[2])]
-}
-
-fn cross(a: V, b: V) -> V {
-    [
-        a[1].mul(b[2]).sub(a[2].mul(b[1])),
-        a[2].mul(b[0]).sub(a[0].mul(b[2])),
-        a[0].mul(b[1]).sub(a[1].mul(b[0])),
-    ]
-}
-
-fn dot(a: V, b: V) -> Iv {
-    a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]))
-}
-
-/// `|distance from the origin to the plane through x, y, z|` enclosed: `[lo, hi]` with
-/// `hi = ∞` when the face may be degenerate.
-fn face_distance(x: V, y: V, z: V) -> Iv {
-    let num = dot(x, cross(y, z)).abs();
-    let c = cross(vsub(y, x), vsub(z, x));
-    let den = c[0].sqr().add(c[1].sqr()).add(c[2].sqr()).sqrt();
-    let hi = if den.lo > 0.0 {
-        (num.hi / den.lo).next_up()
-    } else {
-        f64::INFINITY
-    };
-    let lo = if den.hi.is_finite() && den.hi > 0.0 {
-        (num.lo / den.hi).next_down().max(0.0)
-    } else {
-        0.0
-    };
-    Iv { lo, hi }
 }
 
 struct Setup {

@@ -22,13 +22,16 @@ pub const LP_MAX_PIVOTS: usize = 64;
 
 /// `max over τ in the box of min_F (g_F·τ + h_F)` and a maximiser, by a dense simplex (Bland's
 /// rule) on the 8 × 13 tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
-/// Returns the value, the maximiser and whether the simplex converged.
+/// Returns the value, the maximiser, whether the simplex converged, and the multipliers
+/// `y_F ≥ 0` of the four rows `s ≤ g_F·τ + h_F` (the objective row's reduced costs of their
+/// slacks; at an optimum they sum to 1 and `max over the box of Σ y_F (g_F·τ + h_F)` equals the
+/// max–min, by LP duality — the certificate that `certify.rs` re-checks rigorously).
 pub(super) fn maxmin_affine(
     g: &[[f64; 4]; 4],
     h: &[f64; 4],
     bx: &[Interval; 4],
     max_pivots: usize,
-) -> (f64, [f64; 4], LpStatus) {
+) -> (f64, [f64; 4], LpStatus, [f64; 4]) {
     const R: usize = 8;
     const C: usize = 5 + 8; // x0..x3, s̃, 8 slacks
     let lo = bx.map(|i| i.min);
@@ -109,5 +112,6 @@ pub(super) fn maxmin_affine(
     let v = (0..4)
         .map(|f| h[f] + (0..4).map(|k| g[f][k] * tau[k]).sum::<f64>())
         .fold(f64::INFINITY, f64::min);
-    (v, tau, status)
+    let duals = std::array::from_fn(|f| obj[5 + f].max(0.0));
+    (v, tau, status, duals)
 }

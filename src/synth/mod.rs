@@ -27,8 +27,10 @@
 //!    their lower torque, or all at their upper torque ([`box_min_quality`]; proof in
 //!    `docs/synthesis.md`). This makes independent contact regions exactly checkable.
 
+mod certify;
 mod lp;
 mod tree;
+use certify::{Cert, Certifier};
 use lp::maxmin_affine;
 pub use lp::{LP_MAX_PIVOTS, LpStatus};
 use tree::{Arc, Node, Tree, arcs_force_bound};
@@ -75,9 +77,12 @@ pub struct TopSet {
     pub edges: [usize; 4],
     /// Q of the best grasp found on them.
     pub quality: f64,
-    /// No multiset not listed before this entry has a grasp with Q above this.
+    /// No multiset not listed before this entry has a grasp with Q above this (proven in
+    /// interval arithmetic, as [`SynthResult::upper_bound`]).
     pub upper_bound: f64,
-    /// `upper_bound − quality ≤ tol` (and the search was not capped).
+    /// An enclosure of the true Q of the grasp found on them.
+    pub q_enclosure: [f64; 2],
+    /// `upper_bound − q_lo ≤ tol` (and the search was not capped).
     pub certified: bool,
 }
 
@@ -169,9 +174,16 @@ pub struct SynthResult {
     pub quality: f64,
     /// The four contacts, sorted by edge then `at` (empty without force closure).
     pub contacts: Vec<SynthContact>,
-    /// A proven bound on Q over every placement.
+    /// A proven bound on Q over every placement, as a theorem about real numbers
+    /// (outward-rounded interval arithmetic; docs/synthesis.md).
     pub upper_bound: f64,
-    /// `upper_bound − quality ≤ tol`.
+    /// The same bound evaluated in double precision (what the search pruned with); never
+    /// above `upper_bound` by more than rounding.
+    pub float_upper_bound: f64,
+    /// An enclosure `[q_lo, q_hi]` of the true Q of the reported contacts (`[0, 0]` without
+    /// them); `quality` lies in it up to the float evaluation's rounding.
+    pub q_enclosure: [f64; 2],
+    /// `upper_bound − q_lo ≤ tol` (and the search was not capped): proved.
     pub certified: bool,
     /// The tolerance used.
     pub tol: f64,
@@ -189,6 +201,9 @@ pub struct SynthResult {
     /// How many relaxation LPs stopped at the pivot limit; their boxes were kept and refined,
     /// never pruned, so the certificate does not depend on them.
     pub lp_not_converged: usize,
+    /// How many boxes the relaxation (B3) would have pruned in double precision but whose LP
+    /// multipliers did not prove it in interval arithmetic; they were kept and refined.
+    pub relaxation_unproven: usize,
 }
 
 /// A usable edge: its torque map and τ range.
@@ -253,6 +268,8 @@ struct BoxNode {
     ub: f64,
     seq: u64,
     parts: [Part; 4],
+    /// What `ub` was computed from (for its rigorous re-evaluation).
+    cert: Cert,
 }
 
 impl PartialEq for BoxNode {
@@ -305,6 +322,16 @@ struct Search<'a> {
     boxes: usize,
     /// The largest bound of any box dropped so far: every grasp in it has Q ≤ this.
     dropped_bound: f64,
+    /// The rigorous counterparts (`certify.rs`): the problem's enclosures, and the largest
+    /// rigorous bound of any box dropped so far.
+    certifier: Certifier,
+    rigorous_dropped: f64,
+    /// The relaxation LP's multipliers of the last `relaxation_feasible`, per orientation.
+    duals: [[f64; 4]; 2],
+    /// Test hooks (`Knobs::default()` in every real run).
+    knobs: Knobs,
+    /// With `knobs.audit`: boxes bounded, and the smallest `rigorous − float` bound seen.
+    audit: Audit,
     /// Boxes still to split, best bound first.
     heap: BinaryHeap<BoxNode>,
     /// Insertion counter (ties in the heap go to the earlier box).
@@ -313,6 +340,8 @@ struct Search<'a> {
     lp_max_pivots: usize,
     /// How many relaxation LPs stopped before optimality (their boxes were kept).
     lp_not_converged: usize,
+    /// How many (B3) prunings the LP's multipliers did not prove (their boxes were kept).
+    relaxation_unproven: usize,
 }
 
 impl Search<'_> {
@@ -448,11 +477,11 @@ impl Search<'_> {
     /// candidates are the normals of the triples of the 8 points "arc middle × interval end",
     /// which on single edges are exactly the segment ends, so that on an all-single-edge box
     /// this is `box_upper_bound`.
-    fn bound(&self, parts: &[Part; 4]) -> f64 {
+    fn bound(&self, parts: &[Part; 4]) -> (f64, Cert) {
         let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
         let lemma1 = arcs_force_bound(&arcs);
         if lemma1 <= 0.0 {
-            return 0.0;
+            return (0.0, Cert::Lemma1);
         }
         let nodes: [&Node; 4] = std::array::from_fn(|i| self.node(&parts[i]));
         let mut pts = [[0.0f64; 3]; 8];
@@ -514,12 +543,17 @@ impl Search<'_> {
             }
         }
         let mut best = lemma1;
+        let mut cert = Cert::Lemma1;
         for (u, h) in cand {
             if h.is_finite() {
-                best = best.min(support(u));
+                let v = support(u);
+                if v < best {
+                    best = v;
+                    cert = Cert::Dir(u);
+                }
             }
         }
-        best.max(0.0)
+        (best.max(0.0), cert)
     }
 
     /// The box's centre placement: on a single edge the middle of its interval, on a run the
@@ -540,20 +574,31 @@ impl Search<'_> {
     /// Queues the box (bound `ub`) unless it is proven unable to beat the incumbent by more
     /// than `tol`, by its bound or (on single edges) by the relaxation; a dropped box's bound is
     /// remembered.
-    fn queue(&mut self, parts: [Part; 4], ub: f64, tol: f64) {
+    fn queue(&mut self, parts: [Part; 4], ub: f64, cert: Cert, tol: f64) {
         if ub <= self.best_q + tol {
             self.dropped_bound = self.dropped_bound.max(ub);
+            self.drop_rigorously(&parts, cert);
             return;
         }
         if parts.iter().all(|p| self.node(p).is_leaf()) {
             let set = parts.map(|p| self.node(&p).lo as usize);
             let iv = parts.map(|p| p.iv);
             if !self.relaxation_alive(&set, &iv, tol) {
-                return;
+                // Dropped with bound t = best + tol only if the LP's multipliers prove it in
+                // interval arithmetic; otherwise the LP's answer is not used: the box is kept
+                // and refined (the simplex can report "optimal" at a point below the LP's
+                // maximum on thin boxes; seen on polygons/square.toml).
+                let t = self.best_q + tol;
+                if self.certifier.relaxation_empty(&parts, t, &self.duals) {
+                    self.rigorous_dropped = self.rigorous_dropped.max(t);
+                    return;
+                }
+                self.relaxation_unproven += 1;
             }
             // The relaxation's point may have raised the incumbent.
             if ub <= self.best_q + tol {
                 self.dropped_bound = self.dropped_bound.max(ub);
+                self.drop_rigorously(&parts, cert);
                 return;
             }
         }
@@ -561,6 +606,7 @@ impl Search<'_> {
             ub,
             seq: self.seq,
             parts,
+            cert,
         });
         self.seq += 1;
     }
@@ -582,9 +628,10 @@ impl Search<'_> {
         let faces = Faces::new(&self.alphas(set));
         let c = iv.map(|i| 0.5 * (i.min + i.max));
         let mut alive = false;
-        for sigma in [1.0, -1.0] {
+        for (k, sigma) in [1.0, -1.0].into_iter().enumerate() {
             let (g, h) = faces.relaxation(t, sigma, &c);
-            let (v, tau, status) = maxmin_affine(&g, &h, iv, self.lp_max_pivots);
+            let (v, tau, status, duals) = maxmin_affine(&g, &h, iv, self.lp_max_pivots);
+            self.duals[k] = duals;
             if status == LpStatus::NotConverged {
                 // The value is only a lower bound on the LP's maximum: the box may not be
                 // pruned on it. It stays alive and is refined.
@@ -715,15 +762,29 @@ impl Search<'_> {
 }
 
 impl Search<'_> {
-    /// Bounds a new box (a child of a box with bound `parent_ub`), samples its centre and
-    /// queues it unless it is a mirror box or proven unable to beat the incumbent.
-    fn consider(&mut self, parts: [Part; 4], parent_ub: f64, tol: f64) {
+    /// A box leaves the search with the float bound of certificate `cert`: its rigorous bound
+    /// (`certify.rs`) enters the reported `upper_bound`.
+    fn drop_rigorously(&mut self, parts: &[Part; 4], cert: Cert) {
+        let r = self.certifier.bound(parts, cert);
+        self.rigorous_dropped = self.rigorous_dropped.max(r);
+    }
+
+    /// Bounds a new box (a child of a box with bound `parent_ub`, computed from
+    /// `parent_cert`), samples its centre and queues it unless it is a mirror box or proven
+    /// unable to beat the incumbent.
+    fn consider(&mut self, parts: [Part; 4], parent_ub: f64, parent_cert: Cert, tol: f64) {
         if self.is_mirror(&parts) {
             return;
         }
         if self.inseparable(&parts) {
-            // No placement of the box keeps the separation: nothing to bound.
+            // No placement of the box keeps the separation: nothing to bound — if that is
+            // proven again in interval arithmetic; otherwise the box's rigorous bound counts.
             self.separated_out += 1;
+            if !self.certifier.inseparable(&parts) {
+                let (own, cert) = self.bound(&parts);
+                let cert = if own <= parent_ub { cert } else { parent_cert };
+                self.drop_rigorously(&parts, cert);
+            }
             return;
         }
         let all_leaves = parts.iter().all(|p| self.node(p).is_leaf());
@@ -731,7 +792,18 @@ impl Search<'_> {
             // A multiset left out of the problem: neither a grasp nor a bound of it counts.
             return;
         }
-        let ub = self.bound(&parts).min(parent_ub);
+        let (own, cert) = self.bound(&parts);
+        if self.knobs.audit {
+            let r = self.certifier.bound(&parts, cert);
+            self.audit.boxes += 1;
+            self.audit.worst = self.audit.worst.min(r - own);
+        }
+        let own = own * self.knobs.bound_scale;
+        let (ub, cert) = if own <= parent_ub {
+            (own, cert)
+        } else {
+            (parent_ub, parent_cert)
+        };
         self.boxes += 1;
         let (set, tau) = self.centre(&parts);
         let mut first_visit = false;
@@ -749,7 +821,7 @@ impl Search<'_> {
         } else if all_leaves {
             self.offer(set, tau, q);
         }
-        self.queue(parts, ub, tol);
+        self.queue(parts, ub, cert, tol);
     }
 }
 
@@ -864,6 +936,7 @@ pub fn synthesize(problem: &SynthProblem, opts: &SynthOptions) -> Result<SynthRe
             edges,
             quality: r.quality,
             upper_bound: r.upper_bound,
+            q_enclosure: r.q_enclosure,
             certified: r.certified,
         })
     };
@@ -894,6 +967,44 @@ fn search_excluding(
     opts: &SynthOptions,
     excluded: &HashSet<[usize; 4]>,
 ) -> Result<SynthResult, Error> {
+
+    search_with(problem, opts, excluded, Knobs::default()).map(|r| r.0)
+}
+
+/// Test hooks of [`search_with`].
+#[derive(Debug, Clone, Copy)]
+struct Knobs {
+    /// The float bound of every box is multiplied by this (1 in every real run; a test sets it
+    /// below 1 to show that a wrong float pruning is caught by the rigorous re-evaluation).
+    bound_scale: f64,
+    /// Evaluate the rigorous bound of every box against its float bound ([`Audit`]).
+    audit: bool,
+}
+
+impl Default for Knobs {
+    fn default() -> Self {
+        Knobs {
+            bound_scale: 1.0,
+            audit: false,
+        }
+    }
+}
+
+/// What [`Knobs::audit`] saw.
+#[derive(Debug, Clone, Copy, Default)]
+struct Audit {
+    boxes: usize,
+    /// The smallest `rigorous bound − float bound` over the boxes (≥ 0 expected).
+    worst: f64,
+}
+
+/// [`search_excluding`] with test hooks.
+fn search_with(
+    problem: &SynthProblem,
+    opts: &SynthOptions,
+    excluded: &HashSet<[usize; 4]>,
+    knobs: Knobs,
+) -> Result<(SynthResult, Audit), Error> {
     problem.validate(opts)?;
     let poly = &problem.polygon;
     let corners = Corners::new(poly, problem.corner_angle);
@@ -953,6 +1064,14 @@ fn search_excluding(
             b
         })
         .collect();
+    let certifier = Certifier::new(
+        poly,
+        &edges,
+        &tree,
+        problem.center,
+        problem.lambda,
+        problem.separation,
+    );
     let mut search = Search {
         edges: &edges,
         edge_ids: &edge_ids,
@@ -968,10 +1087,19 @@ fn search_excluding(
         examined: 0,
         boxes: 0,
         dropped_bound: 0.0,
+        certifier,
+        rigorous_dropped: 0.0,
+        duals: [[0.0; 4]; 2],
+        knobs,
+        audit: Audit {
+            boxes: 0,
+            worst: f64::INFINITY,
+        },
         heap: BinaryHeap::new(),
         seq: 0,
         lp_max_pivots: opts.lp_max_pivots,
         lp_not_converged: 0,
+        relaxation_unproven: 0,
     };
     // Prune at half the tolerance, so that the proven gap stays within `tol` after rounding.
     let tol = 0.5 * opts.tol;
@@ -980,7 +1108,7 @@ fn search_excluding(
         iv: search.tree.nodes[0].tau,
     };
     let mut capped = false;
-    search.consider([root; 4], f64::INFINITY, tol);
+    search.consider([root; 4], f64::INFINITY, Cert::Lemma1, tol);
     loop {
         let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
         if top_ub <= search.best_q + tol {
@@ -992,14 +1120,29 @@ fn search_excluding(
         }
         let Some(node) = search.heap.pop() else { break };
         for child in search.split(&node.parts) {
-            search.consider(child, node.ub, tol);
+            search.consider(child, node.ub, node.cert, tol);
         }
     }
     let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
     // Every sorted placement lies in a box still queued (Q ≤ its bound) or a box dropped on the
     // way (Q ≤ dropped_bound); every placement is a relabelling of a sorted one.
-    let upper_bound = top_ub.max(search.dropped_bound).max(search.best_q);
+    let float_upper_bound = top_ub.max(search.dropped_bound).max(search.best_q);
     let quality = search.best_q;
+    // The theorem: the same partition, with every bound re-evaluated rigorously — the boxes
+    // still queued, every box dropped (`rigorous_dropped`) and the incumbent's enclosure.
+    let q_enclosure = match search.best {
+        Some((set, tau)) => {
+            let at: [f64; 4] = std::array::from_fn(|i| edges[set[i]].map.at(tau[i]));
+            search.certifier.quality(&set, &at)
+        }
+        None => [0.0, 0.0],
+    };
+    let upper_bound = search
+        .heap
+        .iter()
+        .map(|b| search.certifier.bound(&b.parts, b.cert))
+        .fold(search.rigorous_dropped, f64::max)
+        .max(q_enclosure[1]);
     let mut contacts: Vec<SynthContact> = Vec::new();
     let best_set = search.best;
     if let Some((set, tau)) = best_set {
@@ -1048,13 +1191,16 @@ fn search_excluding(
         _ => None,
     };
     let examined = search.examined;
-    Ok(SynthResult {
+    let audit = search.audit;
+    let result = SynthResult {
         // quality_value is 0 unless the grasp is force closure (its threshold is relative).
         force_closure: quality > 0.0,
         quality,
         contacts: contacts_sorted,
         upper_bound,
-        certified: !capped && upper_bound - quality <= opts.tol,
+        float_upper_bound,
+        q_enclosure,
+        certified: !capped && upper_bound - q_enclosure[0] <= opts.tol,
         tol: opts.tol,
         edge_sets: EdgeSets {
             total,
@@ -1065,7 +1211,9 @@ fn search_excluding(
         top: Vec::new(),
         regions,
         lp_not_converged: search.lp_not_converged,
-    })
+        relaxation_unproven: search.relaxation_unproven,
+    };
+    Ok((result, audit))
 }
 
 /// Grows independent regions around `tau` whose exact minimum Q (two corners) stays ≥ `floor`:
@@ -1249,7 +1397,7 @@ mod tests {
                 let a = s.unit() * 2.0 - 1.0;
                 Interval::new(a, a + s.unit())
             });
-            let (v, x, status) = maxmin_affine(&g, &h, &bx, LP_MAX_PIVOTS);
+            let (v, x, status, _) = maxmin_affine(&g, &h, &bx, LP_MAX_PIVOTS);
             assert_eq!(status, LpStatus::Optimal);
             let val = |t: &[f64; 4]| {
                 (0..4)

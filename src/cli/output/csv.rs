@@ -12,7 +12,7 @@ pub const SOLVE: &str =
 /// The columns of `quality`.
 pub const QUALITY: &str = "file,line,name,mode,force_closure,quality,q_f,fingers,face,error";
 /// The columns of `synth`.
-pub const SYNTH: &str = "file,line,name,force_closure,quality,upper_bound,certified,\
+pub const SYNTH: &str = "file,line,name,force_closure,quality,q_lo,q_hi,upper_bound,certified,\
 edge1,at1,edge2,at2,edge3,at3,edge4,at4,error";
 
 /// One CSV row being built.

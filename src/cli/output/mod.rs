@@ -120,6 +120,14 @@ pub(crate) fn unit_of<'a>(points: impl IntoIterator<Item = &'a [f64; 2]>) -> f64
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Num(f64, Option<f64>);
 
+impl Num {
+    /// `x` exactly as computed: never rounded to `--precision` nor snapped to 0 (the ends of a
+    /// proven enclosure, which rounding could move inside).
+    pub(crate) fn exact(x: f64) -> Num {
+        Num(x, None)
+    }
+}
+
 impl Serialize for Num {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let x = self.0;
