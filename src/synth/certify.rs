@@ -125,7 +125,10 @@ fn angle_margin(theta: f64, n: [Iv; 2]) -> Option<f64> {
 
 fn point(e: &EdgeEnc, at: Iv) -> [Iv; 2] {
     let (a, b) = (e.a.map(Iv::pt), e.b.map(Iv::pt));
-    [a[0].add(at.mul(b[0].sub(a[0]))), a[1].add(at.mul(b[1].sub(a[1])))]
+    [
+        a[0].add(at.mul(b[0].sub(a[0]))),
+        a[1].add(at.mul(b[1].sub(a[1]))),
+    ]
 }
 
 /// `max over x in X of x` rounded up, for sums of upper ends.
@@ -151,7 +154,10 @@ impl Certifier {
             .iter()
             .map(|e| {
                 let (a, b) = poly.edge(e.id);
-                let d = [Iv::pt(b[0]).sub(Iv::pt(a[0])), Iv::pt(b[1]).sub(Iv::pt(a[1]))];
+                let d = [
+                    Iv::pt(b[0]).sub(Iv::pt(a[0])),
+                    Iv::pt(b[1]).sub(Iv::pt(a[1])),
+                ];
                 let len = d[0].sqr().add(d[1].sqr()).sqrt();
                 let n = if ccw {
                     [d[1].neg().div(len), d[0].div(len)]
@@ -315,7 +321,7 @@ impl Certifier {
         let w = n.a1 - n.a0;
         let outside = if w <= PI - 1e-6 {
             cross2(n.ea, uv).hi < 0.0 || cross2(uv, n.eb).hi < 0.0
-        } else if w >= PI + 1e-6 && w < TAU - 1e-6 {
+        } else if (PI + 1e-6..TAU - 1e-6).contains(&w) {
             cross2(n.eb, uv).lo > 0.0 && cross2(uv, n.ea).lo > 0.0
         } else {
             false
@@ -383,13 +389,17 @@ impl Certifier {
     fn dir_bound(&self, parts: &[Part; 4], u: [f64; 3]) -> f64 {
         let uv = u.map(Iv::pt);
         let mut h = f64::NEG_INFINITY;
-        for i in 0..4 {
-            let k = parts[i].node as usize;
+        for part in parts {
+            let k = part.node as usize;
             let n = &self.nodes[k];
             let v = if n.leaf {
                 let e = &self.edges[n.lo];
-                let t = self.leaf_tau(n.lo, parts[i].iv);
-                uv[0].mul(e.n[0]).add(uv[1].mul(e.n[1])).add(uv[2].mul(t)).hi
+                let t = self.leaf_tau(n.lo, part.iv);
+                uv[0]
+                    .mul(e.n[0])
+                    .add(uv[1].mul(e.n[1]))
+                    .add(uv[2].mul(t))
+                    .hi
             } else {
                 self.node_support(k, u)
             };
@@ -423,7 +433,12 @@ impl Certifier {
     /// has Q ≥ t. For weights y ≥ 0, `max over the box of Σ y_F f_F(τ) < 0` means some
     /// `f_F(τ) < 0` at every τ, where `f_F = σ β_F − t e_F·n_F / |e_F|` is ≥ 0 wherever
     /// `Q ≥ t` with orientation σ (`|n| ≥ e·n/|e|`, Cauchy–Schwarz, any nonzero e).
-    pub(super) fn relaxation_empty(&self, parts: &[Part; 4], t: f64, duals: &[[f64; 4]; 2]) -> bool {
+    pub(super) fn relaxation_empty(
+        &self,
+        parts: &[Part; 4],
+        t: f64,
+        duals: &[[f64; 4]; 2],
+    ) -> bool {
         let es: [usize; 4] = std::array::from_fn(|i| self.nodes[parts[i].node as usize].lo);
         let f: [[Iv; 2]; 4] = es.map(|e| self.edges[e].n);
         let tb: [Iv; 4] = std::array::from_fn(|i| self.leaf_tau(es[i], parts[i].iv));
@@ -512,7 +527,7 @@ impl Certifier {
         let t = self.leaf_tau(n.lo, p.iv);
         let at = t.sub(e.t0).div(e.dt);
         let at = Iv::new(at.lo.max(e.at[0]), at.hi.min(e.at[1]));
-        if !(at.lo <= at.hi) {
+        if at.lo > at.hi || at.lo.is_nan() {
             return corners(n.bbox);
         }
         let (a, b) = (point(e, Iv::pt(at.lo)), point(e, Iv::pt(at.hi)));
@@ -525,7 +540,12 @@ impl Certifier {
     /// extent, rounded up. Below s for some pair: no true placement of the box is feasible.
     pub(super) fn inseparable(&self, parts: &[Part; 4]) -> bool {
         let b: [([[Iv; 2]; 4], usize); 4] = std::array::from_fn(|i| self.part_points(&parts[i]));
-        let far = |p: Iv, q: Iv| (p.hi - q.lo).next_up().max((q.hi - p.lo).next_up()).max(0.0);
+        let far = |p: Iv, q: Iv| {
+            (p.hi - q.lo)
+                .next_up()
+                .max((q.hi - p.lo).next_up())
+                .max(0.0)
+        };
         (0..4).any(|i| {
             (i + 1..4).any(|j| {
                 let mut d2 = 0.0f64;
@@ -614,7 +634,11 @@ mod tests {
                 },
             );
             assert!(a.boxes > 0);
-            assert!(a.worst >= 0.0, "instance {k}: rigorous below float by {}", -a.worst);
+            assert!(
+                a.worst >= 0.0,
+                "instance {k}: rigorous below float by {}",
+                -a.worst
+            );
             boxes += a.boxes;
             let [lo, hi] = r.q_enclosure;
             if r.force_closure {

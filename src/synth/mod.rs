@@ -19,7 +19,9 @@
 //! 3. **Best-first search.** One priority queue holds the boxes by upper bound; the best one
 //!    is split in two across its widest part; a box whose bound is within `tol` of the best
 //!    grasp found is dropped. The search stops when the queue cannot beat the best grasp by more
-//!    than `tol`: then `upper_bound − quality ≤ tol` is proven (in floating-point arithmetic).
+//!    than `tol`. Every box that left the search then has its bound re-evaluated in
+//!    outward-rounded interval arithmetic (`certify.rs`), so `upper_bound` is a theorem about
+//!    real numbers and `certified` means `upper_bound − q_lo ≤ tol`, proven.
 //! 4. **Incumbents.** Each box's centre is evaluated, and every new best is improved
 //!    by coordinate ascent with the paper's one-finger analytic solver ([`crate::method::solver::solve_optimum`]);
 //!    coordinate ascent alone stalls at kinks, which is why it is only a source of incumbents.
@@ -967,7 +969,6 @@ fn search_excluding(
     opts: &SynthOptions,
     excluded: &HashSet<[usize; 4]>,
 ) -> Result<SynthResult, Error> {
-
     search_with(problem, opts, excluded, Knobs::default()).map(|r| r.0)
 }
 
