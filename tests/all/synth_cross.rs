@@ -65,6 +65,14 @@ fn synth_never_beaten_by_brute_force() {
                 "seed {seed}: oracle Q of synth's contacts {q} vs {}",
                 r.quality
             );
+            // The proven enclosure holds the float Q and the oracle's independent value (up to
+            // the oracle's own double-precision rounding), and is tight.
+            let [lo, hi] = r.q_enclosure;
+            assert!(lo <= r.quality && r.quality <= hi, "seed {seed}: {lo} {hi}");
+            assert!(
+                lo - 1e-12 <= q && q <= hi + 1e-12 && hi - lo < 1e-12,
+                "seed {seed}: oracle Q {q} outside the enclosure [{lo}, {hi}]"
+            );
             with_fc += 1;
         }
         worst = worst.max(bq - r.quality);
