@@ -578,18 +578,23 @@ mod tests {
     use super::super::*;
     use crate::testing::Rng;
 
-    /// A random star-shaped polygon of `n` vertices (convex or not), scaled by `scale`.
+    /// A random star-shaped polygon of `n` vertices (convex or not), scaled by `scale` (drawn
+    /// again when the draw is not simple, e.g. an angular gap wider than π).
     fn star(s: &mut Rng, n: usize, scale: f64) -> Polygon {
-        let mut ang: Vec<f64> = (0..n).map(|_| s.unit() * std::f64::consts::TAU).collect();
-        ang.sort_by(f64::total_cmp);
-        let v: Vec<[f64; 2]> = ang
-            .iter()
-            .map(|&a| {
-                let r = scale * (0.5 + s.unit());
-                [r * a.cos(), r * a.sin()]
-            })
-            .collect();
-        Polygon::new(v).expect("a simple polygon")
+        loop {
+            let mut ang: Vec<f64> = (0..n).map(|_| s.unit() * std::f64::consts::TAU).collect();
+            ang.sort_by(f64::total_cmp);
+            let v: Vec<[f64; 2]> = ang
+                .iter()
+                .map(|&a| {
+                    let r = scale * (0.5 + s.unit());
+                    [r * a.cos(), r * a.sin()]
+                })
+                .collect();
+            if let Ok(p) = Polygon::new(v) {
+                return p;
+            }
+        }
     }
 
     fn problem(polygon: Polygon, margin: f64, separation: f64) -> SynthProblem {
