@@ -57,11 +57,29 @@ pub fn read(bytes: &[u8], opts: &ImportOptions) -> Result<Outline, ImportError> 
     if bytes.starts_with(BINARY_SENTINEL) || bytes.starts_with(b"AutoCAD DXB") {
         return Err(ImportError::BinaryDxf);
     }
-    let drawing =
-        Drawing::load(&mut std::io::Cursor::new(bytes)).map_err(|e| ImportError::Parse {
+    // The dxf crate panics on some malformed values (found by fuzzing: a header date whose
+    // Julian day overflows chrono's `DateTime + TimeDelta`); a panic there is a parse error
+    // of the file, not a crash of the caller.
+    let loaded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        Drawing::load(&mut std::io::Cursor::new(bytes))
+    }));
+    let drawing = match loaded {
+        Ok(r) => r.map_err(|e| ImportError::Parse {
             format: "DXF",
             message: e.to_string(),
-        })?;
+        })?,
+        Err(p) => {
+            let why = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown".to_string());
+            return Err(ImportError::Parse {
+                format: "DXF",
+                message: format!("the DXF reader failed on a malformed value ({why})"),
+            });
+        }
+    };
     let units = units(drawing.header.default_drawing_units);
     let blocks: HashMap<String, &Block> = drawing
         .blocks()

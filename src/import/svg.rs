@@ -112,9 +112,16 @@ fn arc_cubics(arc: &kurbo::SvgArc) -> (f64, f64) {
     (if n.is_nan() { f64::INFINITY } else { n }, r)
 }
 
+/// At most this many cubic pieces for one elliptical arc. usvg's conversion of one arc is
+/// quadratic in its pieces (found by fuzzing: an arc with a radius of 10³⁴ makes about 4·10⁵
+/// pieces and ran for minutes while the total stayed below [`MAX_POINTS`]; measured in release:
+/// ~9·10³ pieces 0.3 s, ~4·10⁴ pieces 5 s). 4,096 pieces is an arc of radius ≈ 10²² drawing
+/// units at usvg's tolerance of 0.1: no real drawing comes near it.
+pub const MAX_ARC_CUBICS: usize = 4_096;
+
 /// The cubic pieces of the elliptical arcs of path data `d` (those before a syntax error, as
 /// usvg reads them), tracking the current point as svgtypes' simplifying parser does; and the
-/// largest radius.
+/// largest radius. An arc of more than [`MAX_ARC_CUBICS`] pieces counts as infinitely many.
 fn path_arc_cubics(d: &str) -> (f64, f64) {
     use svgtypes::PathSegment as S;
     let (mut x, mut y, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -159,7 +166,11 @@ fn path_arc_cubics(d: &str) -> (f64, f64) {
                     large_arc,
                     sweep,
                 });
-                total += n;
+                total += if n > MAX_ARC_CUBICS as f64 {
+                    f64::INFINITY
+                } else {
+                    n
+                };
                 largest = largest.max(r);
                 (x, y) = to;
             }
@@ -210,7 +221,12 @@ fn arc_budget(text: &str) -> Result<(), ImportError> {
                         large_arc: false,
                         sweep: true,
                     };
-                    (4.0 * arc_cubics(&quarter).0, r)
+                    let n = arc_cubics(&quarter).0;
+                    if n > MAX_ARC_CUBICS as f64 {
+                        (f64::INFINITY, r)
+                    } else {
+                        (4.0 * n, r)
+                    }
                 }
             }
             _ => (0.0, 0.0),
@@ -219,7 +235,11 @@ fn arc_budget(text: &str) -> Result<(), ImportError> {
         largest = largest.max(2.0 * radius);
         if total.is_nan() || total > MAX_POINTS as f64 {
             return Err(ImportError::TooManyPoints {
-                limit: MAX_POINTS,
+                limit: if count.is_infinite() {
+                    MAX_ARC_CUBICS
+                } else {
+                    MAX_POINTS
+                },
                 tolerance: None,
                 size: largest,
             });

@@ -4,6 +4,7 @@
 use crate::drawings::{circle, dxf_of, line, on};
 use dxf::enums::Units;
 use grasp4::import::contour::MAX_POINTS;
+use grasp4::import::svg::MAX_ARC_CUBICS;
 use grasp4::import::{ImportError, ImportOptions, dxf as idxf, svg as isvg};
 use std::io::Write;
 use std::process::Command;
@@ -23,11 +24,12 @@ fn regression_fuzz_svg_arc_of_absurd_radius_is_refused_at_once() {
     let t = std::time::Instant::now();
     let e = isvg::read(text, &ImportOptions::default()).unwrap_err();
     assert!(
-        matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. } if limit == MAX_POINTS),
+        matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. }
+            if limit == MAX_POINTS || limit == MAX_ARC_CUBICS),
         "{e:?}"
     );
     let msg = e.to_string();
-    assert!(msg.contains("1000000 points (the limit)"), "{msg}");
+    assert!(msg.contains("points (the limit)"), "{msg}");
     // Not a timed assertion of speed: a guard that the refusal happens before the conversion
     // (which took > 60 s), with a margin of two orders of magnitude for a debug build.
     assert!(t.elapsed().as_secs() < 30, "{:?}", t.elapsed());
@@ -43,6 +45,61 @@ fn regression_fuzz_svg_arc_of_absurd_radius_is_refused_at_once() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
         err.contains("arc.svg") && err.contains("the limit"),
+        "{err}"
+    );
+}
+
+/// The second SVG hang the fuzzer found: one half-ellipse of radius ≈ 3.6·10³⁴ (an `A` whose
+/// `ry` is 1.8·10³⁴) becomes ≈ 4·10⁵ cubics in usvg — below the total cap, but usvg's conversion
+/// of one arc is quadratic in its pieces (minutes). Refused by the per-arc cap, and a path with
+/// many ordinary arcs (each a few cubics) still reads.
+#[test]
+fn regression_fuzz_svg_one_arc_of_huge_radius_is_refused_by_the_per_arc_cap() {
+    let text = include_str!("../../fuzz/seeds/svg-timeout-c4d68723.svg.txt");
+    let e = isvg::read(text, &ImportOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. } if limit == MAX_ARC_CUBICS),
+        "{e:?}"
+    );
+    // Below the cap the same arc with ry = 1e16 passes the count and reaches usvg (which, in
+    // single precision, makes a degenerate contour of it: refused for its geometry, not its size).
+    let sane = text.replace("17777777777777777777777777777777770", "1e16");
+    let r = isvg::read(&sane, &ImportOptions::default());
+    assert!(
+        !matches!(r, Err(ImportError::TooManyPoints { .. })),
+        "{r:?}"
+    );
+    // 500 ordinary arcs in one path.
+    let mut d = String::from("M 0 0");
+    for k in 0..500 {
+        d.push_str(&format!(" A 1 1 0 0 1 {} 0", 2 * (k + 1)));
+    }
+    d.push_str(" V -5 H 0 Z");
+    let svg = format!(r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="{d}"/></svg>"#);
+    let o = isvg::read(&svg, &ImportOptions::default()).unwrap();
+    assert!(o.vertices.len() > 1000, "{}", o.vertices.len());
+}
+
+/// A DXF the fuzzer found that makes the dxf crate panic (a header date overflowing chrono):
+/// an error naming the file, exit 2, never a crash.
+#[test]
+fn regression_fuzz_dxf_whose_reader_panics_is_a_parse_error() {
+    let bytes = include_bytes!("../../fuzz/seeds/dxf-crash-a1aa6e8a.dxf.txt");
+    let e = idxf::read(bytes, &ImportOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, ImportError::Parse { format: "DXF", .. }),
+        "{e:?}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.dxf"), bytes).unwrap();
+    let out = grasp4_in(dir.path())
+        .args(["outline", "bad.dxf"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bad.dxf") && err.contains("malformed value"),
         "{err}"
     );
 }
