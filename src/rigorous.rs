@@ -68,13 +68,9 @@ impl Iv {
             hi: -self.lo,
         }
     }
-    pub(crate) fn mul(self, o: Iv) -> Iv {
-        let p = [
-            self.lo * o.lo,
-            self.lo * o.hi,
-            self.hi * o.lo,
-            self.hi * o.hi,
-        ];
+    /// The outward-rounded hull of four correctly rounded end products (or quotients); the
+    /// whole line if one is NaN.
+    fn outward_hull(p: [f64; 4]) -> Iv {
         if p.iter().any(|x| x.is_nan()) {
             return Iv::ALL;
         }
@@ -87,6 +83,15 @@ impl Iv {
                 .next_up(),
         }
     }
+    pub(crate) fn mul(self, o: Iv) -> Iv {
+        let p = [
+            self.lo * o.lo,
+            self.lo * o.hi,
+            self.hi * o.lo,
+            self.hi * o.hi,
+        ];
+        Iv::outward_hull(p)
+    }
     /// `self / o`; the whole line when `o` contains 0.
     pub(crate) fn div(self, o: Iv) -> Iv {
         if o.lo <= 0.0 && o.hi >= 0.0 {
@@ -98,17 +103,7 @@ impl Iv {
             self.hi / o.lo,
             self.hi / o.hi,
         ];
-        if p.iter().any(|x| x.is_nan()) {
-            return Iv::ALL;
-        }
-        Iv {
-            lo: p.iter().copied().fold(f64::INFINITY, f64::min).next_down(),
-            hi: p
-                .iter()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max)
-                .next_up(),
-        }
+        Iv::outward_hull(p)
     }
     pub(crate) fn sqr(self) -> Iv {
         let (a, b) = (self.lo.abs(), self.hi.abs());
@@ -206,6 +201,19 @@ pub(crate) fn face_distance(x: V, y: V, z: V) -> Iv {
     Iv { lo, hi }
 }
 
+/// Force closure from enclosures of the null vector β of four wrenches: `Some(true)` when every
+/// component is provably of one sign, `Some(false)` when two provably have opposite signs,
+/// `None` when the enclosures cannot tell.
+pub(crate) fn closure(beta: &[Iv; 4]) -> Option<bool> {
+    if beta.iter().all(|x| x.pos()) || beta.iter().all(|x| x.neg_strict()) {
+        Some(true)
+    } else if beta.iter().any(|x| x.pos()) && beta.iter().any(|x| x.neg_strict()) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 /// An enclosure `[q_lo, q_hi]` of the Ferrari–Canny Q (eq. (2)) of four wrenches given by
 /// enclosures: with force closure (every component of the null vector β provably of one sign)
 /// Q is the smallest face distance; when two components provably have opposite signs Q = 0;
@@ -224,11 +232,10 @@ pub(crate) fn quality4(w: &[V; 4]) -> [f64; 2] {
         dot(a, cross(b, d)),
         dot(a, cross(b, c)).neg(),
     ];
-    let closed = beta.iter().all(|x| x.pos()) || beta.iter().all(|x| x.neg_strict());
-    let open = beta.iter().any(|x| x.pos()) && beta.iter().any(|x| x.neg_strict());
-    if open {
-        return [0.0, 0.0];
-    }
+    let closed = match closure(&beta) {
+        Some(false) => return [0.0, 0.0],
+        c => c == Some(true),
+    };
     let hi = dist.iter().map(|x| x.hi).fold(f64::INFINITY, f64::min);
     let lo = if closed {
         dist.iter().map(|x| x.lo).fold(f64::INFINITY, f64::min)

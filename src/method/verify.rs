@@ -25,7 +25,7 @@
 use crate::interval::Interval;
 use crate::math::{force_closure_eps, torque_scale};
 use crate::problem::FourthFinger;
-use crate::rigorous::{Iv, V, cross, dot, face_distance};
+use crate::rigorous::{Iv, V, closure, cross, dot, face_distance};
 
 /// ε relative to the reported Q (floored at the force-closure threshold, so that "no τ4 has Q
 /// above ε" for an answer without force closure means "none has force closure").
@@ -98,14 +98,7 @@ impl Setup {
             dot(a, cross(b, d)),
             self.beta4,
         ];
-        let closure = if beta.iter().all(|x| x.pos()) || beta.iter().all(|x| x.neg_strict()) {
-            Some(true)
-        } else if beta.iter().any(|x| x.pos()) && beta.iter().any(|x| x.neg_strict()) {
-            Some(false)
-        } else {
-            None
-        };
-        (dist, closure)
+        (dist, closure(&beta))
     }
 
     /// A proven lower bound of Q at the point `t` (0 unless force closure is proven there).
