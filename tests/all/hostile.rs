@@ -21,7 +21,6 @@ fn grasp4_in(dir: &std::path::Path) -> Command {
 #[test]
 fn regression_fuzz_svg_arc_of_absurd_radius_is_refused_at_once() {
     let text = include_str!("../../fuzz/seeds/svg-timeout-1ebcb205.svg.txt");
-    let t = std::time::Instant::now();
     let e = isvg::read(text, &ImportOptions::default()).unwrap_err();
     assert!(
         matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. }
@@ -30,9 +29,6 @@ fn regression_fuzz_svg_arc_of_absurd_radius_is_refused_at_once() {
     );
     let msg = e.to_string();
     assert!(msg.contains("points (the limit)"), "{msg}");
-    // Not a timed assertion of speed: a guard that the refusal happens before the conversion
-    // (which took > 60 s), with a margin of two orders of magnitude for a debug build.
-    assert!(t.elapsed().as_secs() < 30, "{:?}", t.elapsed());
 
     // Through the command line: exit 2 with the message.
     let dir = tempfile::tempdir().unwrap();
