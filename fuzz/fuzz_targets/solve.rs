@@ -1,9 +1,9 @@
 //! `solve` on arbitrary wrench-space problems: never panics; an optimum's τ4 lies in R_edge;
-//! its Q equals Q recomputed at the reported contact (`quality` of the four wrenches); and
-//! `verify` never proves a bound below the recomputed Q.
+//! and its Q equals Q recomputed at the reported contact (`quality` of the four wrenches).
+//! (`verify` on the same inputs is the `verify` target: it costs up to a 50,000-box search per
+//! input, which would make this target ~10× slower.)
 #![no_main]
 use arbitrary::Arbitrary;
-use grasp4::method::verify::verify;
 use grasp4::{FourthFinger, Interval, Wrench, quality, solve};
 use libfuzzer_sys::fuzz_target;
 
@@ -56,7 +56,5 @@ fuzz_target!(|p: P| {
             "Q {} vs recomputed {q}",
             s.quality()
         );
-        let v = verify(&prob, s.tau(), s.quality());
-        assert!(v.upper_bound >= q - 1e-9 * scale, "{v:?} below {q}");
     }
 });

@@ -3,7 +3,9 @@
 
 use crate::cli::batch::Good;
 use crate::cli::input::LoadedSynth;
-use crate::cli::output::{Num, Precision, Record, cells, columns, csv, fmt_num, title, unit_of};
+use crate::cli::output::{
+    Num, Precision, Record, cells, columns, csv, fmt_num, fmt_upper, title, unit_of,
+};
 use grasp4::geometry::fingers::{Clearance, Corners, clearances};
 use grasp4::synth::SynthResult;
 use schemars::{JsonSchema, Schema, SchemaGenerator};
@@ -58,6 +60,8 @@ struct SegmentJson {
 struct RegionsJson {
     fraction: Num,
     min_quality: Num,
+    /// A proven lower bound on Q over the regions (interval arithmetic; never rounded).
+    min_quality_lo: Num,
     segments: Vec<SegmentJson>,
 }
 
@@ -143,7 +147,7 @@ impl Record for SynthReport<'_> {
         row.num(Some(p.num(r.quality)));
         row.num(Some(Num::exact(r.q_enclosure[0])));
         row.num(Some(Num::exact(r.q_enclosure[1])));
-        row.num(Some(p.num(r.upper_bound)));
+        row.num(Some(p.upper(r.upper_bound)));
         row.bool(r.certified);
         for k in 0..4 {
             let c = r.contacts.get(k);
@@ -169,7 +173,7 @@ impl Record for SynthReport<'_> {
             force_closure: r.force_closure,
             quality: p.num(r.quality),
             q_enclosure: r.q_enclosure.map(Num::exact),
-            upper_bound: p.num(r.upper_bound),
+            upper_bound: p.upper(r.upper_bound),
             certified: r.certified,
             tol: r.tol,
             contacts: r
@@ -199,13 +203,14 @@ impl Record for SynthReport<'_> {
                     edges: t.edges,
                     quality: p.num(t.quality),
                     q_enclosure: t.q_enclosure.map(Num::exact),
-                    upper_bound: p.num(t.upper_bound),
+                    upper_bound: p.upper(t.upper_bound),
                     certified: t.certified,
                 })
                 .collect(),
             regions: r.regions.as_ref().map(|g| RegionsJson {
                 fraction: p.num(g.fraction),
                 min_quality: p.num(g.min_quality),
+                min_quality_lo: Num::exact(g.min_quality_lo),
                 segments: g
                     .segments
                     .iter()
@@ -233,6 +238,7 @@ impl Record for SynthReport<'_> {
     /// their widest number.
     fn to_table(&self, prec: u32) -> String {
         let f = fmt_num(prec);
+        let up = fmt_upper(prec);
         let r = &self.result;
         let mut o = String::new();
         let _ = writeln!(
@@ -287,7 +293,7 @@ impl Record for SynthReport<'_> {
         let _ = writeln!(
             o,
             "  upper bound = {}, proven  ({cert}: gap {:.1e} <= tol {:.1e})",
-            f(r.upper_bound),
+            up(r.upper_bound),
             r.upper_bound - r.q_enclosure[0],
             r.tol
         );
@@ -311,7 +317,7 @@ impl Record for SynthReport<'_> {
                     "    {:?}  Q = {}  (upper bound {}{})",
                     t.edges,
                     f(t.quality),
-                    f(t.upper_bound),
+                    up(t.upper_bound),
                     if t.certified { "" } else { ", not certified" }
                 );
             }
@@ -319,9 +325,10 @@ impl Record for SynthReport<'_> {
         if let Some(g) = &r.regions {
             let _ = writeln!(
                 o,
-                "  regions (every placement inside keeps Q >= {} x Q; exact minimum {}):",
+                "  regions (every placement inside keeps Q >= {} x Q; minimum {}, proven >= {:e}):",
                 g.fraction,
-                f(g.min_quality)
+                f(g.min_quality),
+                g.min_quality_lo
             );
             for s in &g.segments {
                 let _ = writeln!(

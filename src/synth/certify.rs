@@ -561,6 +561,30 @@ impl Certifier {
         })
     }
 
+    /// A proven lower bound on the true Q over every placement with finger i anywhere on the
+    /// segment of fractions `at[i]` (either order) of usable edge `set[i]` (the regions of
+    /// `--regions`, their reported fractions read as exact). The true torques of a segment lie
+    /// in `T_i = t0 + [at_lo, at_hi]·dt` (outward rounded); by (B4) Q's minimum over the
+    /// product of the `T_i`, which contains the regions' true torques, is at its all-lower or
+    /// all-upper corner, for the true normals; [`quality4`] bounds each corner from below for
+    /// every normal in the edges' enclosures.
+    pub(super) fn region_min_quality(&self, set: &[usize; 4], at: &[[f64; 2]; 4]) -> f64 {
+        let t: [Iv; 4] = std::array::from_fn(|i| {
+            let e = &self.edges[set[i]];
+            let (a, b) = (at[i][0].min(at[i][1]), at[i][0].max(at[i][1]));
+            e.t0.add(Iv::new(a, b).mul(e.dt))
+        });
+        let corner = |upper: bool| {
+            let w: [V; 4] = std::array::from_fn(|i| {
+                let e = &self.edges[set[i]];
+                let tau = if upper { t[i].hi } else { t[i].lo };
+                [e.n[0], e.n[1], Iv::pt(tau)]
+            });
+            quality4(&w)[0]
+        };
+        corner(false).min(corner(true))
+    }
+
     /// An enclosure `[q_lo, q_hi]` of the true Q of the placement with contacts at the
     /// fractions `at` of usable edges `set` (the reported grasp, read as exact).
     pub(super) fn quality(&self, set: &[usize; 4], at: &[f64; 4]) -> [f64; 2] {

@@ -145,14 +145,20 @@ pub struct Region {
 }
 
 /// The regions and the guaranteed quality.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Regions {
     /// F.
     pub fraction: f64,
     /// One segment per contact, in the order of [`SynthResult::contacts`].
     pub segments: Vec<Region>,
-    /// The exact minimum of Q over the regions (≥ F · quality).
+    /// The minimum of Q over the regions (≥ F · quality), evaluated in floating point at the
+    /// two corners of (B4).
     pub min_quality: f64,
+    /// A proven lower bound on the true Q over the regions (outward-rounded interval
+    /// arithmetic, the segments' fractions read as exact): no placement inside has Q below it,
+    /// as a theorem about real numbers. Below `min_quality` by rounding only.
+    pub min_quality_lo: f64,
 }
 
 /// Counts of edge multisets.
@@ -1260,10 +1266,15 @@ fn search_with(
                 })
                 .collect();
             let min_quality = box_min_quality(&set.map(|e| edges[e].map.alpha), &r);
+            let at: [[f64; 2]; 4] = std::array::from_fn(|i| {
+                let e = &edges[set[i]];
+                [e.map.at(r[i].min), e.map.at(r[i].max)]
+            });
             Some(Regions {
                 fraction: f,
                 segments: segs,
                 min_quality,
+                min_quality_lo: search.certifier.region_min_quality(&set, &at),
             })
         }
         _ => None,

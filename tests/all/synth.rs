@@ -234,6 +234,9 @@ fn regions_hold_their_guarantee() {
         .expect("a valid synthesis problem");
         let reg = r.regions.as_ref().expect("regions");
         assert!(reg.min_quality >= f * r.quality - 1e-12);
+        // The proven bound is below the float minimum, and only by rounding.
+        assert!(reg.min_quality_lo <= reg.min_quality, "{reg:?}");
+        assert!(reg.min_quality_lo >= reg.min_quality - 1e-12, "{reg:?}");
         let mut seen_min = f64::INFINITY;
         for _ in 0..3000 {
             let w: Vec<Wrench> = reg
@@ -258,6 +261,7 @@ fn regions_hold_their_guarantee() {
             seen_min = seen_min.min(q);
         }
         assert!(seen_min >= reg.min_quality - 1e-12);
+        assert!(seen_min >= reg.min_quality_lo - 1e-13);
         // Each segment contains its optimal contact and has positive length.
         for (s, c) in reg.segments.iter().zip(&r.contacts) {
             assert_eq!(s.edge, c.edge);

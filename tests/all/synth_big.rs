@@ -154,6 +154,9 @@ fn regions_on_a_large_outline() {
     .unwrap();
     let reg = r.regions.as_ref().expect("regions");
     assert!(reg.min_quality >= f * r.quality - 1e-12);
+    // The proven bound is below the float minimum, and only by rounding.
+    assert!(reg.min_quality_lo <= reg.min_quality, "{reg:?}");
+    assert!(reg.min_quality_lo >= reg.min_quality - 1e-12, "{reg:?}");
     let mut rng = Rng::new(0x2E61);
     for _ in 0..3000 {
         let w: Vec<Wrench> = reg

@@ -9,7 +9,7 @@ pub mod csv;
 mod table;
 pub use csv::write_error_csv;
 pub use table::write_error_table;
-pub(crate) use table::{cells, columns, fmt_num, title};
+pub(crate) use table::{cells, columns, fmt_num, fmt_upper, title};
 
 use crate::cli::batch::Good;
 use crate::cli::input::{Kind, Loaded, LoadedGrasp};
@@ -88,6 +88,15 @@ impl Precision {
         Num(snap(x, self.1), self.0)
     }
 
+    /// A proven upper bound: rounded *up* to the precision (never snapped to 0), so that the
+    /// number written is still an upper bound; see [`ceil_decimal`].
+    pub(crate) fn upper(self, x: f64) -> Num {
+        match self.0 {
+            Some(scale) => Num(ceil_decimal(x, scale).unwrap_or(x), None),
+            None => Num(x, None),
+        }
+    }
+
     pub(crate) fn opt(self, x: Option<f64>) -> Option<Num> {
         x.map(|x| self.num(x))
     }
@@ -103,6 +112,36 @@ impl Precision {
             max: self.num(i.max),
         }
     }
+}
+
+/// `x` rounded up to a multiple of `1/scale` (`scale` = 10^N, N ≤ 22, so exact): the double
+/// nearest to the decimal k/10^N with k = ⌈x·10^N⌉, which is ≥ x as a real number, so that
+/// the double read back from its shortest decimal (JSON, CSV) or written with N decimals
+/// (tables) is never below `x`. `None` when x is not finite or k is not exact in a double
+/// (|x|·10^N ≥ 2^52; the value is then written unrounded).
+///
+/// k: t = fl(fl(x·s)·(1 ± 4ε)) moves fl(x·s) away from below x·s (two roundings of at most ε/2
+/// each are absorbed by the 4ε nudge), so ⌈t⌉ ≥ t > x·s; k/s is then correctly rounded, and
+/// rounding is monotone, so fl(k/s) ≥ x.
+pub(crate) fn ceil_decimal(x: f64, scale: f64) -> Option<f64> {
+    if !x.is_finite() || !(1.0..=1e22).contains(&scale) {
+        return None;
+    }
+    if x == 0.0 {
+        return Some(0.0);
+    }
+    let xs = x * scale;
+    let nudge = if xs > 0.0 {
+        1.0 + 4.0 * f64::EPSILON
+    } else {
+        1.0 - 4.0 * f64::EPSILON
+    };
+    let k = (xs * nudge).ceil();
+    if k.is_nan() || k.abs() >= 2f64.powi(52) {
+        return None;
+    }
+    let r = k / scale;
+    Some(if r == 0.0 { 0.0 } else { r })
 }
 
 /// The largest coordinate magnitude of `points` (the unit of a record's lengths).
@@ -1161,4 +1200,77 @@ pub fn schema_quality(g: &mut SchemaGenerator) -> Schema {
 /// The JSON Schema of a bad input's error record.
 pub fn schema_error(g: &mut SchemaGenerator) -> Schema {
     g.root_schema_for::<ErrorInfo<'static>>()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use grasp4::testing::Rng;
+    use std::cmp::Ordering;
+
+    /// The exact order of two decimals written as `[-]digits.digits` (an independent check:
+    /// no floating point).
+    fn cmp_decimal(a: &str, b: &str) -> Ordering {
+        let neg = |s: &str| s.starts_with('-');
+        let (na, nb) = (neg(a), neg(b));
+        let abs = |s: &str| {
+            let s = s.trim_start_matches('-');
+            let (i, f) = s.split_once('.').unwrap_or((s, ""));
+            let i = i.trim_start_matches('0').to_string();
+            (i, f.trim_end_matches('0').to_string())
+        };
+        let mag = |a: &str, b: &str| {
+            let ((ia, fa), (ib, fb)) = (abs(a), abs(b));
+            ia.len().cmp(&ib.len()).then(ia.cmp(&ib)).then_with(|| {
+                let w = fa.len().max(fb.len());
+                format!("{fa:0<w$}").cmp(&format!("{fb:0<w$}"))
+            })
+        };
+        let zero = |s: &str| abs(s) == (String::new(), String::new());
+        match (na && !zero(a), nb && !zero(b)) {
+            (false, false) => mag(a, b),
+            (true, true) => mag(b, a),
+            (true, false) => Ordering::Less,
+            (false, true) => Ordering::Greater,
+        }
+    }
+
+    #[test]
+    fn ceil_decimal_never_writes_below_the_bound_and_rounds_by_at_most_one_step() {
+        let mut rng = Rng::new(0x5eed_ce11);
+        let mut cases = vec![0.4553436983725763, 0.1, 0.3, 1.0, 1e-17, -1e-17, 2.5, -2.5];
+        let n_cases = if cfg!(debug_assertions) { 300 } else { 2_000 };
+        for _ in 0..n_cases {
+            let m = rng.range(-1.0, 1.0) * 10f64.powi(rng.below(25) as i32 - 12);
+            let m = if m.abs() < 1e-17 { 1e-17 } else { m };
+            cases.push(m);
+            // Values on or next to a decimal grid point, the hard cases.
+            let d = rng.below(12) as i32;
+            let g = (rng.range(-1e6, 1e6)).round() / 10f64.powi(d);
+            cases.extend([g, g.next_up(), g.next_down()]);
+        }
+        for &x in &cases {
+            for n in 0..=15u32 {
+                let scale = 10f64.powi(n as i32);
+                let Some(r) = ceil_decimal(x, scale) else {
+                    assert!(x.abs() * scale >= 2f64.powi(51), "{x} at {n}: refused");
+                    continue;
+                };
+                // Exact: every |x| ≥ 1e-17 here has fewer than 200 binary-fraction digits.
+                let exact = format!("{x:.200}");
+                // The double written (shortest round trip, as JSON and CSV write it) and the
+                // table's n decimals are both ≥ x as decimals.
+                for shown in [format!("{r:.200}"), format!("{r:.0$}", n as usize)] {
+                    assert_ne!(
+                        cmp_decimal(&shown, &exact),
+                        Ordering::Less,
+                        "{x} at {n} decimals: {shown} below"
+                    );
+                }
+                assert_eq!(r.to_string().parse::<f64>().unwrap(), r);
+                // At most one step of 10^-n above (plus the double's own rounding).
+                assert!(r - x <= 1.0 / scale * (1.0 + 1e-9) + 8.0 * f64::EPSILON * x.abs());
+            }
+        }
+    }
 }

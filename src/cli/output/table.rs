@@ -296,6 +296,16 @@ pub(crate) fn columns(rows: &[Vec<String>], min: &[usize]) -> Vec<String> {
         .collect()
 }
 
+/// Formats a proven upper bound with `prec` decimals, rounded up ([`ceil_decimal`]): the
+/// decimal printed is never below `x`.
+pub(crate) fn fmt_upper(prec: u32) -> impl Fn(f64) -> String + Copy {
+    let f = fmt_num(prec);
+    move |x: f64| match ceil_decimal(x, 10f64.powi(prec as i32)) {
+        Some(r) => f(r),
+        None => format!("{x:e}"),
+    }
+}
+
 /// Formats a number with `prec` decimals; 0 up to rounding ([`snap`]) as 0, no "-0.000";
 /// ±inf for infinities.
 pub(crate) fn fmt_num(prec: u32) -> impl Fn(f64) -> String + Copy {
