@@ -358,6 +358,11 @@ struct SynthArgs {
     /// (0 < F < 1).
     #[arg(long, value_name = "F")]
     regions: Option<f64>,
+    /// Stop each search after bounding N boxes (a budget in work, so the output stays
+    /// deterministic): the record is then `certified: false`, `capped: true`, with its
+    /// `upper_bound` still proven. Default 20000000.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    max_boxes: Option<u64>,
     /// Add the search's wall time (`seconds`) to the JSON records (not deterministic).
     #[arg(long)]
     timings: bool,
@@ -725,6 +730,11 @@ fn synth_command(args: SynthArgs) -> Result<ExitCode> {
         size: args.size.flags(),
         top: args.top,
         regions: args.regions,
+        max_boxes: args
+            .max_boxes
+            .map_or(grasp4::synth::SynthOptions::default().max_boxes, |n| {
+                usize::try_from(n).unwrap_or(usize::MAX)
+            }),
         timings: args.timings,
     };
     run_task(&task, &args.common)
@@ -737,6 +747,7 @@ struct SynthTask {
     size: input::SizeFlags,
     top: usize,
     regions: Option<f64>,
+    max_boxes: usize,
     timings: bool,
 }
 
@@ -760,6 +771,7 @@ impl Task for SynthTask {
                 .unwrap_or(grasp4::synth::SynthOptions::default().tol),
             top: self.top,
             regions: self.regions,
+            max_boxes: self.max_boxes,
             ..Default::default()
         };
         let start = std::time::Instant::now();

@@ -83,6 +83,8 @@ struct SynthJson<'a> {
     upper_bound: Num,
     /// `upper_bound − q_lo ≤ tol`.
     certified: bool,
+    /// The search stopped at its box budget (`--max-boxes`) before closing the gap.
+    capped: bool,
     tol: f64,
     contacts: Vec<ContactJson>,
     edge_sets: EdgeSetsJson,
@@ -175,6 +177,7 @@ impl Record for SynthReport<'_> {
             q_enclosure: r.q_enclosure.map(Num::exact),
             upper_bound: p.upper(r.upper_bound),
             certified: r.certified,
+            capped: r.capped,
             tol: r.tol,
             contacts: r
                 .contacts
@@ -285,16 +288,20 @@ impl Record for SynthReport<'_> {
         } else {
             let _ = writeln!(o, "  no force-closure grasp on the usable edges");
         }
+        let gap = r.upper_bound - r.q_enclosure[0];
         let cert = if r.certified {
             "certified"
+        } else if r.capped {
+            "NOT certified, stopped at the box budget"
         } else {
             "NOT certified"
         };
         let _ = writeln!(
             o,
-            "  upper bound = {}, proven  ({cert}: gap {:.1e} <= tol {:.1e})",
+            "  upper bound = {}, proven  ({cert}: gap {:.1e} {} tol {:.1e})",
             up(r.upper_bound),
-            r.upper_bound - r.q_enclosure[0],
+            gap,
+            if gap <= r.tol { "<=" } else { ">" },
             r.tol
         );
         let _ = writeln!(

@@ -212,6 +212,9 @@ pub struct SynthResult {
     /// How many boxes the relaxation (B3) would have pruned in double precision but whose LP
     /// multipliers did not prove it in interval arithmetic; they were kept and refined.
     pub relaxation_unproven: usize,
+    /// The search stopped at [`SynthOptions::max_boxes`] before closing the gap: `certified`
+    /// is false, and `upper_bound` is still proven (it covers the boxes left in the queue).
+    pub capped: bool,
 }
 
 /// A usable edge: its torque map and τ range.
@@ -1301,6 +1304,7 @@ fn search_with(
         regions,
         lp_not_converged: search.lp_not_converged,
         relaxation_unproven: search.relaxation_unproven,
+        capped,
     };
     Ok((result, audit))
 }

@@ -3073,6 +3073,72 @@ fn synth_regions_and_table_and_timings() {
     );
 }
 
+/// `--max-boxes`: a search stopped early says so (`capped`, not certified, and the text
+/// says why), and its `upper_bound` is still a bound: never below the optimum that the full
+/// search certifies. Every polygon shipped, at budgets from 1 box up.
+#[test]
+fn synth_box_budget_is_reported_and_keeps_a_true_bound() {
+    for file in [
+        "polygons/square.toml",
+        "polygons/l-bracket.toml",
+        "polygons/hexagon.json",
+    ] {
+        let full = json(&run(grasp4().args(["synth", file])).stdout);
+        assert_eq!(full["certified"], true, "{file}");
+        assert_eq!(full["capped"], false, "{file}");
+        let q_lo = full["q_enclosure"][0].as_f64().unwrap();
+        let boxes = full["boxes"].as_u64().unwrap();
+        let mut capped_seen = 0;
+        for budget in [1, 2, 10, boxes / 4, boxes / 2, boxes - 1, boxes + 10] {
+            let r = run(grasp4().args(["synth", file, "--max-boxes", &budget.max(1).to_string()]));
+            assert!(
+                r.code == Some(0) || r.code == Some(1),
+                "{file}: {}",
+                r.stderr
+            );
+            let v = json(&r.stdout);
+            let capped = v["capped"].as_bool().unwrap();
+            assert!(v["boxes"].as_u64().unwrap() <= budget.max(1).max(1) + 1 || !capped);
+            if capped {
+                capped_seen += 1;
+                assert_eq!(v["certified"], false, "{file} at {budget}");
+            }
+            if budget > boxes {
+                assert!(!capped, "{file}: a budget above the need is not reached");
+                assert_eq!(v["certified"], true);
+            }
+            // Proven either way: the early bound is never below the certified optimum.
+            let ub = v["upper_bound"].as_f64().unwrap();
+            assert!(
+                ub >= q_lo,
+                "{file} at {budget}: bound {ub} below the optimum {q_lo}"
+            );
+        }
+        assert!(
+            capped_seen >= 3,
+            "{file}: the small budgets stop the search"
+        );
+    }
+    let r = run(grasp4().args([
+        "synth",
+        "polygons/square.toml",
+        "--max-boxes",
+        "5",
+        "--format",
+        "table",
+    ]));
+    assert!(
+        r.stdout
+            .contains("NOT certified, stopped at the box budget")
+            && r.stdout.contains("> tol"),
+        "{}",
+        r.stdout
+    );
+    let r = run(grasp4().args(["synth", "polygons/square.toml", "--max-boxes", "0"]));
+    assert_eq!(r.code, Some(2));
+    assert!(r.stderr.contains("--max-boxes"), "{}", r.stderr);
+}
+
 #[test]
 fn synth_bad_inputs_exit_2() {
     // Wrench mode has no polygon.
