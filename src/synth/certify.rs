@@ -25,6 +25,8 @@
 //! `δ_j = max(|T_lo − r_lo|, |T_hi − r_hi|)` (an affine function's largest deviation is at an
 //! end). A float box `[a, b]` on edge j therefore holds its true placements in `[a − δ_j, b + δ_j]`.
 
+use super::lp::MAX_ROWS;
+use super::sep::Cut;
 use super::tree::{Arc, Tree, arcs_force_bound};
 use super::{Part, UEdge};
 use crate::geometry::polygon::Polygon;
@@ -433,11 +435,18 @@ impl Certifier {
     /// has Q ≥ t. For weights y ≥ 0, `max over the box of Σ y_F f_F(τ) < 0` means some
     /// `f_F(τ) < 0` at every τ, where `f_F = σ β_F − t e_F·n_F / |e_F|` is ≥ 0 wherever
     /// `Q ≥ t` with orientation σ (`|n| ≥ e·n/|e|`, Cauchy–Schwarz, any nonzero e).
+    ///
+    /// With separation cuts (S1; multipliers `duals[σ][4..4 + cuts.len()]`): each cut `g_k`
+    /// whose validity [`Self::cut_proven`] proves (`g_k(τ) < 0` only at placements closer than
+    /// s) enters the sum with its multiplier; then the sum < 0 means some `f_F(τ) < 0` or some
+    /// `g_k(τ) < 0` at every τ, so no *separated* placement has Q ≥ t. An unproven cut is left
+    /// out (its multiplier taken as 0), which can only make the proof fail, never wrong.
     pub(super) fn relaxation_empty(
         &self,
         parts: &[Part; 4],
         t: f64,
-        duals: &[[f64; 4]; 2],
+        duals: &[[f64; MAX_ROWS]; 2],
+        cuts: &[Cut],
     ) -> bool {
         let es: [usize; 4] = std::array::from_fn(|i| self.nodes[parts[i].node as usize].lo);
         let f: [[Iv; 2]; 4] = es.map(|e| self.edges[e].n);
@@ -469,8 +478,15 @@ impl Certifier {
         let mid = |x: Iv| 0.5 * x.lo + 0.5 * x.hi;
         let centre: [f64; 4] = tb.map(mid);
         let tt = Iv::pt(t);
-        [1.0, -1.0].iter().zip(duals).all(|(&sigma, y)| {
-            let y = y.map(|v| if v.is_finite() { v.max(0.0) } else { 0.0 });
+        let nonneg = |v: f64| if v.is_finite() { v.max(0.0) } else { 0.0 };
+        // Which cuts are proven valid (evaluated once, only when some multiplier uses them).
+        let used: Vec<bool> = (0..cuts.len().min(MAX_ROWS - 4))
+            .map(|k| {
+                duals.iter().any(|y| nonneg(y[4 + k]) > 0.0) && self.cut_proven(parts, &cuts[k])
+            })
+            .collect();
+        [1.0, -1.0].iter().zip(duals).all(|(&sigma, yall)| {
+            let y: [f64; 4] = std::array::from_fn(|f| nonneg(yall[f]));
             if y.iter().all(|&v| v == 0.0) {
                 return false;
             }
@@ -496,12 +512,88 @@ impl Certifier {
                 }
                 cst = cst.add(yf.mul(te.mul(ev[2].mul(nz[face])).neg()));
             }
+            for (k, cut) in cuts.iter().enumerate().take(used.len()) {
+                let mu = nonneg(yall[4 + k]);
+                if used[k] && mu > 0.0 {
+                    let m = Iv::pt(mu);
+                    coef[cut.i] = coef[cut.i].add(m.mul(Iv::pt(cut.c[0])));
+                    coef[cut.j] = coef[cut.j].add(m.mul(Iv::pt(cut.c[1])));
+                    cst = cst.add(m.mul(Iv::pt(cut.c0)));
+                }
+            }
             let mut top = cst.hi;
             for k in 0..4 {
                 top = up_add(top, coef[k].mul(tb[k]).hi);
             }
             top < 0.0
         })
+    }
+
+    /// Whether the separation cut (S1) is valid on the all-leaf box: every true placement of
+    /// the box with `g(τ) = c[0] τ_i + c[1] τ_j + c0 < 0` has its contacts i and j closer than
+    /// s. The placements with contacts closer than s are convex in `(τ_i, τ_j)` (the contact
+    /// points are affine in the true torques), and the part of the rectangle of true torques
+    /// (the float intervals widened by δ) where `g ≤ 0` is a convex polygon whose vertices are
+    /// corners with `g ≤ 0` or crossings of the line `g = 0` with an edge; every such vertex
+    /// lies in the hull of the points checked here (the corners where g may be ≤ 0, and the
+    /// ends of each edge's enclosure of its crossing), so if every checked point is provably
+    /// closer than s, so is the whole polygon.
+    pub(super) fn cut_proven(&self, parts: &[Part; 4], cut: &Cut) -> bool {
+        let (i, j) = (cut.i, cut.j);
+        let (ni, nj) = (
+            &self.nodes[parts[i].node as usize],
+            &self.nodes[parts[j].node as usize],
+        );
+        if !ni.leaf || !nj.leaf || i == j {
+            return false;
+        }
+        let (ei, ej) = (&self.edges[ni.lo], &self.edges[nj.lo]);
+        let (x, y) = (
+            self.leaf_tau(ni.lo, parts[i].iv),
+            self.leaf_tau(nj.lo, parts[j].iv),
+        );
+        let (cx, cy, c0) = (Iv::pt(cut.c[0]), Iv::pt(cut.c[1]), Iv::pt(cut.c0));
+        let g = |px: f64, py: f64| c0.add(cx.mul(Iv::pt(px))).add(cy.mul(Iv::pt(py)));
+        // The true contact point at true torque τ: at = (τ − t0)/dt, affine in τ.
+        let contact = |e: &EdgeEnc, tau: f64| point(e, Iv::pt(tau).sub(e.t0).div(e.dt));
+        let close = |px: f64, py: f64| {
+            let (p, q) = (contact(ei, px), contact(ej, py));
+            let d2 = p[0].sub(q[0]).sqr().add(p[1].sub(q[1]).sqr());
+            d2.sqrt().hi < self.separation
+        };
+        let mut pts: Vec<[f64; 2]> = Vec::with_capacity(12);
+        for px in [x.lo, x.hi] {
+            for py in [y.lo, y.hi] {
+                let lo = g(px, py).lo;
+                if lo.is_nan() || lo <= 0.0 {
+                    pts.push([px, py]);
+                }
+            }
+        }
+        // Crossings of g = 0 with the edges τ_i = px (solved for τ_j) and τ_j = py.
+        if cut.c[1] != 0.0 {
+            for px in [x.lo, x.hi] {
+                let yy = c0.add(cx.mul(Iv::pt(px))).neg().div(cy);
+                if !(yy.hi < y.lo || yy.lo > y.hi) {
+                    pts.push([px, yy.lo.max(y.lo)]);
+                    pts.push([px, yy.hi.min(y.hi)]);
+                }
+            }
+        }
+        if cut.c[0] != 0.0 {
+            for py in [y.lo, y.hi] {
+                let xx = c0.add(cy.mul(Iv::pt(py))).neg().div(cx);
+                if !(xx.hi < x.lo || xx.lo > x.hi) {
+                    pts.push([xx.lo.max(x.lo), py]);
+                    pts.push([xx.hi.min(x.hi), py]);
+                }
+            }
+        }
+        if cut.c == [0.0, 0.0] {
+            return false;
+        }
+        pts.iter()
+            .all(|p| p[0].is_finite() && p[1].is_finite() && close(p[0], p[1]))
     }
 
     /// Enclosures of the extreme points of a convex set holding the part's true contact

@@ -20,48 +20,75 @@ pub enum LpStatus {
 /// fewer than 16 pivots).
 pub const LP_MAX_PIVOTS: usize = 64;
 
+/// The most affine functions [`maxmin_rows`] takes: the four faces and one separation cut per
+/// pair of fingers (docs/synthesis.md, "The constraints").
+pub(super) const MAX_ROWS: usize = 10;
+
 /// `max over τ in the box of min_F (g_F·τ + h_F)` and a maximiser, by a dense simplex (Bland's
 /// rule) on the 8 × 13 tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
 /// Returns the value, the maximiser, whether the simplex converged, and the multipliers
 /// `y_F ≥ 0` of the four rows `s ≤ g_F·τ + h_F` (the objective row's reduced costs of their
 /// slacks; at an optimum they sum to 1 and `max over the box of Σ y_F (g_F·τ + h_F)` equals the
-/// max–min, by LP duality — the certificate that `certify.rs` re-checks rigorously).
+/// max–min, by LP duality — the certificate that `certify.rs` re-checks rigorously). The
+/// search calls [`maxmin_rows`] (this with any number of rows); this four-row form is what the
+/// unit tests check.
+#[cfg(test)]
 pub(super) fn maxmin_affine(
     g: &[[f64; 4]; 4],
     h: &[f64; 4],
     bx: &[Interval; 4],
     max_pivots: usize,
 ) -> (f64, [f64; 4], LpStatus, [f64; 4]) {
-    const R: usize = 8;
-    const C: usize = 5 + 8; // x0..x3, s̃, 8 slacks
+    let (v, tau, status, y) = maxmin_rows(g, h, bx, max_pivots);
+    (v, tau, status, std::array::from_fn(|f| y[f]))
+}
+
+/// [`maxmin_affine`] over any number `n ≤ MAX_ROWS` of affine functions (`g.len() == h.len()`):
+/// the tableau has `n + 4` rows; with `n = 4` it performs exactly the operations of the
+/// four-row simplex. The multipliers are returned in the first `n` entries.
+pub(super) fn maxmin_rows(
+    g: &[[f64; 4]],
+    h: &[f64],
+    bx: &[Interval; 4],
+    max_pivots: usize,
+) -> (f64, [f64; 4], LpStatus, [f64; MAX_ROWS]) {
+    const RMAX: usize = MAX_ROWS + 4;
+    const CMAX: usize = 5 + MAX_ROWS + 4;
+    let n = g.len().min(h.len()).min(MAX_ROWS);
+    let r_n = n + 4;
+    let c_n = 5 + n + 4; // x0..x3, s̃, n + 4 slacks
     let lo = bx.map(|i| i.min);
-    let mut hh = [0.0; 4];
-    for f in 0..4 {
+    let mut hh = [0.0; MAX_ROWS];
+    for f in 0..n {
         hh[f] = h[f] + (0..4).map(|k| g[f][k] * lo[k]).sum::<f64>();
     }
     // s = s̃ − shift with s̃ ≥ 0 and every right-hand side ≥ 0 at x = 0, s̃ = 0.
-    let shift = hh.iter().fold(0.0f64, |m, &v| m.max(-v)) + 1.0;
-    let mut a = [[0.0f64; C + 1]; R];
-    for f in 0..4 {
+    let shift = hh[..n].iter().fold(0.0f64, |m, &v| m.max(-v)) + 1.0;
+    // Each row: the c_n coefficients, then the right-hand side at index CMAX.
+    let mut a = [[0.0f64; CMAX + 1]; RMAX];
+    for f in 0..n {
         for k in 0..4 {
             a[f][k] = -g[f][k];
         }
         a[f][4] = 1.0;
         a[f][5 + f] = 1.0;
-        a[f][C] = hh[f] + shift;
+        a[f][CMAX] = hh[f] + shift;
     }
     for i in 0..4 {
-        a[4 + i][i] = 1.0;
-        a[4 + i][5 + 4 + i] = 1.0;
-        a[4 + i][C] = bx[i].len().max(0.0);
+        a[n + i][i] = 1.0;
+        a[n + i][5 + n + i] = 1.0;
+        a[n + i][CMAX] = bx[i].len().max(0.0);
     }
-    let mut obj = [0.0f64; C + 1];
+    let mut obj = [0.0f64; CMAX + 1];
     obj[4] = -1.0;
-    let mut basis: [usize; R] = std::array::from_fn(|r| 5 + r);
+    let mut basis = [0usize; RMAX];
+    for (r, b) in basis.iter_mut().enumerate().take(r_n) {
+        *b = 5 + r;
+    }
     let eps = 1e-14;
     let mut status = LpStatus::NotConverged;
     for pivots in 0..=max_pivots {
-        let Some(col) = (0..C).find(|&j| obj[j] < -eps) else {
+        let Some(col) = (0..c_n).find(|&j| obj[j] < -eps) else {
             status = LpStatus::Optimal;
             break;
         };
@@ -70,9 +97,9 @@ pub(super) fn maxmin_affine(
         }
         let mut row = None;
         let mut best = f64::INFINITY;
-        for r in 0..R {
+        for r in 0..r_n {
             if a[r][col] > eps {
-                let ratio = a[r][C] / a[r][col];
+                let ratio = a[r][CMAX] / a[r][col];
                 if ratio < best - 1e-15
                     || (ratio <= best + 1e-15 && row.is_some_and(|q: usize| basis[r] < basis[q]))
                 {
@@ -83,35 +110,39 @@ pub(super) fn maxmin_affine(
         }
         let Some(r) = row else { break };
         let p = a[r][col];
-        for v in a[r].iter_mut() {
+        for v in a[r][..c_n].iter_mut() {
             *v /= p;
         }
+        a[r][CMAX] /= p;
         let pivot_row = a[r];
-        for (q, rowq) in a.iter_mut().enumerate() {
+        for (q, rowq) in a.iter_mut().enumerate().take(r_n) {
             if q != r && rowq[col] != 0.0 {
                 let m = rowq[col];
-                for (v, pv) in rowq.iter_mut().zip(pivot_row.iter()) {
-                    *v -= m * pv;
+                for j in (0..c_n).chain(std::iter::once(CMAX)) {
+                    rowq[j] -= m * pivot_row[j];
                 }
             }
         }
         let m = obj[col];
-        for (v, pv) in obj.iter_mut().zip(pivot_row.iter()) {
-            *v -= m * pv;
+        for j in (0..c_n).chain(std::iter::once(CMAX)) {
+            obj[j] -= m * pivot_row[j];
         }
         basis[r] = col;
     }
     let mut x = [0.0; 5];
-    for r in 0..R {
+    for r in 0..r_n {
         if basis[r] < 5 {
-            x[basis[r]] = a[r][C];
+            x[basis[r]] = a[r][CMAX];
         }
     }
     let tau: [f64; 4] = std::array::from_fn(|k| (lo[k] + x[k]).clamp(bx[k].min, bx[k].max));
     // Evaluate the objective at the point found (robust to the tableau's rounding).
-    let v = (0..4)
+    let v = (0..n)
         .map(|f| h[f] + (0..4).map(|k| g[f][k] * tau[k]).sum::<f64>())
         .fold(f64::INFINITY, f64::min);
-    let duals = std::array::from_fn(|f| obj[5 + f].max(0.0));
+    let mut duals = [0.0; MAX_ROWS];
+    for (f, d) in duals.iter_mut().enumerate().take(n) {
+        *d = obj[5 + f].max(0.0);
+    }
     (v, tau, status, duals)
 }

@@ -31,10 +31,14 @@
 
 mod certify;
 mod lp;
+mod sep;
 mod tree;
 use certify::{Cert, Certifier};
+#[cfg(test)]
 use lp::maxmin_affine;
 pub use lp::{LP_MAX_PIVOTS, LpStatus};
+use lp::{MAX_ROWS, maxmin_rows};
+use sep::{Cut, separation_cuts};
 use tree::{Arc, Node, Tree, arcs_force_bound};
 
 use crate::error::{Error, ErrorKind};
@@ -328,8 +332,11 @@ struct Search<'a> {
     /// rigorous bound of any box dropped so far.
     certifier: Certifier,
     rigorous_dropped: f64,
-    /// The relaxation LP's multipliers of the last `relaxation_feasible`, per orientation.
-    duals: [[f64; 4]; 2],
+    /// The relaxation LP's multipliers of the last `relaxation_feasible`, per orientation:
+    /// the four faces, then the separation cuts `cuts[..n_cuts]` of that box.
+    duals: [[f64; MAX_ROWS]; 2],
+    cuts: [Cut; 6],
+    n_cuts: usize,
     /// Test hooks (`Knobs::default()` in every real run).
     knobs: Knobs,
     /// With `knobs.audit`: boxes bounded, and the smallest `rigorous − float` bound seen.
@@ -643,7 +650,11 @@ impl Search<'_> {
                 // and refined (the simplex can report "optimal" at a point below the LP's
                 // maximum on thin boxes; seen on polygons/square.toml).
                 let t = self.best_q + tol;
-                if self.certifier.relaxation_empty(&parts, t, &self.duals) {
+                let cuts = &self.cuts[..self.n_cuts];
+                if self
+                    .certifier
+                    .relaxation_empty(&parts, t, &self.duals, cuts)
+                {
                     self.rigorous_dropped = self.rigorous_dropped.max(t);
                     return;
                 }
@@ -699,10 +710,28 @@ impl Search<'_> {
     fn relaxation_feasible(&mut self, set: &[usize; 4], iv: &[Interval; 4], t: f64) -> bool {
         let faces = Faces::new(&self.alphas(set));
         let c = iv.map(|i| 0.5 * (i.min + i.max));
+        // The separation cuts (S1): one more affine function per undecided pair, ≥ 0 at every
+        // separated placement of the box, so that the max–min is over the separated part.
+        (self.cuts, self.n_cuts) = if self.separation > 0.0 {
+            separation_cuts(self.edges, set, iv, self.separation)
+        } else {
+            ([Cut::default(); 6], 0)
+        };
+        let rows = 4 + self.n_cuts;
         let mut alive = false;
         for (k, sigma) in [1.0, -1.0].into_iter().enumerate() {
-            let (g, h) = faces.relaxation(t, sigma, &c);
-            let (v, tau, status, duals) = maxmin_affine(&g, &h, iv, self.lp_max_pivots);
+            let (g4, h4) = faces.relaxation(t, sigma, &c);
+            let mut g = [[0.0; 4]; MAX_ROWS];
+            let mut h = [0.0; MAX_ROWS];
+            g[..4].copy_from_slice(&g4);
+            h[..4].copy_from_slice(&h4);
+            for (r, cut) in self.cuts[..self.n_cuts].iter().enumerate() {
+                g[4 + r][cut.i] = cut.c[0];
+                g[4 + r][cut.j] = cut.c[1];
+                h[4 + r] = cut.c0;
+            }
+            let (v, tau, status, duals) =
+                maxmin_rows(&g[..rows], &h[..rows], iv, self.lp_max_pivots);
             self.duals[k] = duals;
             if status == LpStatus::NotConverged {
                 // The value is only a lower bound on the LP's maximum: the box may not be
@@ -1160,7 +1189,9 @@ fn search_with(
         dropped_bound: 0.0,
         certifier,
         rigorous_dropped: 0.0,
-        duals: [[0.0; 4]; 2],
+        duals: [[0.0; MAX_ROWS]; 2],
+        cuts: [Cut::default(); 6],
+        n_cuts: 0,
         knobs,
         audit: Audit {
             boxes: 0,
