@@ -18,6 +18,7 @@
 //! | the direction of n_j | an angle interval `[θ − η, θ + η]`, proven by two cross products |
 //! | a run's arc, torque interval T and sheared interval T′ | hulls of the above |
 //! | a run's bounding box (separation) | hull of its segments' end enclosures |
+//! | a separation cut of (B3) (S1) | its cut-off polygon's vertices, proven too close |
 //!
 //! **The float and the true τ.** The float search partitions edge j's float range
 //! `[r_lo, r_hi]`; the true range `[T_lo, T_hi]` is the image of the increasing affine map φ
@@ -747,6 +748,83 @@ mod tests {
             assert!(r.certified, "instance {k} not certified: {r:?}");
         }
         assert!(boxes > 100 * n, "{boxes}");
+    }
+
+    /// The separation cuts (S1) are valid and proven: on random boxes of four single edges of
+    /// random polygons (margin 2 %, separations of 5–35 % of the size), no sampled placement
+    /// that keeps the separation violates a cut; wherever a cut the rigorous pass proves is
+    /// violated, the two contacts are closer than s; and the proof succeeds on most cuts.
+    #[test]
+    fn separation_cuts_are_valid_and_proven() {
+        let mut s = Rng::new(77);
+        let polys = if cfg!(debug_assertions) { 12 } else { 40 };
+        let (mut seen, mut proven, mut kept, mut cut_off) = (0usize, 0usize, 0usize, 0usize);
+        for k in 0..polys {
+            let poly = star(&mut s, 3 + k % 5, 1.0);
+            let d = poly.diameter_scale();
+            let sep = (0.05 + 0.3 * s.unit()) * d;
+            let p = problem(poly, 0.02 * d, sep);
+            let (edges, _) = usable_edges(&p);
+            let alphas: Vec<f64> = edges.iter().map(|e| e.map.alpha).collect();
+            let ranges: Vec<Interval> = edges.iter().map(|e| e.range).collect();
+            let tree = Tree::new(&alphas, &ranges);
+            let cert = Certifier::new(&p.polygon, &edges, &tree, p.center, p.lambda, sep);
+            let leaf: Vec<u32> = (0..edges.len())
+                .map(|e| {
+                    let k = tree
+                        .nodes
+                        .iter()
+                        .position(|n| n.is_leaf() && n.lo as usize == e);
+                    k.expect("a leaf per usable edge") as u32
+                })
+                .collect();
+            for _ in 0..100 {
+                let set: [usize; 4] = std::array::from_fn(|_| s.below(edges.len()));
+                let iv: [Interval; 4] = std::array::from_fn(|i| {
+                    let r = edges[set[i]].range;
+                    let a = r.min + s.unit() * r.len();
+                    let w = r.len() * 0.5 * s.unit();
+                    Interval::new(a, (a + w).min(r.max))
+                });
+                let parts: [Part; 4] = std::array::from_fn(|i| Part {
+                    node: leaf[set[i]],
+                    iv: iv[i],
+                });
+                let (cuts, n) = sep::separation_cuts(&edges, &set, &iv, sep);
+                for cut in &cuts[..n] {
+                    seen += 1;
+                    let ok = cert.cut_proven(&parts, cut);
+                    proven += ok as usize;
+                    let (ei, ej) = (&edges[set[cut.i]], &edges[set[cut.j]]);
+                    let (x, y) = (iv[cut.i], iv[cut.j]);
+                    for _ in 0..200 {
+                        let (ti, tj) = (x.min + s.unit() * x.len(), y.min + s.unit() * y.len());
+                        let g = cut.c[0] * ti + cut.c[1] * tj + cut.c0;
+                        let (a, b) = (ei.point(ti), ej.point(tj));
+                        let dist = (a[0] - b[0]).hypot(a[1] - b[1]);
+                        if dist >= sep {
+                            kept += 1;
+                            assert!(g >= -1e-12, "a separated placement violates {cut:?}: {g}");
+                        }
+                        if ok && g < 0.0 {
+                            cut_off += 1;
+                            assert!(
+                                dist < sep * (1.0 + 1e-12),
+                                "{cut:?} cuts off {dist} ≥ {sep}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            seen > 50 && kept > 1000 && cut_off > 1000,
+            "{seen} {kept} {cut_off}"
+        );
+        assert!(
+            proven * 10 >= seen * 9,
+            "only {proven} of {seen} cuts proven"
+        );
     }
 
     /// If the float search pruned wrongly (its bounds scaled down by half), the certificate

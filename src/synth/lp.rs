@@ -146,3 +146,53 @@ pub(super) fn maxmin_rows(
     }
     (v, tau, status, duals)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::Rng;
+
+    /// With 4 to `MAX_ROWS` rows (the faces and the separation cuts), the simplex's max–min
+    /// over a box is attained at the point it returns and not beaten by random points, and its
+    /// multipliers certify it: `max over the box of Σ y_F (g_F·τ + h_F)` is the value.
+    #[test]
+    fn maxmin_rows_is_optimal_and_certified_by_its_multipliers() {
+        let mut s = Rng::new(41);
+        for trial in 0..1500 {
+            let n = 4 + trial % (MAX_ROWS - 3);
+            let g: Vec<[f64; 4]> = (0..n)
+                .map(|_| std::array::from_fn(|_| s.unit() * 2.0 - 1.0))
+                .collect();
+            let h: Vec<f64> = (0..n).map(|_| s.unit() - 0.5).collect();
+            let bx: [Interval; 4] = std::array::from_fn(|_| {
+                let a = s.unit() * 2.0 - 1.0;
+                Interval::new(a, a + s.unit())
+            });
+            let (v, x, status, y) = maxmin_rows(&g, &h, &bx, LP_MAX_PIVOTS);
+            assert_eq!(status, LpStatus::Optimal, "trial {trial}");
+            let val = |t: &[f64; 4]| {
+                (0..n)
+                    .map(|f| h[f] + (0..4).map(|k| g[f][k] * t[k]).sum::<f64>())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            assert!((val(&x) - v).abs() < 1e-12);
+            for k in 0..4 {
+                assert!(bx[k].contains(x[k]));
+            }
+            for _ in 0..100 {
+                let t: [f64; 4] = std::array::from_fn(|k| bx[k].min + s.unit() * bx[k].len());
+                assert!(val(&t) <= v + 1e-9, "{} beats {v}", val(&t));
+            }
+            // The dual certificate: Σ y = 1, and the weighted sum's maximum over the box (a
+            // sum of per-coordinate maxima) is the max–min.
+            assert!(y[n..].iter().all(|&d| d == 0.0));
+            assert!((y.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{y:?}");
+            let mut top = (0..n).map(|f| y[f] * h[f]).sum::<f64>();
+            for k in 0..4 {
+                let c: f64 = (0..n).map(|f| y[f] * g[f][k]).sum();
+                top += (c * bx[k].min).max(c * bx[k].max);
+            }
+            assert!((top - v).abs() < 1e-9, "trial {trial}: {top} vs {v}");
+        }
+    }
+}

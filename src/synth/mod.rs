@@ -15,7 +15,9 @@
 //!    arcs (Lemma 1 over arcs), and Q ≤ max_i h_i(u) for any unit u, with h_i the exact support
 //!    function of a set containing finger i's wrenches. On four single edges this is
 //!    `max over the box of Q ≤ Q(conv of the 8 segment ends)` ([`box_upper_bound`]), and a
-//!    second-order tight linear relaxation (an LP) prunes further.
+//!    second-order tight linear relaxation (an LP) prunes further; with a separation, the LP
+//!    also has one chord cut per pair of fingers whose separation the box leaves undecided
+//!    (`sep.rs`), valid for every separated placement, so that it bounds the separated part.
 //! 3. **Best-first search.** One priority queue holds the boxes by upper bound; the best one
 //!    is split in two across its widest part; a box whose bound is within `tol` of the best
 //!    grasp found is dropped. The search stops when the queue cannot beat the best grasp by more
@@ -1098,14 +1100,9 @@ struct Audit {
     worst: f64,
 }
 
-/// [`search_excluding`] with test hooks.
-fn search_with(
-    problem: &SynthProblem,
-    opts: &SynthOptions,
-    excluded: &HashSet<[usize; 4]>,
-    knobs: Knobs,
-) -> Result<(SynthResult, Audit), Error> {
-    problem.validate(opts)?;
+/// The usable edges of the problem (those the margin leaves something of), in boundary order,
+/// and their polygon edge indices.
+fn usable_edges(problem: &SynthProblem) -> (Vec<UEdge>, Vec<usize>) {
     let poly = &problem.polygon;
     let corners = Corners::new(poly, problem.corner_angle);
     let mut edges: Vec<UEdge> = Vec::new();
@@ -1131,6 +1128,19 @@ fn search_with(
             edge_ids.push(e);
         }
     }
+    (edges, edge_ids)
+}
+
+/// [`search_excluding`] with test hooks.
+fn search_with(
+    problem: &SynthProblem,
+    opts: &SynthOptions,
+    excluded: &HashSet<[usize; 4]>,
+    knobs: Knobs,
+) -> Result<(SynthResult, Audit), Error> {
+    problem.validate(opts)?;
+    let poly = &problem.polygon;
+    let (edges, edge_ids) = usable_edges(problem);
     let m = edges.len();
     // C(m+3, 4) multisets of four usable edges (saturating: only reported).
     let total = {

@@ -164,17 +164,17 @@ fn solve_with_margin_and_separation_is_the_constrained_optimum() {
 /// bound, and the reported grasp keeps the margin and the separation.
 #[test]
 fn synth_with_margin_and_separation_is_certified_for_the_constrained_problem() {
-    // Debug builds (the CI's `cargo test`): 8 instances of 3 to 5 edges, 3 positions per edge
-    // (≤ 1,365 subsets each); release: 40 instances of 3 to 6 edges, 9 positions per edge. (A
-    // hexagon with a binding separation of 0.3 × its diameter, seed 3, takes 28 s in release —
-    // a slow case of the search, see docs/performance.md — and 6 minutes in debug.)
+    // Debug builds (the CI's `cargo test`): 8 instances of 3 to 6 edges, 3 positions per edge
+    // (≤ 2,380 subsets each); release: 40 instances of 3 to 6 edges, 9 positions per edge. (The
+    // hexagon of seed 3, whose optimum lies on the separation, took 28 s in release before the
+    // relaxation had separation cuts, and 6 minutes in debug; see docs/performance.md.)
     let debug = cfg!(debug_assertions) || std::env::var_os("GRASP4_DEBUG_SIZE").is_some();
     let instances = if debug { 8 } else { 40 };
     let per_edge = if debug { 3 } else { 9 };
     let mut binding = 0;
     for seed in 0..instances as u64 {
         let mut rng = Rng::new(seed ^ 0x5E_9A);
-        let n = 3 + (seed % if debug { 3 } else { 4 }) as usize;
+        let n = 3 + (seed % 4) as usize;
         let v = random_polygon(seed + 9100, n, seed % 2 == 0);
         let Ok(poly) = Polygon::new(v.clone()) else {
             continue;
