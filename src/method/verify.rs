@@ -25,7 +25,7 @@
 use crate::interval::Interval;
 use crate::math::{force_closure_eps, torque_scale};
 use crate::problem::FourthFinger;
-use crate::rigorous::{Iv, V, closure, cross, dot, face_distance};
+use crate::rigorous::{Iv, V, closure, cross, dot, face_distance, vsub};
 
 /// ε relative to the reported Q (floored at the force-closure threshold, so that "no τ4 has Q
 /// above ε" for an answer without force closure means "none has force closure").
@@ -54,9 +54,113 @@ pub struct Verification {
     pub better: Option<f64>,
 }
 
+/// A face of the tetrahedron through two fixed wrenches `x`, `y` and `w4(t) = (cos α4, sin α4,
+/// t)`, written so that t = τ4 occurs once in each factor:
+///
+/// - the signed numerator `L(t) = det(x, y, w4) = w4 · (x × y) = l0 + l1 t` (a component of β,
+///   eqs. (13)–(19), up to sign);
+/// - the normal `c(t) = (y − x) × (w4(t) − x) = p + m t`, componentwise affine;
+/// - the signed distance `g(t) = L(t) / |c(t)|`, with `|D_f| = |g|` (eq. (2)).
+///
+/// `g' = N(t) / |c|³` with `N(t) = l1 |c|² − L (c · m)`, and the t² terms cancel:
+/// `N(t) = (l1 P − l0 S) + (l1 S − l0 M) t` with `P = |p|²`, `S = p · m`, `M = |m|²`. `N` is
+/// affine, so g has at most one critical point and is monotone on either side of it; that is
+/// what [`Face::signed`] exploits.
+struct Face {
+    l: [Iv; 2],
+    p: V,
+    m: V,
+    n: [Iv; 2],
+}
+
+impl Face {
+    fn new(x: V, y: V, f4: [Iv; 2]) -> Face {
+        let xy = cross(x, y);
+        let l = [f4[0].mul(xy[0]).add(f4[1].mul(xy[1])), xy[2]];
+        let u = vsub(y, x);
+        let (v0, v1) = (f4[0].sub(x[0]), f4[1].sub(x[1]));
+        let p = [
+            u[1].mul(x[2]).add(u[2].mul(v1)).neg(),
+            u[2].mul(v0).add(u[0].mul(x[2])),
+            u[0].mul(v1).sub(u[1].mul(v0)),
+        ];
+        let m = [u[1], u[0].neg(), Iv::pt(0.0)];
+        let (pp, s, mm) = (dot(p, p), dot(p, m), dot(m, m));
+        let n = [l[1].mul(pp).sub(l[0].mul(s)), l[1].mul(s).sub(l[0].mul(mm))];
+        Face { l, p, m, n }
+    }
+
+    /// `L(T)`: t occurs once.
+    fn numerator(&self, t: Iv) -> Iv {
+        self.l[0].add(self.l[1].mul(t))
+    }
+
+    /// `|c(T)|²`, each component affine in t with t once.
+    fn norm2(&self, t: Iv) -> Iv {
+        let c = |k: usize| self.p[k].add(self.m[k].mul(t));
+        c(0).sqr().add(c(1).sqr()).add(c(2).sqr())
+    }
+
+    /// The natural enclosure of `g(T) = L(T) / |c(T)|`; `None` when `|c|` may vanish on T (the
+    /// face may be degenerate).
+    fn natural(&self, t: Iv) -> Option<Iv> {
+        let den = self.norm2(t).sqrt();
+        (den.lo > 0.0).then(|| self.numerator(t).div(den))
+    }
+
+    /// The mean-value enclosure `g(m) + g'(T) (T − m)` at the midpoint m, with
+    /// `g'(T) = N(T) / |c(T)|³`, intersected with the natural one (both contain g(T)); `None`
+    /// when `|c|` may vanish on T.
+    fn mean_value(&self, t: Iv) -> Option<Iv> {
+        let natural = self.natural(t)?;
+        let m = (0.5 * t.lo + 0.5 * t.hi).clamp(t.lo, t.hi);
+        let q = self.norm2(t);
+        let slope = self.n[0].add(self.n[1].mul(t)).div(q.mul(q.sqrt()));
+        let mv = self
+            .natural(Iv::pt(m))?
+            .add(slope.mul(t.sub(Iv::pt(m))));
+        let (lo, hi) = (natural.lo.max(mv.lo), natural.hi.min(mv.hi));
+        // Both contain g(T), so they intersect; `or` guards a NaN end.
+        Some(if lo <= hi { Iv::new(lo, hi) } else { natural })
+    }
+
+    /// An enclosure of the signed distance `g` over the box `t`, `None` when the face may be
+    /// degenerate there. Where `N` is proved of one sign on T, g is monotone and its range is
+    /// the hull of its values at the two ends (point evaluations, tight to rounding). Where N
+    /// may vanish but its slope `l1 S − l0 M` is proved nonzero, the one zero t* of N lies in
+    /// the enclosure `−n0 / n1`, g is monotone on either side of t*, and the range is the hull
+    /// of the two ends and g on (that enclosure ∩ T). Otherwise (N ≈ 0 on T: g nearly constant,
+    /// a plateau of Q) the [mean-value](Face::mean_value) enclosure.
+    fn signed(&self, t: Iv) -> Option<Iv> {
+        // |c| > 0 on T first: everything below divides by it.
+        if !self.norm2(t).pos() {
+            return None;
+        }
+        let ends = self
+            .natural(Iv::pt(t.lo))?
+            .hull(self.natural(Iv::pt(t.hi))?);
+        let slope = self.n[0].add(self.n[1].mul(t));
+        if slope.pos() || slope.neg_strict() {
+            return Some(ends);
+        }
+        if self.n[1].pos() || self.n[1].neg_strict() {
+            let star = self.n[0].div(self.n[1]).neg();
+            let (lo, hi) = (star.lo.max(t.lo), star.hi.min(t.hi));
+            if lo > hi {
+                // The zero of N is outside T: g is monotone on T.
+                return Some(ends);
+            }
+            return Some(ends.hull(self.mean_value(Iv::new(lo, hi))?));
+        }
+        self.mean_value(t)
+    }
+}
+
 struct Setup {
     fixed: [V; 3],
     f4: [Iv; 2],
+    /// The faces through w4 and (w1, w2), (w1, w3), (w2, w3).
+    faces: [Face; 3],
     /// The fixed face's distance and β4 = −det(w1, w2, w3) (independent of τ4).
     d0: Iv,
     beta4: Iv,
@@ -73,9 +177,16 @@ impl Setup {
         });
         let d0 = face_distance(fixed[0], fixed[1], fixed[2]);
         let beta4 = dot(fixed[0], cross(fixed[1], fixed[2])).neg();
+        let f4 = [Iv::approx(p.alpha.cos()), Iv::approx(p.alpha.sin())];
+        let [a, b, c] = fixed;
         Setup {
             fixed,
-            f4: [Iv::approx(p.alpha.cos()), Iv::approx(p.alpha.sin())],
+            f4,
+            faces: [
+                Face::new(a, b, f4),
+                Face::new(a, c, f4),
+                Face::new(b, c, f4),
+            ],
             d0,
             beta4,
         }
@@ -111,13 +222,34 @@ impl Setup {
         }
     }
 
+    /// An enclosure `[lo, hi]` of Q over the box `t` from the [`Face`] forms: `hi = U(T)`, the
+    /// smallest upper end of the four face distances (0 when force closure is refuted on all
+    /// of T); `lo` the smallest lower end when force closure is proven on all of T, else 0.
+    fn enclosure(&self, t: Iv) -> [f64; 2] {
+        let [ab, ac, bc] = &self.faces;
+        let beta = [
+            bc.numerator(t),
+            ac.numerator(t).neg(),
+            ab.numerator(t),
+            self.beta4,
+        ];
+        let closed = match closure(&beta) {
+            Some(false) => return [0.0, 0.0],
+            c => c == Some(true),
+        };
+        let dist = self
+            .faces
+            .iter()
+            .map(|f| f.signed(t).map_or(Iv::new(0.0, f64::INFINITY), Iv::abs));
+        let (lo, hi) = dist.fold((self.d0.lo, self.d0.hi), |(lo, hi), d| {
+            (lo.min(d.lo), hi.min(d.hi))
+        });
+        [if closed { lo } else { 0.0 }, hi]
+    }
+
     /// `U(T)`: an upper bound of Q over the box.
     fn upper(&self, t: Iv) -> f64 {
-        let (dist, closure) = self.eval(t);
-        if closure == Some(false) {
-            return 0.0;
-        }
-        dist.iter().map(|x| x.hi).fold(f64::INFINITY, f64::min)
+        self.enclosure(t)[1]
     }
 }
 
