@@ -7,8 +7,9 @@
 //! 2. The two inputs kept in `fuzz/seeds/solve-slow/` (decoded: the `arbitrary` bytes of
 //!    `fuzz/fuzz_targets/solve.rs`'s nine f64, little-endian).
 //! 3. The largest box count and time over seeded random problems (the generator of
-//!    `solver_optima_verify`, torques and edge ranges scaled by 1e-6, 1 and 1e6, and a
-//!    degenerate family: angles on multiples of π/4, integer torques). Each is verified at
+//!    `solver_optima_verify`, torques and edge ranges scaled by 1e-6, 1 and 1e6; a
+//!    degenerate family: angles on multiples of π/4, integer torques; and edge ranges up to
+//!    2e6 long). Each is verified at
 //!    the solver's optimum; a problem that fails to verify is counted and the worst named.
 
 use grasp4::method::verify::{MAX_BOXES, Verification, verify};
@@ -89,11 +90,12 @@ fn main() {
         ("random", 1.0),
         ("random", 1e6),
         ("degenerate", 1.0),
+        ("wide", 1.0),
     ] {
         let mut rng = Rng::new(2026);
         let n = 2000;
         let (mut worst_boxes, mut worst_time, mut total, mut failed) = (0, 0.0f64, 0.0, 0);
-        let mut worst = None;
+        let (mut worst, mut failed_boxes) = (None, 0);
         for _ in 0..n {
             let p = if family == "random" {
                 let lo = rng.range(-2.0, 1.0);
@@ -103,6 +105,14 @@ fn main() {
                     }),
                     rng.range(0.0, TAU),
                     Interval::new(scale * lo, scale * (lo + rng.range(0.2, 3.0))),
+                )
+            } else if family == "wide" {
+                // Torques of order 1, an edge range up to 2e6 long (the fuzz target's limit).
+                let lo = -rng.range(0.0, 1e6);
+                FourthFinger::new(
+                    std::array::from_fn(|_| Wrench::new(rng.range(0.0, TAU), rng.range(-1.5, 1.5))),
+                    rng.range(0.0, TAU),
+                    Interval::new(lo, rng.range(0.0, 1e6)),
                 )
             } else {
                 let lo = rng.below(5) as f64 - 3.0;
@@ -115,19 +125,20 @@ fn main() {
                 )
             };
             let Ok(p) = p else { continue };
-            let (v, t) = timed(&p, 1);
+            let (v, t) = timed(&p, 3);
             total += t;
             worst_time = worst_time.max(t);
             if !v.verified {
                 failed += 1;
-            }
-            if v.boxes > worst_boxes {
+                failed_boxes = failed_boxes.max(v.boxes);
+                println!("  not verified ({} boxes): {p:?}", v.boxes);
+            } else if v.boxes > worst_boxes {
                 worst_boxes = v.boxes;
                 worst = Some(p);
             }
         }
         println!(
-            "{family} ×{scale:e}: {n} problems, max {worst_boxes} boxes, max {:.6} s, mean {:.1} µs, {failed} not verified; worst {worst:?}",
+            "{family} ×{scale:e}: {n} problems, verified ones need at most {worst_boxes} boxes; max {:.6} s, mean {:.1} µs (best of 3 each); {failed} not verified (at most {failed_boxes} boxes); worst verified {worst:?}",
             worst_time,
             total * 1e6 / n as f64
         );

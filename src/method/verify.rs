@@ -116,9 +116,7 @@ impl Face {
         let m = (0.5 * t.lo + 0.5 * t.hi).clamp(t.lo, t.hi);
         let q = self.norm2(t);
         let slope = self.n[0].add(self.n[1].mul(t)).div(q.mul(q.sqrt()));
-        let mv = self
-            .natural(Iv::pt(m))?
-            .add(slope.mul(t.sub(Iv::pt(m))));
+        let mv = self.natural(Iv::pt(m))?.add(slope.mul(t.sub(Iv::pt(m))));
         let (lo, hi) = (natural.lo.max(mv.lo), natural.hi.min(mv.hi));
         // Both contain g(T), so they intersect; `or` guards a NaN end.
         Some(if lo <= hi { Iv::new(lo, hi) } else { natural })
@@ -156,7 +154,66 @@ impl Face {
     }
 }
 
+/// `[cos α, sin α]` enclosed: exact for α = 0 (the one double whose cosine and sine are
+/// doubles), else the libm values widened by two ulps ([`Iv::approx`]).
+fn cos_sin(alpha: f64) -> [Iv; 2] {
+    if alpha == 0.0 {
+        [Iv::pt(1.0), Iv::pt(0.0)]
+    } else {
+        [Iv::approx(alpha.cos()), Iv::approx(alpha.sin())]
+    }
+}
+
+/// Whether a double vector `h = (h0, h1, 0)` is proved to have `h · w ≥ 0` for the four
+/// wrenches (only their forces count, so for every τ4): then the origin is not interior to
+/// their convex hull, there is no force closure and Q = 0 (eq. (2)) on the whole edge range.
+/// This is the "forces do not span" case (docs/method.md), where the faces through coincident
+/// wrenches are flat and the face bound alone cannot reach 0. Candidates: the axes and each
+/// force, and for each pair of forces `±(sin α_j − sin α_i, cos α_i − cos α_j)`, the
+/// direction equidistant from the two (the bisector of the arc between the two extreme
+/// forces of a half-plane: for two nearly opposite forces it is nearly perpendicular to both
+/// and its small component is what decides, so it is computed from the differences, not
+/// from an angle).
+fn half_plane(forces: &[[Iv; 2]; 4]) -> bool {
+    let approx = forces.map(|f| [0.5 * f[0].lo + 0.5 * f[0].hi, 0.5 * f[1].lo + 0.5 * f[1].hi]);
+    let mut candidates = vec![[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
+    candidates.extend(approx);
+    for i in 0..4 {
+        for j in i + 1..4 {
+            let h = [approx[j][1] - approx[i][1], approx[i][0] - approx[j][0]];
+            candidates.extend([h, [-h[0], -h[1]]]);
+        }
+    }
+    // `h_k · f_k` with the exact cases kept exact (0 · x = 0, ±1 · x = ±x), so that a force
+    // at α = 0 ((1, 0) exactly) meets the axis h = (0, 1) with 0, not with [−ulp, ulp].
+    let term = |h: f64, f: Iv| -> Option<Iv> {
+        if h == 0.0 {
+            None
+        } else if h == 1.0 {
+            Some(f)
+        } else if h == -1.0 {
+            Some(f.neg())
+        } else {
+            Some(Iv::pt(h).mul(f))
+        }
+    };
+    candidates.iter().any(|h| {
+        h.iter().all(|x| x.is_finite())
+            && h != &[0.0, 0.0]
+            && forces.iter().all(|f| {
+                let d = match (term(h[0], f[0]), term(h[1], f[1])) {
+                    (Some(x), Some(y)) => x.add(y),
+                    (Some(x), None) | (None, Some(x)) => x,
+                    (None, None) => Iv::pt(0.0),
+                };
+                d.lo >= 0.0
+            })
+    })
+}
+
 struct Setup {
+    /// The four forces lie in a closed half-plane (proved): Q = 0 for every τ4.
+    half_plane: bool,
     fixed: [V; 3],
     f4: [Iv; 2],
     /// The faces through w4 and (w1, w2), (w1, w3), (w2, w3).
@@ -169,17 +226,16 @@ struct Setup {
 impl Setup {
     fn new(p: &FourthFinger) -> Setup {
         let fixed = p.fixed.map(|w| {
-            [
-                Iv::approx(w.alpha.cos()),
-                Iv::approx(w.alpha.sin()),
-                Iv::pt(w.tau),
-            ]
+            let [c, s] = cos_sin(w.alpha);
+            [c, s, Iv::pt(w.tau)]
         });
         let d0 = face_distance(fixed[0], fixed[1], fixed[2]);
         let beta4 = dot(fixed[0], cross(fixed[1], fixed[2])).neg();
-        let f4 = [Iv::approx(p.alpha.cos()), Iv::approx(p.alpha.sin())];
+        let f4 = cos_sin(p.alpha);
         let [a, b, c] = fixed;
+        let forces = [[a[0], a[1]], [b[0], b[1]], [c[0], c[1]], f4];
         Setup {
+            half_plane: half_plane(&forces),
             fixed,
             f4,
             faces: [
@@ -226,6 +282,9 @@ impl Setup {
     /// smallest upper end of the four face distances (0 when force closure is refuted on all
     /// of T); `lo` the smallest lower end when force closure is proven on all of T, else 0.
     fn enclosure(&self, t: Iv) -> [f64; 2] {
+        if self.half_plane {
+            return [0.0, 0.0];
+        }
         let [ab, ac, bc] = &self.faces;
         let beta = [
             bc.numerator(t),
