@@ -454,4 +454,118 @@ mod tests {
         }
         assert!(ok > 50 && refuted > 20, "{ok} {refuted}");
     }
+
+    /// A seeded problem of one of four families: random angles and torques at scales 1e-6, 1
+    /// and 1e6 (torques and edge range scaled together), and a degenerate one (angles on
+    /// multiples of π/4, integer torques: coincident wrenches, parallel and opposite forces).
+    fn draw(rng: &mut Rng, family: usize) -> Option<FourthFinger> {
+        use std::f64::consts::{FRAC_PI_4, TAU};
+        if family < 3 {
+            let scale = [1e-6, 1.0, 1e6][family];
+            let lo = rng.range(-2.0, 1.0);
+            FourthFinger::new(
+                std::array::from_fn(|_| {
+                    Wrench::new(rng.range(0.0, TAU), scale * rng.range(-1.5, 1.5))
+                }),
+                rng.range(0.0, TAU),
+                Interval::new(scale * lo, scale * (lo + rng.range(0.2, 3.0))),
+            )
+            .ok()
+        } else {
+            let lo = rng.below(5) as f64 - 3.0;
+            FourthFinger::new(
+                std::array::from_fn(|_| {
+                    Wrench::new(rng.below(8) as f64 * FRAC_PI_4, rng.below(5) as f64 - 2.0)
+                }),
+                rng.below(8) as f64 * FRAC_PI_4,
+                Interval::new(lo, lo + 1.0 + rng.below(3) as f64),
+            )
+            .ok()
+        }
+    }
+
+    /// The box enclosure `[lo, hi]` of [`Setup::enclosure`] (the [`Face`] forms and the
+    /// half-plane certificate) contains the float Q of `crate::quality` at 9 points of every
+    /// box (ends included), on boxes of R_edge split 1 to 64 ways and on boxes of widths 1e-3
+    /// to 1e-12 of R_edge around the solver's optimum, for seeded random problems at scales
+    /// 1e-6, 1 and 1e6 and degenerate ones. The float Q is within `1e-9 Q + 64 ε |w|` of the
+    /// true one, and reads as 0 below the force-closure threshold. On the small boxes around a
+    /// proven optimum the enclosure is tight: hi within `1e-6 Q + 1e-12 |w|` of the largest
+    /// sampled Q (at torques of 1e6 the rounding of `L(τ4)`, terms of 1e12 cancelling to ~10,
+    /// is of that order).
+    #[test]
+    fn box_enclosure_contains_the_sampled_quality() {
+        let per_family = if cfg!(debug_assertions) { 25 } else { 250 };
+        let mut rng = Rng::new(1313);
+        let (mut boxes, mut closed, mut tight) = (0, 0, 0);
+        for family in 0..4 {
+            for _ in 0..per_family {
+                let Some(p) = draw(&mut rng, family) else {
+                    continue;
+                };
+                let s = Setup::new(&p);
+                let r = p.edge_range;
+                let q_at = |t: f64| {
+                    crate::quality(&[p.fixed[0], p.fixed[1], p.fixed[2], Wrench::new(p.alpha, t)])
+                        .quality
+                };
+                let size = p
+                    .fixed
+                    .iter()
+                    .map(|w| w.tau.abs())
+                    .fold(r.min.abs().max(r.max.abs()), f64::max)
+                    .max(1.0);
+                let fc = force_closure_eps(torque_scale(p.fixed.iter().map(|w| w.tau)));
+                let mut check = |lo: f64, hi: f64| {
+                    let [q_lo, q_hi] = s.enclosure(Iv::new(lo, hi));
+                    assert!(q_lo <= q_hi, "{p:?} [{lo}, {hi}]: [{q_lo}, {q_hi}]");
+                    boxes += 1;
+                    if q_lo > 0.0 {
+                        closed += 1;
+                    }
+                    let mut q_max: f64 = 0.0;
+                    for k in 0..=8 {
+                        let t = if k == 8 {
+                            hi
+                        } else {
+                            (lo + (hi - lo) * f64::from(k) / 8.0).clamp(lo, hi)
+                        };
+                        let q = q_at(t);
+                        q_max = q_max.max(q);
+                        let tol = 1e-9 * q + 64.0 * f64::EPSILON * size;
+                        assert!(
+                            q <= q_hi + tol && q >= q_lo - tol - fc,
+                            "{p:?}: Q({t}) = {q} ∉ [{q_lo}, {q_hi}] on [{lo}, {hi}]"
+                        );
+                    }
+                    [q_lo, q_hi, q_max]
+                };
+                for k in [1, 2, 4, 16, 64] {
+                    for i in 0..k {
+                        let f = |j: usize| r.min + (r.max - r.min) * j as f64 / k as f64;
+                        let hi = if i + 1 == k { r.max } else { f(i + 1) };
+                        check(f(i), hi);
+                    }
+                }
+                let sol = solve(&p);
+                let Some(t) = sol.tau() else { continue };
+                for w in [1e-3, 1e-6, 1e-9, 1e-12] {
+                    let half = 0.5 * w * (r.max - r.min);
+                    let (lo, hi) = ((t - half).max(r.min), (t + half).min(r.max));
+                    let [q_lo, q_hi, q_max] = check(lo, hi);
+                    if w <= 1e-9 && q_lo > 0.0 {
+                        assert!(
+                            q_hi <= q_max * (1.0 + 1e-6) + 1e-12 * size,
+                            "{p:?}: {q_hi} on [{lo}, {hi}], sampled up to {q_max}"
+                        );
+                        tight += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            boxes > 100 * per_family && closed > 10 * per_family && tight > per_family,
+            "{boxes} {closed} {tight}"
+        );
+    }
 }
