@@ -8,14 +8,22 @@
 //!    distance from the origin to the plane of face `f` (eq. (2): with force closure Q is the
 //!    smallest of them; without it Q = 0).
 //! 2. Q(τ4) = 0 wherever two components of the null vector β (range.rs, eqs. (13)–(19)) have
-//!    strictly opposite signs (no force closure).
+//!    strictly opposite signs (no force closure), and for every τ4 when a vector `(h0, h1, 0)`
+//!    has `h · w_i ≥ 0` for the four wrenches (the forces lie in a closed half-plane; see
+//!    `half_plane`).
 //! 3. Evaluated in interval arithmetic with every operation rounded outward (`next_down` of the
 //!    lower end, `next_up` of the upper; `sqrt` and the four operations are correctly rounded in
 //!    IEEE 754, so the exact result lies between) and `cos`, `sin` widened by two ulps (the
 //!    platform's libm is within one ulp), 1 and 2 give on every box `T` of τ4 an upper bound
-//!    `U(T) ≥ sup over T of Q`. The boxes are bisected until `U(T) ≤ q_lo + ε` or the box
-//!    budget runs out; `upper_bound` is the largest `U` over the final boxes, which cover
-//!    R_edge, so `Q(τ4) ≤ upper_bound` for every τ4 in R_edge (and R_edge ∩ R_fc ⊆ R_edge).
+//!    `U(T) ≥ sup over T of Q`. Each face through w4 is enclosed in the form of `Face`: its
+//!    signed distance `g = L/|c|` (L affine in τ4, c componentwise affine) has a derivative
+//!    whose numerator is affine in τ4, so g is monotone on either side of its one critical
+//!    point and its range on T is the hull of its values at the ends and near that point
+//!    (a mean-value form where the numerator is ≈ 0 on T) — tight to rounding, where the
+//!    natural interval extension of the same expression overestimates by O(|T|). The boxes
+//!    are bisected until `U(T) ≤ q_lo + ε` or the box budget runs out; `upper_bound` is the
+//!    largest `U` over the final boxes, which cover R_edge, so `Q(τ4) ≤ upper_bound` for
+//!    every τ4 in R_edge (and R_edge ∩ R_fc ⊆ R_edge).
 //! 4. At the reported τ4, the same arithmetic encloses Q: when every β_i is provably of one
 //!    sign, Q = min_f |D_f| lies in `[q_lo, q_hi]`; otherwise `q_lo = 0`.
 //!
@@ -31,8 +39,11 @@ use crate::rigorous::{Iv, V, closure, cross, dot, face_distance, vsub};
 /// above ε" for an answer without force closure means "none has force closure").
 pub const VERIFY_REL: f64 = 1e-9;
 
-/// At most this many boxes are evaluated (a few hundred suffice on the shipped examples).
-pub const MAX_BOXES: usize = 50_000;
+/// At most this many boxes are evaluated. With the tight face enclosures (module docs) the
+/// shipped examples need at most 63 and the seeded families of `examples/verify_cost.rs` at
+/// most 187 (docs/performance.md); an optimum that cannot be proved (forces opposite to within
+/// the libm rounding) spends the budget, ~30 ms in a release build.
+pub const MAX_BOXES: usize = 2_048;
 
 /// What [`verify`] proved.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,7 +129,7 @@ impl Face {
         let slope = self.n[0].add(self.n[1].mul(t)).div(q.mul(q.sqrt()));
         let mv = self.natural(Iv::pt(m))?.add(slope.mul(t.sub(Iv::pt(m))));
         let (lo, hi) = (natural.lo.max(mv.lo), natural.hi.min(mv.hi));
-        // Both contain g(T), so they intersect; `or` guards a NaN end.
+        // Both contain g(T), so they intersect; the fallback guards a NaN end.
         Some(if lo <= hi { Iv::new(lo, hi) } else { natural })
     }
 
@@ -317,14 +328,16 @@ impl Setup {
 /// documentation for the theorem. `quality` is the reported Q (it sets ε).
 ///
 /// # Performance
-/// A few hundred boxes, each a few hundred floating-point operations, on typical problems;
-/// at most [`MAX_BOXES`].
+/// Tens of boxes on typical problems (a bisection to ε around a crossing of two faces), each a
+/// few hundred floating-point operations; at most [`MAX_BOXES`].
 #[must_use]
 pub fn verify(problem: &FourthFinger, tau: Option<f64>, quality: f64) -> Verification {
     let s = Setup::new(problem);
     let scale = torque_scale(problem.fixed.iter().map(|w| w.tau));
     let eps = (VERIFY_REL * quality).max(force_closure_eps(scale));
     let q_enclosure = match tau {
+        // Q = 0 for every τ4 (the forces lie in a half-plane).
+        Some(_) if s.half_plane => [0.0, 0.0],
         Some(t) if t.is_finite() => {
             let (dist, closure) = s.eval(Iv::pt(t));
             let hi = if closure == Some(false) {
