@@ -451,7 +451,9 @@ impl fmt::Display for ImportError {
                 )?;
                 match tolerance {
                     None => f.write_str(
-                        " in its elliptical arcs (usvg's cubic pieces; an arc of absurd radius?)",
+                        " in its elliptical arcs, path segments and `<use>` copies, counted \
+                         before usvg converts them (an arc of absurd radius, or uses nested \
+                         many times?)",
                     ),
                     Some(t) => write!(
                         f,

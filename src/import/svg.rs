@@ -20,6 +20,7 @@
 
 use super::contour::{Affine, Collected, Curve, MAX_POINTS, Piece, Seg, assemble};
 use super::{ImportError, ImportOptions, Outline, Units};
+use std::collections::HashMap;
 use usvg::tiny_skia_path::PathSegment;
 use usvg::{Node, Tree};
 
@@ -119,9 +120,9 @@ fn arc_cubics(arc: &kurbo::SvgArc) -> (f64, f64) {
 /// units at usvg's tolerance of 0.1: no real drawing comes near it.
 pub const MAX_ARC_CUBICS: usize = 4_096;
 
-/// The cubic pieces of the elliptical arcs of path data `d` (those before a syntax error, as
-/// usvg reads them), tracking the current point as svgtypes' simplifying parser does; and the
-/// largest radius. An arc of more than [`MAX_ARC_CUBICS`] pieces counts as infinitely many.
+/// The pieces of path data `d` (those before a syntax error, as usvg reads them): the cubics
+/// of its elliptical arcs, tracking the current point as svgtypes' simplifying parser does,
+/// and one per other segment; and the largest radius. An arc of more than [`MAX_ARC_CUBICS`] pieces counts as infinitely many.
 fn path_arc_cubics(d: &str) -> (f64, f64) {
     use svgtypes::PathSegment as S;
     let (mut x, mut y, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -144,9 +145,18 @@ fn path_arc_cubics(d: &str) -> (f64, f64) {
             }
             | S::CurveTo {
                 abs, x: px, y: py, ..
-            } => (x, y) = rel(abs, px, py),
-            S::HorizontalLineTo { abs, x: px } => x = if abs { px } else { x + px },
-            S::VerticalLineTo { abs, y: py } => y = if abs { py } else { y + py },
+            } => {
+                (x, y) = rel(abs, px, py);
+                total += 1.0;
+            }
+            S::HorizontalLineTo { abs, x: px } => {
+                x = if abs { px } else { x + px };
+                total += 1.0;
+            }
+            S::VerticalLineTo { abs, y: py } => {
+                y = if abs { py } else { y + py };
+                total += 1.0;
+            }
             S::EllipticalArc {
                 abs,
                 rx,
@@ -180,16 +190,91 @@ fn path_arc_cubics(d: &str) -> (f64, f64) {
     (total, largest)
 }
 
-/// Refuses a document whose elliptical arcs (in `path` data, and the radii of `circle`,
-/// `ellipse` and rounded `rect`) would become more than [`MAX_POINTS`] cubic pieces in usvg:
-/// [`ImportError::TooManyPoints`] before usvg is asked to convert them. A radius given with a
-/// unit is counted as if in inches (96 px, the largest factor of the common units).
+/// Refuses a document that would make more than [`MAX_POINTS`] pieces inside usvg:
+/// [`ImportError::TooManyPoints`] before usvg is asked to convert it. An element's pieces: the
+/// cubics of its elliptical arcs (in `path` data, and the radii of `circle`, `ellipse` and
+/// rounded `rect`) and one per other path segment or `polygon`/`polyline` point. Each `<use>`
+/// counts its target again, recursively (usvg converts a used element once per use: found
+/// while hardening, 1,000 uses of one circle took 14 s and 530 MB, and nested uses multiply),
+/// so "billion laughs" documents are refused at once; a cycle of uses counts once (usvg
+/// refuses it). Elements inside `defs` are counted once more than they are drawn (an upper
+/// bound). A radius given with a unit is counted as if in inches (96 px, the largest factor
+/// of the common units).
 fn arc_budget(text: &str) -> Result<(), ImportError> {
     let Ok(doc) = usvg::roxmltree::Document::parse(text) else {
         // usvg refuses it too, with the parser's message.
         return Ok(());
     };
-    let radius = |n: &usvg::roxmltree::Node, a: &str| -> f64 {
+    let mut largest = 0.0f64;
+    let mut arc_capped = false;
+    let mut own = |n: &usvg::roxmltree::Node| -> f64 {
+        let (count, radius) = element_pieces(n);
+        largest = largest.max(2.0 * radius);
+        arc_capped |= count.is_infinite();
+        count
+    };
+    let ids: HashMap<&str, usvg::roxmltree::NodeId> = doc
+        .descendants()
+        .filter_map(|n| n.attribute("id").map(|id| (id, n.id())))
+        .collect();
+    let target = |n: &usvg::roxmltree::Node| -> Option<usvg::roxmltree::NodeId> {
+        if !n.has_tag_name("use") {
+            return None;
+        }
+        let href = n
+            .attribute(("http://www.w3.org/1999/xlink", "href"))
+            .or_else(|| n.attribute("href"))?;
+        ids.get(href.strip_prefix('#')?).copied()
+    };
+    // Post-order over the element tree plus the use → target edges, iteratively (a deep
+    // document must not overflow the stack); `cost` memoises each node's total.
+    let mut cost: HashMap<usvg::roxmltree::NodeId, f64> = HashMap::new();
+    let mut open: std::collections::HashSet<usvg::roxmltree::NodeId> = Default::default();
+    let mut stack = vec![(doc.root(), false)];
+    while let Some((n, expanded)) = stack.pop() {
+        if cost.contains_key(&n.id()) {
+            continue;
+        }
+        let deps = n
+            .children()
+            .filter(|c| c.is_element())
+            .chain(target(&n).map(|t| doc.get_node(t).expect("an id of this document")));
+        if !expanded {
+            open.insert(n.id());
+            stack.push((n, true));
+            for c in deps {
+                if !cost.contains_key(&c.id()) && !open.contains(&c.id()) {
+                    stack.push((c, false));
+                }
+            }
+            continue;
+        }
+        // A dependency still open is a cycle through `use`: counted once, elsewhere.
+        let total = own(&n)
+            + deps
+                .map(|c| cost.get(&c.id()).copied().unwrap_or(0.0))
+                .sum::<f64>();
+        open.remove(&n.id());
+        if total.is_nan() || total > MAX_POINTS as f64 {
+            return Err(ImportError::TooManyPoints {
+                limit: if arc_capped {
+                    MAX_ARC_CUBICS
+                } else {
+                    MAX_POINTS
+                },
+                tolerance: None,
+                size: largest,
+            });
+        }
+        cost.insert(n.id(), total);
+    }
+    Ok(())
+}
+
+/// The pieces usvg makes of one element by itself (not its children) and its largest radius
+/// ([`arc_budget`]).
+fn element_pieces(n: &usvg::roxmltree::Node) -> (f64, f64) {
+    let radius = |a: &str| -> f64 {
         n.attribute(a)
             .and_then(|v| v.parse::<svgtypes::Length>().ok())
             .map_or(0.0, |l| {
@@ -201,51 +286,39 @@ fn arc_budget(text: &str) -> Result<(), ImportError> {
                     }
             })
     };
-    let mut total = 0.0;
-    let mut largest = 0.0f64;
-    for n in doc.descendants().filter(|n| n.is_element()) {
-        let (count, radius) = match n.tag_name().name() {
-            "path" => n.attribute("d").map_or((0.0, 0.0), path_arc_cubics),
-            "circle" | "ellipse" | "rect" => {
-                let r = radius(&n, "r").max(radius(&n, "rx")).max(radius(&n, "ry"));
-                if r == 0.0 {
-                    (0.0, 0.0)
+    match n.tag_name().name() {
+        "path" => n.attribute("d").map_or((0.0, 0.0), path_arc_cubics),
+        "polygon" | "polyline" => (
+            n.attribute("points").map_or(0.0, |p| {
+                (p.split([',', ' ', '\t', '\n', '\r']).count() / 2) as f64
+            }),
+            0.0,
+        ),
+        "circle" | "ellipse" | "rect" => {
+            let r = radius("r").max(radius("rx")).max(radius("ry"));
+            if r == 0.0 {
+                (if n.has_tag_name("rect") { 4.0 } else { 0.0 }, 0.0)
+            } else {
+                let r = r.min(f64::from(f32::MAX));
+                // Four quarter arcs.
+                let quarter = kurbo::SvgArc {
+                    from: kurbo::Point::new(r, 0.0),
+                    to: kurbo::Point::new(0.0, r),
+                    radii: kurbo::Vec2::new(r, r),
+                    x_rotation: 0.0,
+                    large_arc: false,
+                    sweep: true,
+                };
+                let n = arc_cubics(&quarter).0;
+                if n > MAX_ARC_CUBICS as f64 {
+                    (f64::INFINITY, r)
                 } else {
-                    let r = r.min(f64::from(f32::MAX));
-                    // Four quarter arcs.
-                    let quarter = kurbo::SvgArc {
-                        from: kurbo::Point::new(r, 0.0),
-                        to: kurbo::Point::new(0.0, r),
-                        radii: kurbo::Vec2::new(r, r),
-                        x_rotation: 0.0,
-                        large_arc: false,
-                        sweep: true,
-                    };
-                    let n = arc_cubics(&quarter).0;
-                    if n > MAX_ARC_CUBICS as f64 {
-                        (f64::INFINITY, r)
-                    } else {
-                        (4.0 * n, r)
-                    }
+                    (4.0 * n + 4.0, r)
                 }
             }
-            _ => (0.0, 0.0),
-        };
-        total += count;
-        largest = largest.max(2.0 * radius);
-        if total.is_nan() || total > MAX_POINTS as f64 {
-            return Err(ImportError::TooManyPoints {
-                limit: if count.is_infinite() {
-                    MAX_ARC_CUBICS
-                } else {
-                    MAX_POINTS
-                },
-                tolerance: None,
-                size: largest,
-            });
         }
+        _ => (0.0, 0.0),
     }
-    Ok(())
 }
 
 /// The unit of the document and the CSS pixels in one of it, from the root element's `width`

@@ -124,6 +124,51 @@ fn svg_arcs_of_ordinary_and_large_but_sane_size_still_read() {
     }
 }
 
+/// A document of nested `<use>` levels, each using the level below `fan` times.
+fn nested_uses(levels: usize, fan: usize, leaf: &str) -> String {
+    let mut s = String::from(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="100" height="100"><defs>"#,
+    );
+    s += &format!(r#"<g id="l0">{leaf}</g>"#);
+    for i in 1..=levels {
+        s += &format!(r#"<g id="l{i}">"#);
+        for k in 0..fan {
+            s += &format!(r##"<use xlink:href="#l{}" x="{k}"/>"##, i - 1);
+        }
+        s += "</g>";
+    }
+    s + &format!(r##"</defs><use href="#l{levels}"/></svg>"##)
+}
+
+/// `<use>` multiplies what usvg converts (each use converts its target again), so the pre-count
+/// counts every use of its target, recursively: found while hardening, 1,000 uses of one circle
+/// of radius 10¹⁹ (≈ 4,300 cubics) took 14 s and 530 MB inside usvg, and nested uses multiply
+/// ("billion laughs": 10 levels of 10 uses). Both are refused before usvg converts anything, in
+/// either href spelling; a cycle of uses does not hang the count; a drawing placed by a few
+/// uses still reads.
+#[test]
+fn svg_uses_are_counted_for_every_copy() {
+    let circle = r#"<path d="M0 0 A 1e19 1e19 0 0 1 2e19 0 A 1e19 1e19 0 0 1 0 0 Z"/>"#;
+    for text in [
+        nested_uses(3, 10, circle),
+        nested_uses(10, 10, r#"<path d="M0 0 L10 0 L10 10 Z"/>"#),
+        nested_uses(40, 2, r#"<rect width="1" height="1"/>"#),
+    ] {
+        let e = isvg::read(&text, &ImportOptions::default()).unwrap_err();
+        assert!(matches!(e, ImportError::TooManyPoints { .. }), "{e}");
+        assert!(e.to_string().contains("<use>"), "{e}");
+    }
+    let cyclic = r##"<svg xmlns="http://www.w3.org/2000/svg"><g id="a"><use href="#b"/><path d="M0 0 L4 0 L4 3 Z"/></g><g id="b"><use href="#a"/></g></svg>"##;
+    let _ = isvg::read(cyclic, &ImportOptions::default());
+    // One square, drawn through two levels of single uses: read whole.
+    let o = isvg::read(
+        &nested_uses(2, 1, r#"<path d="M0 0 H 40 V 30 H 0 Z"/>"#),
+        &ImportOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(o.vertices.len(), 4);
+}
+
 /// A DXF circle flattened to a tolerance far below its size would be ~6.7·10⁷ chords (64
 /// initial pieces, 2²⁰ each): refused at [`MAX_POINTS`], naming the tolerance; a fine but sane
 /// tolerance (a 10,000-edge circle) passes untruncated.
