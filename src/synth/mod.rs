@@ -272,6 +272,9 @@ struct BoxNode {
     ub: f64,
     seq: u64,
     slot: u32,
+    /// Whether `ub` includes the full (B2′) candidate search; a box queued with only its quick
+    /// bound gets the full one when it reaches the top of the queue (`Search::refine`).
+    tight: bool,
 }
 
 impl PartialEq for BoxNode {
@@ -289,6 +292,26 @@ impl Ord for BoxNode {
     fn cmp(&self, o: &Self) -> Ordering {
         // Max-heap on the bound; earlier boxes first on ties (determinism).
         self.ub.total_cmp(&o.ub).then(o.seq.cmp(&self.seq))
+    }
+}
+
+/// Directions to try on a box's children ([`Search::quick_bound`]): the direction of the
+/// parent's certificate. (Passing all six candidates of the parent's full bound was measured:
+/// it drops a few more boxes at creation but costs more than it saves.)
+#[derive(Debug, Clone, Copy, Default)]
+struct Hints {
+    dirs: [[f64; 3]; 1],
+    len: usize,
+}
+
+impl Hints {
+    fn of(cert: Cert) -> Self {
+        let mut h = Hints::default();
+        if let Cert::Dir(u) = cert {
+            h.dirs[0] = u;
+            h.len = 1;
+        }
+        h
     }
 }
 
@@ -497,6 +520,7 @@ impl Search<'_> {
     /// which on single edges are exactly the segment ends, so that on an all-single-edge box
     /// this is `box_upper_bound`.
     fn bound(&self, parts: &[Part; 4]) -> (f64, Cert) {
+        const KEEP: usize = 6;
         let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
         let lemma1 = arcs_force_bound(&arcs);
         if lemma1 <= 0.0 {
@@ -533,7 +557,6 @@ impl Search<'_> {
         // ranked from one pass over the points: `(−u)·p = −(u·p)` exactly in floating point
         // (negation is exact and rounding is symmetric), so the support of −u over the points
         // is `−min_p u·p`.
-        const KEEP: usize = 6;
         let mut diff = [[[0.0f64; 3]; 8]; 8];
         let mut dnorm = [[0.0f64; 8]; 8];
         for a in 0..8 {
@@ -610,6 +633,44 @@ impl Search<'_> {
         (best.max(0.0), cert)
     }
 
+    /// `h_i(u)` of (B2′) for one part: the exact support of its segment on a single edge, of
+    /// its run's two prisms otherwise ([`Node::support`]).
+    fn part_support(&self, p: &Part, u: [f64; 3]) -> f64 {
+        let n = self.node(p);
+        if n.is_leaf() {
+            n.arc.support(u[0], u[1]) + (u[2] * p.iv.min).max(u[2] * p.iv.max)
+        } else {
+            n.support(u)
+        }
+    }
+
+    /// A cheap bound of the box: `min(B1′, min over u in hints of max_i h_i(u))` (the hint is
+    /// the parent box's certificate direction), with its certificate. Valid for the same reason
+    /// as [`Search::bound`] (any u gives a bound); it skips the ranking of the 56 candidates.
+    fn quick_bound(&self, parts: &[Part; 4], hints: &Hints) -> (f64, Cert) {
+        let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
+        let lemma1 = arcs_force_bound(&arcs);
+        if lemma1 <= 0.0 {
+            return (0.0, Cert::Lemma1);
+        }
+        let mut best = lemma1;
+        let mut cert = Cert::Lemma1;
+        for &u in &hints.dirs[..hints.len] {
+            let mut m = f64::NEG_INFINITY;
+            for p in parts {
+                m = m.max(self.part_support(p, u));
+                if m >= best {
+                    break;
+                }
+            }
+            if m < best {
+                best = m;
+                cert = Cert::Dir(u);
+            }
+        }
+        (best.max(0.0), cert)
+    }
+
     /// The box's centre placement: on a single edge the middle of its interval, on a run the
     /// middle of its middle edge.
     fn centre(&self, parts: &[Part; 4]) -> Placement {
@@ -628,7 +689,7 @@ impl Search<'_> {
     /// Queues the box (bound `ub`) unless it is proven unable to beat the incumbent by more
     /// than `tol`, by its bound or (on single edges) by the relaxation; a dropped box's bound is
     /// remembered.
-    fn queue(&mut self, parts: [Part; 4], ub: f64, cert: Cert, tol: f64) {
+    fn queue(&mut self, parts: [Part; 4], ub: f64, cert: Cert, tight: bool, tol: f64) {
         if ub <= self.best_q + tol {
             self.dropped_bound = self.dropped_bound.max(ub);
             self.drop_rigorously(&parts, cert);
@@ -656,6 +717,11 @@ impl Search<'_> {
                 return;
             }
         }
+        self.push(parts, ub, cert, tight);
+    }
+
+    /// Puts the box on the queue.
+    fn push(&mut self, parts: [Part; 4], ub: f64, cert: Cert, tight: bool) {
         let slot = match self.free.pop() {
             Some(k) => {
                 self.store[k as usize] = (parts, cert);
@@ -670,17 +736,18 @@ impl Search<'_> {
             ub,
             seq: self.seq,
             slot,
+            tight,
         });
         self.seq += 1;
     }
 
     /// The queued box with the largest bound (earliest on ties): its bound, parts and the
     /// certificate of its bound.
-    fn pop(&mut self) -> Option<(f64, [Part; 4], Cert)> {
+    fn pop(&mut self) -> Option<(f64, [Part; 4], Cert, bool)> {
         let b = self.heap.pop()?;
         self.free.push(b.slot);
         let (parts, cert) = self.store[b.slot as usize];
-        Some((b.ub, parts, cert))
+        Some((b.ub, parts, cert, b.tight))
     }
 
     /// Whether the box may still hold a grasp with Q > best + tol, by the second-order tight
@@ -844,7 +911,19 @@ impl Search<'_> {
     /// Bounds a new box (a child of a box with bound `parent_ub`, computed from
     /// `parent_cert`), samples its centre and queues it unless it is a mirror box or proven
     /// unable to beat the incumbent.
-    fn consider(&mut self, parts: [Part; 4], parent_ub: f64, parent_cert: Cert, tol: f64) {
+    ///
+    /// A box of four single edges gets its full bound at once (it goes on to the relaxation
+    /// LP); a box with a run gets the quick bound of [`Search::quick_bound`] (Lemma 1 over
+    /// arcs and the parent's direction), and the full candidate search only when it
+    /// reaches the top of the queue ([`Search::refine`]).
+    fn consider(
+        &mut self,
+        parts: [Part; 4],
+        parent_ub: f64,
+        parent_cert: Cert,
+        hints: &Hints,
+        tol: f64,
+    ) {
         if self.is_mirror(&parts) {
             return;
         }
@@ -864,18 +943,6 @@ impl Search<'_> {
             // A multiset left out of the problem: neither a grasp nor a bound of it counts.
             return;
         }
-        let (own, cert) = self.bound(&parts);
-        if self.knobs.audit {
-            let r = self.certifier.bound(&parts, cert);
-            self.audit.boxes += 1;
-            self.audit.worst = self.audit.worst.min(r - own);
-        }
-        let own = own * self.knobs.bound_scale;
-        let (ub, cert) = if own <= parent_ub {
-            (own, cert)
-        } else {
-            (parent_ub, parent_cert)
-        };
         self.boxes += 1;
         let (set, tau) = self.centre(&parts);
         let mut first_visit = false;
@@ -893,7 +960,61 @@ impl Search<'_> {
         } else if all_leaves {
             self.offer(set, tau, q);
         }
-        self.queue(parts, ub, cert, tol);
+        let (own, cert) = if all_leaves {
+            self.bound(&parts)
+        } else {
+            self.quick_bound(&parts, hints)
+        };
+        let (ub, cert) = self.audited_min(&parts, own, cert, parent_ub, parent_cert);
+        self.queue(parts, ub, cert, all_leaves, tol);
+    }
+
+    /// `min(own, parent_ub)` with its certificate, after the test hooks (the audit of the
+    /// rigorous bound against the float one, and the scaling of the float bound).
+    fn audited_min(
+        &mut self,
+        parts: &[Part; 4],
+        own: f64,
+        cert: Cert,
+        parent_ub: f64,
+        parent_cert: Cert,
+    ) -> (f64, Cert) {
+        if self.knobs.audit {
+            let r = self.certifier.bound(parts, cert);
+            self.audit.boxes += 1;
+            self.audit.worst = self.audit.worst.min(r - own);
+        }
+        let own = own * self.knobs.bound_scale;
+        if own <= parent_ub {
+            (own, cert)
+        } else {
+            (parent_ub, parent_cert)
+        }
+    }
+
+    /// A box popped with only its quick bound `ub` (certificate `cert`): its full bound
+    /// ([`Search::bound`]). Returns the bound to split it with, or `None` when the box has
+    /// left the split: dropped (the full bound cannot beat the incumbent by more than `tol`)
+    /// or queued again with the full bound (below the next box's, so it is no longer first).
+    fn refine(
+        &mut self,
+        parts: &[Part; 4],
+        ub: f64,
+        cert: Cert,
+        tol: f64,
+    ) -> Option<(f64, Cert, Hints)> {
+        let (own, c) = self.bound(parts);
+        let (ub, cert) = self.audited_min(parts, own, c, ub, cert);
+        if ub <= self.best_q + tol {
+            self.dropped_bound = self.dropped_bound.max(ub);
+            self.drop_rigorously(parts, cert);
+            return None;
+        }
+        if self.heap.peek().is_some_and(|b| b.ub > ub) {
+            self.push(*parts, ub, cert, true);
+            return None;
+        }
+        Some((ub, cert, Hints::of(cert)))
     }
 }
 
@@ -1181,7 +1302,13 @@ fn search_with(
         iv: search.tree.nodes[0].tau,
     };
     let mut capped = false;
-    search.consider([root; 4], f64::INFINITY, Cert::Lemma1, tol);
+    search.consider(
+        [root; 4],
+        f64::INFINITY,
+        Cert::Lemma1,
+        &Hints::default(),
+        tol,
+    );
     loop {
         let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
         if top_ub <= search.best_q + tol {
@@ -1191,11 +1318,19 @@ fn search_with(
             capped = true;
             break;
         }
-        let Some((ub, parts, cert)) = search.pop() else {
+        let Some((ub, parts, cert, tight)) = search.pop() else {
             break;
         };
+        let (ub, cert, hints) = if tight {
+            (ub, cert, Hints::of(cert))
+        } else {
+            match search.refine(&parts, ub, cert, tol) {
+                Some(b) => b,
+                None => continue,
+            }
+        };
         for child in search.split(&parts) {
-            search.consider(child, ub, cert, tol);
+            search.consider(child, ub, cert, &hints, tol);
         }
     }
     let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
