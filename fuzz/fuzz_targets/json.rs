@@ -4,6 +4,7 @@
 //! validates solves within the `solve` target's invariants (see `cli/mod.rs`).
 #![no_main]
 mod cli;
+mod common;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

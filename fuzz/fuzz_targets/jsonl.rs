@@ -6,6 +6,7 @@
 //! the `solve` target's invariants (see `cli/mod.rs`).
 #![no_main]
 mod cli;
+mod common;
 use cli::lines::{Line, read_line};
 use libfuzzer_sys::fuzz_target;
 

@@ -7,7 +7,10 @@
 //! τ = ((p − c) × n)/λ); and the same problem redrawn at a second power-of-two scale (exact in
 //! floating point) gives the same outcome and the same Q: an answer never depends on the unit.
 #![no_main]
+mod common;
+
 use arbitrary::Arbitrary;
+use common::turns;
 use grasp4::{
     ContactSpec, Lambda, Polygon, PolygonProblem, Wrench, prepare, quality, solve_prepared,
 };
@@ -58,15 +61,8 @@ fuzz_target!(|p: P| {
 fn run(p: &P, k: i32) -> Option<Found> {
     let n = p.star.len();
     let scale = 2f64.powi(k);
-    let steps: f64 = p.star.iter().map(|s| f64::from(s.0) + 1.0).sum();
-    let mut angle = 0.0f64;
-    let mut v = Vec::with_capacity(n);
-    for &(a, r) in &p.star {
-        // Built at scale 1, then scaled: multiplying by 2^k is exact.
-        let rr = (1.0 + f64::from(r)) / 256.0;
-        v.push([rr * angle.cos() * scale, rr * angle.sin() * scale]);
-        angle += std::f64::consts::TAU * (f64::from(a) + 1.0) / steps;
-    }
+    // Built at scale 1, then scaled: multiplying by 2^k is exact.
+    let v = common::star(&p.star, scale);
     let polygon = Polygon::new(v).ok()?;
     let size = polygon.diameter_scale();
     let lambda = if p.gyration {
@@ -135,15 +131,4 @@ fn run(p: &P, k: i32) -> Option<Found> {
         quality: s.quality(),
         force_closure: s.force_closure(),
     })
-}
-
-/// Whether the boundary turns at vertex `i` by more than 1e-6 rad.
-fn turns(poly: &Polygon, i: usize) -> bool {
-    let v = poly.vertices();
-    let n = v.len();
-    let (a, b, c) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
-    let (d1, d2) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-    let cross = d1[0] * d2[1] - d1[1] * d2[0];
-    let dot = d1[0] * d2[0] + d1[1] * d2[1];
-    cross.atan2(dot).abs() > 1e-6
 }

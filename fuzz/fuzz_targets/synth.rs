@@ -6,7 +6,10 @@
 //! apart; and Q recomputed from the contacts alone (`quality` of the four wrenches
 //! τ = ((p − c) × n)/λ) equals `quality` to 1e-9 relative.
 #![no_main]
+mod common;
+
 use arbitrary::Arbitrary;
+use common::turns;
 use grasp4::{Polygon, SynthOptions, SynthProblem, Wrench, quality, synthesize};
 use libfuzzer_sys::fuzz_target;
 
@@ -27,15 +30,8 @@ fuzz_target!(|p: P| {
     if !(3..=8).contains(&n) {
         return;
     }
-    let steps: f64 = p.star.iter().map(|s| f64::from(s.0) + 1.0).sum();
     let scale = 2f64.powi(i32::from(p.pow2 % 40)) * 10f64.powi(i32::from(p.pow10 % 20));
-    let mut angle = 0.0f64;
-    let mut v = Vec::with_capacity(n);
-    for &(a, r) in &p.star {
-        let rr = scale * (1.0 + f64::from(r)) / 256.0;
-        v.push([rr * angle.cos(), rr * angle.sin()]);
-        angle += std::f64::consts::TAU * (f64::from(a) + 1.0) / steps;
-    }
+    let v = common::star(&p.star, scale);
     let Ok(polygon) = Polygon::new(v) else {
         return;
     };
@@ -119,14 +115,3 @@ fuzz_target!(|p: P| {
         r.quality
     );
 });
-
-/// Whether the boundary turns at vertex `i` by more than 1e-6 rad.
-fn turns(poly: &Polygon, i: usize) -> bool {
-    let v = poly.vertices();
-    let n = v.len();
-    let (a, b, c) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
-    let (d1, d2) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-    let cross = d1[0] * d2[1] - d1[1] * d2[0];
-    let dot = d1[0] * d2[0] + d1[1] * d2[1];
-    cross.atan2(dot).abs() > 1e-6
-}

@@ -11,49 +11,9 @@ pub mod lines;
 #[path = "../../../src/cli/position.rs"]
 pub mod position;
 
-use grasp4::{FourthFinger, Wrench, quality, solve};
+use crate::common::check_fourth;
+use grasp4::{Wrench, quality};
 use input::{EdgeSel, InputFormat, Kind, LoadOptions, SizeFlags};
-
-/// The `solve` target's invariants on one wrench-space problem: τ4 ∈ R_edge, and Q equals
-/// `quality` recomputed at the reported contact (when the magnitudes are sane, as there).
-pub fn check_fourth(prob: &FourthFinger) {
-    let s = solve(prob);
-    if prob
-        .fixed
-        .iter()
-        .any(|w| w.tau.abs() > 1e6 || w.alpha.abs() > 1e3)
-        || prob.alpha.abs() > 1e3
-        || prob.edge_range.min.abs() > 1e6
-        || prob.edge_range.max.abs() > 1e6
-    {
-        return;
-    }
-    if let Some(t) = s.tau() {
-        assert!(
-            prob.edge_range.contains(t),
-            "τ4 = {t} outside {:?}",
-            prob.edge_range
-        );
-        let w = [
-            prob.fixed[0],
-            prob.fixed[1],
-            prob.fixed[2],
-            Wrench::new(prob.alpha, t),
-        ];
-        let q = quality(&w).quality;
-        let scale = prob
-            .fixed
-            .iter()
-            .map(|w| w.tau.abs())
-            .fold(t.abs(), f64::max)
-            .max(1.0);
-        assert!(
-            (q - s.quality()).abs() <= 1e-9 * scale,
-            "Q {} vs recomputed {q}",
-            s.quality()
-        );
-    }
-}
 
 /// Everything the command line does with a problem text, short of printing: `solve` (the
 /// file's fourth edge, and `--fourth-edge any` with `--margin`), `quality` and `synth`'s
@@ -88,7 +48,9 @@ pub fn check_text(text: &str, format: InputFormat, first_line: usize) {
                         let _ = grasp4::solve_edges(edges);
                     }
                 }
-                Kind::Wrench(p) => check_fourth(p),
+                Kind::Wrench(p) => {
+                    check_fourth(p);
+                }
             }
         }
     }
