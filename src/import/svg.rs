@@ -120,13 +120,24 @@ fn arc_cubics(arc: &kurbo::SvgArc) -> (f64, f64) {
 /// units at usvg's tolerance of 0.1: no real drawing comes near it.
 pub const MAX_ARC_CUBICS: usize = 4_096;
 
+/// At most this much conversion work in all: the sum over every elliptical arc (every copy of
+/// it) of the square of its cubic pieces, the cost of svgtypes' conversion of one arc (found by
+/// fuzzing: 16 arcs of ≈ 3,600 pieces each, every one below [`MAX_ARC_CUBICS`], made 0.3 s in
+/// release, 6·10⁹ instructions, nearly all of it `memcpy` inside svgtypes' arc simplifier, and
+/// over 1 s in the fuzz build). 2²⁶ is four arcs at the per-arc cap (≈ 0.1 s); an ordinary
+/// drawing (arcs of a few to a few tens of pieces) would need over 10⁵ arcs to reach it, and
+/// meets [`MAX_POINTS`] first.
+pub const MAX_ARC_WORK: f64 = (1u64 << 26) as f64;
+
 /// The pieces of path data `d` (those before a syntax error, as usvg reads them): the cubics
 /// of its elliptical arcs, tracking the current point as svgtypes' simplifying parser does,
-/// and one per other segment; and the largest radius. An arc of more than [`MAX_ARC_CUBICS`] pieces counts as infinitely many.
-fn path_arc_cubics(d: &str) -> (f64, f64) {
+/// and one per other segment; the conversion work (the sum of the squares of the arcs' pieces,
+/// [`MAX_ARC_WORK`]); and the largest radius. An arc of more than [`MAX_ARC_CUBICS`] pieces
+/// counts as infinitely many.
+fn path_arc_cubics(d: &str) -> Pieces {
     use svgtypes::PathSegment as S;
     let (mut x, mut y, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let (mut total, mut largest) = (0.0, 0.0f64);
+    let (mut total, mut work, mut largest) = (0.0, 0.0, 0.0f64);
     for seg in svgtypes::PathParser::from(d) {
         let Ok(seg) = seg else { break };
         let rel = |abs: bool, px: f64, py: f64| if abs { (px, py) } else { (x + px, y + py) };
@@ -181,13 +192,27 @@ fn path_arc_cubics(d: &str) -> (f64, f64) {
                 } else {
                     n
                 };
+                work += n * n;
                 largest = largest.max(r);
                 (x, y) = to;
             }
             S::ClosePath { .. } => (x, y) = (sx, sy),
         }
     }
-    (total, largest)
+    Pieces {
+        count: total,
+        work,
+        radius: largest,
+    }
+}
+
+/// What one element (or a subtree, with its `<use>` copies) costs usvg: cubic pieces and other
+/// segments, the arcs' conversion work, and the largest radius.
+#[derive(Debug, Clone, Copy, Default)]
+struct Pieces {
+    count: f64,
+    work: f64,
+    radius: f64,
 }
 
 /// Refuses a document that would make more than [`MAX_POINTS`] pieces inside usvg:
@@ -207,11 +232,11 @@ fn arc_budget(text: &str) -> Result<(), ImportError> {
     };
     let mut largest = 0.0f64;
     let mut arc_capped = false;
-    let mut own = |n: &usvg::roxmltree::Node| -> f64 {
-        let (count, radius) = element_pieces(n);
-        largest = largest.max(2.0 * radius);
-        arc_capped |= count.is_infinite();
-        count
+    let mut own = |n: &usvg::roxmltree::Node| -> Pieces {
+        let p = element_pieces(n);
+        largest = largest.max(2.0 * p.radius);
+        arc_capped |= p.count.is_infinite();
+        p
     };
     let ids: HashMap<&str, usvg::roxmltree::NodeId> = doc
         .descendants()
@@ -228,7 +253,7 @@ fn arc_budget(text: &str) -> Result<(), ImportError> {
     };
     // Post-order over the element tree plus the use → target edges, iteratively (a deep
     // document must not overflow the stack); `cost` memoises each node's total.
-    let mut cost: HashMap<usvg::roxmltree::NodeId, f64> = HashMap::new();
+    let mut cost: HashMap<usvg::roxmltree::NodeId, Pieces> = HashMap::new();
     let mut open: std::collections::HashSet<usvg::roxmltree::NodeId> = Default::default();
     let mut stack = vec![(doc.root(), false)];
     while let Some((n, expanded)) = stack.pop() {
@@ -250,14 +275,18 @@ fn arc_budget(text: &str) -> Result<(), ImportError> {
             continue;
         }
         // A dependency still open is a cycle through `use`: counted once, elsewhere.
-        let total = own(&n)
-            + deps
-                .map(|c| cost.get(&c.id()).copied().unwrap_or(0.0))
-                .sum::<f64>();
+        let total = deps
+            .map(|c| cost.get(&c.id()).copied().unwrap_or_default())
+            .fold(own(&n), |a, b| Pieces {
+                count: a.count + b.count,
+                work: a.work + b.work,
+                radius: a.radius.max(b.radius),
+            });
         open.remove(&n.id());
-        if total.is_nan() || total > MAX_POINTS as f64 {
+        let too_much_work = total.work.is_nan() || total.work > MAX_ARC_WORK;
+        if total.count.is_nan() || total.count > MAX_POINTS as f64 || too_much_work {
             return Err(ImportError::TooManyPoints {
-                limit: if arc_capped {
+                limit: if arc_capped || too_much_work {
                     MAX_ARC_CUBICS
                 } else {
                     MAX_POINTS
@@ -273,7 +302,7 @@ fn arc_budget(text: &str) -> Result<(), ImportError> {
 
 /// The pieces usvg makes of one element by itself (not its children) and its largest radius
 /// ([`arc_budget`]).
-fn element_pieces(n: &usvg::roxmltree::Node) -> (f64, f64) {
+fn element_pieces(n: &usvg::roxmltree::Node) -> Pieces {
     let radius = |a: &str| -> f64 {
         n.attribute(a)
             .and_then(|v| v.parse::<svgtypes::Length>().ok())
@@ -286,18 +315,19 @@ fn element_pieces(n: &usvg::roxmltree::Node) -> (f64, f64) {
                     }
             })
     };
+    let plain = |count: f64| Pieces {
+        count,
+        ..Pieces::default()
+    };
     match n.tag_name().name() {
-        "path" => n.attribute("d").map_or((0.0, 0.0), path_arc_cubics),
-        "polygon" | "polyline" => (
-            n.attribute("points").map_or(0.0, |p| {
-                (p.split([',', ' ', '\t', '\n', '\r']).count() / 2) as f64
-            }),
-            0.0,
-        ),
+        "path" => n.attribute("d").map_or(Pieces::default(), path_arc_cubics),
+        "polygon" | "polyline" => plain(n.attribute("points").map_or(0.0, |p| {
+            (p.split([',', ' ', '\t', '\n', '\r']).count() / 2) as f64
+        })),
         "circle" | "ellipse" | "rect" => {
             let r = radius("r").max(radius("rx")).max(radius("ry"));
             if r == 0.0 {
-                (if n.has_tag_name("rect") { 4.0 } else { 0.0 }, 0.0)
+                plain(if n.has_tag_name("rect") { 4.0 } else { 0.0 })
             } else {
                 let r = r.min(f64::from(f32::MAX));
                 // Four quarter arcs.
@@ -310,14 +340,18 @@ fn element_pieces(n: &usvg::roxmltree::Node) -> (f64, f64) {
                     sweep: true,
                 };
                 let n = arc_cubics(&quarter).0;
-                if n > MAX_ARC_CUBICS as f64 {
-                    (f64::INFINITY, r)
-                } else {
-                    (4.0 * n + 4.0, r)
+                Pieces {
+                    count: if n > MAX_ARC_CUBICS as f64 {
+                        f64::INFINITY
+                    } else {
+                        4.0 * n + 4.0
+                    },
+                    work: 4.0 * n * n,
+                    radius: r,
                 }
             }
         }
-        _ => (0.0, 0.0),
+        _ => Pieces::default(),
     }
 }
 

@@ -4,7 +4,7 @@
 use crate::drawings::{circle, dxf_of, line, on};
 use dxf::enums::Units;
 use grasp4::import::contour::MAX_POINTS;
-use grasp4::import::svg::MAX_ARC_CUBICS;
+use grasp4::import::svg::{MAX_ARC_CUBICS, MAX_ARC_WORK};
 use grasp4::import::{ImportError, ImportOptions, dxf as idxf, svg as isvg};
 use std::io::Write;
 use std::process::Command;
@@ -74,6 +74,54 @@ fn regression_fuzz_svg_one_arc_of_huge_radius_is_refused_by_the_per_arc_cap() {
     let svg = format!(r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="{d}"/></svg>"#);
     let o = isvg::read(&svg, &ImportOptions::default()).unwrap();
     assert!(o.vertices.len() > 1000, "{}", o.vertices.len());
+}
+
+/// The third SVG slow input (fuzzing campaign 4b): many arcs each below the per-arc cap (16
+/// near-full turns of radius 2.5·10²⁰, ≈ 3,600 cubics each) — svgtypes' conversion of an arc is
+/// quadratic in its pieces, so the total work, not the largest arc, is what takes time (0.3 s
+/// in release, over 1 s in the fuzz build). Refused by the work budget; half as many pieces per
+/// arc (half turns) stays below it and reads, and thousands of ordinary arcs read.
+#[test]
+fn regression_fuzz_svg_many_large_arcs_are_refused_by_the_work_budget() {
+    let text = include_str!("../../fuzz/seeds/svg-slow-16arcs.svg.txt");
+    let e = isvg::read(text, &ImportOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. } if limit == MAX_ARC_CUBICS),
+        "{e:?}"
+    );
+    // 16 half turns of the same radius: ≈ 1,900 cubics each, 5.8·10⁷ < 2²⁶ of work.
+    let mut d = String::from("M 0 0");
+    for k in 0..16 {
+        let x = if k % 2 == 0 {
+            "500000000000000000000"
+        } else {
+            "0"
+        };
+        d.push_str(&format!(" A 5 5 0 0 1 {x} {}", k + 1));
+    }
+    let svg = format!(r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="{d} Z"/></svg>"#);
+    let r = isvg::read(&svg, &ImportOptions::default());
+    assert!(
+        !matches!(r, Err(ImportError::TooManyPoints { .. })),
+        "{r:?}"
+    );
+    // 2,000 quarter arcs of radius 10⁶ (a part with many fillets, drawn in micrometres).
+    let mut d = String::from("M 0 0");
+    for k in 0..1000 {
+        let x0 = 4e6 * k as f64;
+        d.push_str(&format!(
+            " A 1e6 1e6 0 0 1 {} 1e6 A 1e6 1e6 0 0 1 {} 0",
+            x0 + 1e6,
+            x0 + 2e6
+        ));
+        d.push_str(&format!(" H {}", x0 + 4e6));
+    }
+    d.push_str(" V -1e7 H 0 Z");
+    let svg = format!(r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="{d}"/></svg>"#);
+    let o = isvg::read(&svg, &ImportOptions::default()).unwrap();
+    assert!(o.vertices.len() > 4000, "{}", o.vertices.len());
+    // The two inputs straddle the budget (≈ 3,600² and ≈ 1,900² per arc, 16 arcs).
+    assert!(16.0 * 3600f64.powi(2) > MAX_ARC_WORK && 16.0 * 1900f64.powi(2) < MAX_ARC_WORK);
 }
 
 /// A DXF the fuzzer found that makes the dxf crate panic (a header date overflowing chrono):
