@@ -678,6 +678,30 @@ impl Certifier {
         corner(false).min(corner(true))
     }
 
+    /// Whether the placement with contacts at the fractions `at` of usable edges `set` (read
+    /// as exact) provably keeps the constraints: every `at` inside its edge's usable fractions
+    /// (the margin, as computed), and every two contact points at least the separation apart
+    /// (the lower end of the interval distance between their enclosures is ≥ s).
+    pub(super) fn feasible(&self, set: &[usize; 4], at: &[f64; 4]) -> bool {
+        let inside = (0..4).all(|i| {
+            let r = self.edges[set[i]].at;
+            r[0].min(r[1]) <= at[i] && at[i] <= r[0].max(r[1])
+        });
+        if !inside {
+            return false;
+        }
+        if self.separation <= 0.0 {
+            return true;
+        }
+        let p: [[Iv; 2]; 4] = std::array::from_fn(|i| point(&self.edges[set[i]], Iv::pt(at[i])));
+        (0..4).all(|i| {
+            (i + 1..4).all(|j| {
+                let d2 = p[i][0].sub(p[j][0]).sqr().add(p[i][1].sub(p[j][1]).sqr());
+                d2.sqrt().lo >= self.separation
+            })
+        })
+    }
+
     /// An enclosure `[q_lo, q_hi]` of the true Q of the placement with contacts at the
     /// fractions `at` of usable edges `set` (the reported grasp, read as exact).
     pub(super) fn quality(&self, set: &[usize; 4], at: &[f64; 4]) -> [f64; 2] {

@@ -197,7 +197,8 @@ pub struct SynthResult {
     /// An enclosure `[q_lo, q_hi]` of the true Q of the reported contacts (`[0, 0]` without
     /// them); `quality` lies in it up to the float evaluation's rounding.
     pub q_enclosure: [f64; 2],
-    /// `upper_bound − q_lo ≤ tol` (and the search was not capped): proved.
+    /// `upper_bound − q_lo ≤ tol`, the reported contacts provably keep the margin and the
+    /// separation, and the search was not capped: proved.
     pub certified: bool,
     /// The tolerance used.
     pub tol: f64,
@@ -347,6 +348,11 @@ struct Search<'a> {
     polygon: &'a Polygon,
     /// The smallest distance between two contacts (object units; 0: none).
     separation: f64,
+    /// The separation an incumbent must keep in double precision: `separation` plus a slack
+    /// far above the rounding of a contact point (relative 1e-12, and 64 ulps of the largest
+    /// coordinate), so that the reported contacts keep `separation` as real numbers (proved
+    /// by [`Certifier::feasible`]). The bounds use `separation` itself.
+    separation_incumbent: f64,
     /// Per tree node, the bounding box `[x_min, y_min, x_max, y_max]` of its edges' usable
     /// segments.
     bbox: Vec<[f64; 4]>,
@@ -416,7 +422,8 @@ impl Search<'_> {
         }
         let p: [[f64; 2]; 4] = std::array::from_fn(|i| self.edges[set[i]].point(tau[i]));
         (0..4).all(|i| {
-            (i + 1..4).all(|j| (p[i][0] - p[j][0]).hypot(p[i][1] - p[j][1]) >= self.separation)
+            (i + 1..4)
+                .all(|j| (p[i][0] - p[j][0]).hypot(p[i][1] - p[j][1]) >= self.separation_incumbent)
         })
     }
 
@@ -431,7 +438,7 @@ impl Search<'_> {
             self.polygon,
             e.id,
             (e.map.at_min, e.map.at_max),
-            self.separation,
+            self.separation_incumbent,
             others,
         )
         .into_iter()
@@ -1318,6 +1325,15 @@ fn search_with(
         excluded,
         polygon: poly,
         separation: problem.separation,
+        separation_incumbent: if problem.separation > 0.0 {
+            let scale = poly
+                .vertices()
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v[0].abs()).max(v[1].abs()));
+            problem.separation * (1.0 + 1e-12) + 64.0 * f64::EPSILON * scale
+        } else {
+            0.0
+        },
         bbox,
         separated_out: 0,
         tree,
@@ -1390,12 +1406,19 @@ fn search_with(
     let quality = search.best_q;
     // The theorem: the same partition, with every bound re-evaluated rigorously — the boxes
     // still queued, every box dropped (`rigorous_dropped`) and the incumbent's enclosure.
-    let q_enclosure = match search.best {
+    // The reported fractions (`EdgeTorque::at` clamps them to the usable fractions).
+    let reported_at = |set: &[usize; 4], tau: &[f64; 4]| -> [f64; 4] {
+        std::array::from_fn(|i| edges[set[i]].map.at(tau[i]))
+    };
+    let (q_enclosure, feasible) = match search.best {
         Some((set, tau)) => {
-            let at: [f64; 4] = std::array::from_fn(|i| edges[set[i]].map.at(tau[i]));
-            search.certifier.quality(&set, &at)
+            let at = reported_at(&set, &tau);
+            (
+                search.certifier.quality(&set, &at),
+                search.certifier.feasible(&set, &at),
+            )
         }
-        None => [0.0, 0.0],
+        None => ([0.0, 0.0], true),
     };
     let upper_bound = search
         .heap
@@ -1409,9 +1432,10 @@ fn search_with(
     let mut contacts: Vec<SynthContact> = Vec::new();
     let best_set = search.best;
     if let Some((set, tau)) = best_set {
+        let ats = reported_at(&set, &tau);
         for i in 0..4 {
             let e = &edges[set[i]];
-            let at = e.map.at(tau[i]);
+            let at = ats[i];
             contacts.push(SynthContact {
                 edge: edge_ids[set[i]],
                 at,
@@ -1468,7 +1492,7 @@ fn search_with(
         upper_bound,
         float_upper_bound,
         q_enclosure,
-        certified: !capped && upper_bound - q_enclosure[0] <= opts.tol,
+        certified: !capped && feasible && upper_bound - q_enclosure[0] <= opts.tol,
         tol: opts.tol,
         edge_sets: EdgeSets {
             total,

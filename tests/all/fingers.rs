@@ -3,6 +3,7 @@
 //! corner distances are computed here independently (cumulative arc length around the boundary,
 //! corners from the turn at each vertex), with the independent Q of `oracle::quality`.
 
+use crate::dd::Dd;
 use crate::oracle;
 use crate::rng::Rng;
 use crate::synth_oracle::random_polygon;
@@ -60,6 +61,20 @@ fn point(v: &[[f64; 2]], e: usize, at: f64) -> [f64; 2] {
         v[e][0] + at * (b[0] - v[e][0]),
         v[e][1] + at * (b[1] - v[e][1]),
     ]
+}
+
+/// The squared distance between the points at fractions `p.1` of edge `p.0` and `q.1` of edge
+/// `q.0`, in double-double.
+fn dd_distance2(v: &[[f64; 2]], p: (usize, f64), q: (usize, f64)) -> Dd {
+    let at = |(e, t): (usize, f64)| -> [Dd; 2] {
+        let (a, b) = (v[e], v[(e + 1) % v.len()]);
+        std::array::from_fn(|k| {
+            Dd::from(a[k]).add(Dd::from(t).mul(Dd::from(b[k]).sub(Dd::from(a[k]))))
+        })
+    };
+    let (a, b) = (at(p), at(q));
+    let (dx, dy) = (a[0].sub(b[0]), a[1].sub(b[1]));
+    dx.mul(dx).add(dy.mul(dy))
 }
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
@@ -204,6 +219,16 @@ fn synth_with_margin_and_separation_is_certified_for_the_constrained_problem() {
             );
             for c2 in &r.contacts[i + 1..] {
                 assert!(dist(c.point, c2.point) >= separation - slack, "seed {seed}");
+                // And as real numbers, with no slack: the contacts at their reported
+                // fractions, in double-double (error ~1e-30 relative, far below the
+                // margin the search keeps).
+                let d2 = dd_distance2(&v, (c.edge, c.at), (c2.edge, c2.at));
+                let gap = d2.sub(Dd::from(separation).mul(Dd::from(separation)));
+                assert!(
+                    !gap.is_neg(),
+                    "seed {seed}: contacts closer than the separation by {}",
+                    -gap.to_f64()
+                );
             }
         }
         // The grid: `per_edge` feasible-by-margin positions per edge, every 4-subset that
