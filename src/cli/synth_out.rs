@@ -306,10 +306,15 @@ impl Record for SynthReport<'_> {
         );
         let _ = writeln!(
             o,
-            "  edge multisets: {} total, {} examined, {} pruned; {} boxes; {:.2} ms",
+            "  edge multisets: {} total, {} examined, {} {}; {} boxes; {:.2} ms",
             r.edge_sets.total,
             r.edge_sets.examined,
             r.edge_sets.pruned,
+            if r.capped {
+                "not opened (pruned or still queued at the budget)"
+            } else {
+                "pruned"
+            },
             r.boxes,
             self.seconds * 1e3
         );

@@ -174,7 +174,9 @@ pub struct EdgeSets {
     pub total: usize,
     /// Multisets whose boxes were bounded.
     pub examined: usize,
-    /// Multisets never opened (Q_f ≤ best + tol, or Q_f = 0).
+    /// Multisets never opened: `total − examined`. When the search finished these were pruned
+    /// (a bound at most best + tol); when it stopped at the box budget
+    /// ([`SynthResult::capped`]) some of them may still have been waiting in the queue.
     pub pruned: usize,
 }
 

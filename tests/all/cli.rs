@@ -3130,7 +3130,10 @@ fn synth_box_budget_is_reported_and_keeps_a_true_bound() {
     assert!(
         r.stdout
             .contains("NOT certified, stopped at the box budget")
-            && r.stdout.contains("> tol"),
+            && r.stdout.contains("> tol")
+            && r.stdout
+                .contains("not opened (pruned or still queued at the budget)")
+            && !r.stdout.contains(" pruned;"),
         "{}",
         r.stdout
     );
