@@ -820,6 +820,13 @@ pub fn run_files<T: Task>(
                         text.map_err(clone_err),
                         &mut d.out,
                     );
+                    // A stop that came while this input ran: its record may be incomplete
+                    // (a search cancelled early), so it is not written.
+                    if super::stop::requested().is_some() {
+                        d.out.clear();
+                        d.cut = true;
+                        return d;
+                    }
                     d.push(r, Who::File(label));
                     d
                 })
@@ -1012,7 +1019,15 @@ fn solve_chunk<T: Task>(task: &T, settings: &Settings, label: &str, chunk: &Chun
                         .map(|t| (t, InputFormat::Json))
                         .map_err(|_| anyhow::anyhow!("the line is not valid UTF-8")),
                 };
+                let start = d.out.len();
                 let r = run_one(task, settings, true, label, Some(n), text, &mut d.out);
+                // A stop that came while this input ran: its record may be incomplete (a
+                // search cancelled early), so it is not written.
+                if super::stop::requested().is_some() {
+                    d.out.truncate(start);
+                    d.cut = true;
+                    break;
+                }
                 d.push(r, Who::Line(n));
             }
             d

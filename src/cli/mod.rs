@@ -772,6 +772,7 @@ impl Task for SynthTask {
             top: self.top,
             regions: self.regions,
             max_boxes: self.max_boxes,
+            cancel: Some(grasp4::synth::Cancel(stop::flag())),
             ..Default::default()
         };
         let start = std::time::Instant::now();

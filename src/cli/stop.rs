@@ -3,7 +3,10 @@
 //! a second one ends the process at once, as the signal's default action would.
 //!
 //! The handlers only store into atomics (async-signal-safe, through `signal-hook`); the batch
-//! polls [`requested`] between inputs.
+//! polls [`requested`] between inputs, and a long `synth` search polls [`flag`] inside one
+//! input and stops within milliseconds. A record whose input was still running when the signal
+//! came is not written (it may be incomplete): the output stays a prefix of the full output,
+//! and `--resume` runs that input again.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -37,6 +40,12 @@ pub fn requested() -> Option<i32> {
         0 => None,
         s => Some(s as i32),
     }
+}
+
+/// The flag the first signal sets, for work that can stop early inside one input (a long
+/// `synth` search reads it: `SynthOptions::cancel`). Its result is then discarded by the batch.
+pub fn flag() -> &'static AtomicBool {
+    &ARMED
 }
 
 /// The signal's name (`SIGINT`, `SIGTERM`).

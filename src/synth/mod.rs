@@ -110,6 +110,31 @@ pub struct SynthOptions {
     /// prunes its box (the box is refined instead), so a lower limit costs time, not
     /// correctness.
     pub lp_max_pivots: usize,
+    /// A flag another thread (or a signal handler) may set to stop the search early: it is
+    /// read every [`CANCEL_EVERY`] boxes, and a search that sees it set ends as if capped
+    /// ([`SynthResult::cancelled`]; `upper_bound` still proven, `certified` false).
+    pub cancel: Option<Cancel>,
+}
+
+/// How often (in boxes taken from the queue) the search reads [`SynthOptions::cancel`]: a few
+/// milliseconds of work at most.
+pub const CANCEL_EVERY: usize = 1024;
+
+/// A cancellation flag for [`SynthOptions::cancel`] (compared by address).
+#[derive(Debug, Clone, Copy)]
+pub struct Cancel(pub &'static std::sync::atomic::AtomicBool);
+
+impl Cancel {
+    /// Whether the flag is set.
+    pub fn is_set(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl PartialEq for Cancel {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.0, other.0)
+    }
 }
 
 impl Default for SynthOptions {
@@ -120,6 +145,7 @@ impl Default for SynthOptions {
             regions: None,
             max_boxes: 20_000_000,
             lp_max_pivots: LP_MAX_PIVOTS,
+            cancel: None,
         }
     }
 }
@@ -223,7 +249,10 @@ pub struct SynthResult {
     pub relaxation_unproven: usize,
     /// The search stopped at [`SynthOptions::max_boxes`] before closing the gap: `certified`
     /// is false, and `upper_bound` is still proven (it covers the boxes left in the queue).
+    /// Also set when the search was cancelled.
     pub capped: bool,
+    /// The search stopped because [`SynthOptions::cancel`] was set (then `capped` is set too).
+    pub cancelled: bool,
 }
 
 /// A usable edge: its torque map and τ range.
@@ -1369,7 +1398,8 @@ fn search_with(
         node: 0,
         iv: search.tree.nodes[0].tau,
     };
-    let mut capped = false;
+    let (mut capped, mut cancelled) = (false, false);
+    let mut rounds = 0usize;
     search.consider(
         [root; 4],
         f64::INFINITY,
@@ -1384,6 +1414,11 @@ fn search_with(
         }
         if search.boxes >= opts.max_boxes {
             capped = true;
+            break;
+        }
+        rounds += 1;
+        if rounds.is_multiple_of(CANCEL_EVERY) && opts.cancel.is_some_and(|c| c.is_set()) {
+            (capped, cancelled) = (true, true);
             break;
         }
         let Some((ub, parts, cert, tight)) = search.pop() else {
@@ -1507,6 +1542,7 @@ fn search_with(
         lp_not_converged: search.lp_not_converged,
         relaxation_unproven: search.relaxation_unproven,
         capped,
+        cancelled,
     };
     Ok((result, audit))
 }

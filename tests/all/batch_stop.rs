@@ -419,3 +419,89 @@ fn csv_output_resumes_and_skips_without_a_second_header() {
     assert!(st.status.code().is_some_and(|c| c <= code));
     assert!(std::fs::read(&out).unwrap() == full);
 }
+
+/// A regular polygon of `n` vertices as a synth input (JSON): its many symmetric optima make
+/// `synth` run for over a minute at n = 96 (docs/performance.md).
+fn regular_polygon(n: usize) -> String {
+    let v: Vec<String> = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            format!("[{},{}]", a.cos(), a.sin())
+        })
+        .collect();
+    format!(r#"{{"vertices":[{}]}}"#, v.join(","))
+}
+
+/// SIGTERM or SIGINT during one long `synth` search stops it within moments (the search reads
+/// the stop flag every `CANCEL_EVERY` boxes), not when the search ends: nothing is written
+/// for the input that was cut (its record would not be the full run's), the count says 0 of 1
+/// done, and the exit code is 128 + the signal. The same in a `--lines` run after a first
+/// quick input, whose record is kept.
+#[cfg(unix)]
+#[test]
+fn a_long_synth_search_stops_at_the_signal() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = tempfile::tempdir().unwrap();
+    let slow = dir.path().join("ngon.json");
+    std::fs::write(&slow, regular_polygon(96)).unwrap();
+    let square = r#"{"vertices":[[0,0],[1,0],[1,1],[0,1]]}"#;
+    let lines = dir.path().join("in.jsonl");
+    std::fs::write(&lines, format!("{square}\n{}\n", regular_polygon(96))).unwrap();
+    for (sig, num, lines_mode) in [("TERM", 15, false), ("INT", 2, true)] {
+        let mut cmd = Command::new(bin());
+        cmd.arg("synth");
+        if lines_mode {
+            cmd.arg("--lines").arg(&lines);
+        } else {
+            cmd.arg(&slow);
+        }
+        let mut child = cmd
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Long enough for the quick first input (debug builds are ~20× slower), far below
+        // the slow one's minute.
+        let wait = if cfg!(debug_assertions) { 6000 } else { 1500 };
+        std::thread::sleep(Duration::from_millis(wait));
+        let sent = Instant::now();
+        send(child.id(), sig);
+        let mut out = Vec::new();
+        child.stdout.take().unwrap().read_to_end(&mut out).unwrap();
+        let mut err = String::new();
+        child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        let status = child.wait().unwrap();
+        let took = sent.elapsed();
+        assert!(
+            took < Duration::from_secs(10),
+            "SIG{sig}: the search ran on for {took:?} after the signal"
+        );
+        assert_eq!(status.code(), Some(128 + num), "SIG{sig}: {status:?} {err}");
+        assert!(status.signal().is_none());
+        let (want_records, want) = if lines_mode {
+            (1, "1 inputs done")
+        } else {
+            (0, "0 of 1 inputs done")
+        };
+        assert_eq!(
+            records(&out),
+            want_records,
+            "SIG{sig}: {}",
+            String::from_utf8_lossy(&out)
+        );
+        assert!(
+            err.contains(&format!("interrupted by SIG{sig}")) && err.contains(want),
+            "{err}"
+        );
+        if lines_mode {
+            let v: serde_json::Value = serde_json::from_slice(&out).unwrap();
+            assert_eq!(v["certified"], true, "the quick input's record is whole");
+        }
+    }
+}

@@ -407,3 +407,46 @@ fn unconverged_relaxation_lps_never_prune() {
         assert_eq!(base.lp_not_converged, 0);
     }
 }
+
+/// A set cancellation flag ends the search at its next check (`CANCEL_EVERY` boxes): the
+/// result says so, is not certified, and its `upper_bound` is still a bound (≥ the certified
+/// optimum of the same problem); an unset flag changes nothing.
+#[test]
+fn a_cancelled_search_stops_early_with_a_true_bound() {
+    use grasp4::synth::{CANCEL_EVERY, Cancel};
+    use std::sync::atomic::AtomicBool;
+    static SET: AtomicBool = AtomicBool::new(true);
+    static UNSET: AtomicBool = AtomicBool::new(false);
+    // A regular 16-gon: ≈ 3,000 boxes (its symmetric optima), well over two checks.
+    let n = 16;
+    let v: Vec<[f64; 2]> = (0..n)
+        .map(|k| {
+            let a = TAU * k as f64 / n as f64;
+            [a.cos(), a.sin()]
+        })
+        .collect();
+    let p = problem(v, 1.0, 0.0);
+    let full = synthesize(&p, &SynthOptions::default()).unwrap();
+    assert!(full.certified && !full.cancelled && full.boxes > 2 * CANCEL_EVERY);
+    let cut = synthesize(
+        &p,
+        &SynthOptions {
+            cancel: Some(Cancel(&SET)),
+            ..SynthOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(cut.cancelled && cut.capped && !cut.certified, "{cut:?}");
+    assert!(cut.boxes <= 4 * CANCEL_EVERY, "{}", cut.boxes);
+    assert!(cut.upper_bound >= full.q_enclosure[0]);
+    let same = synthesize(
+        &p,
+        &SynthOptions {
+            cancel: Some(Cancel(&UNSET)),
+            ..SynthOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(!same.cancelled && same.certified);
+    assert_eq!((same.quality, same.boxes), (full.quality, full.boxes));
+}
