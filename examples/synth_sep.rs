@@ -9,43 +9,15 @@ use grasp4::Polygon;
 use grasp4::geometry::fingers::part_diameter;
 use grasp4::synth::{SynthOptions, SynthProblem, synthesize};
 use grasp4::testing::Rng;
-use std::f64::consts::PI;
 use std::time::Instant;
 
-/// `tests/all/synth_oracle.rs::random_polygon`, copied (examples cannot use the test crate).
-fn random_polygon(seed: u64, n: usize, convex: bool) -> Vec<[f64; 2]> {
-    let mut rng = Rng::new(seed ^ 0x005E_ED0F_5A17_0000 ^ ((n as u64) << 48) ^ (convex as u64));
-    let min_gap = 0.05f64.min(PI / n as f64);
-    let angles = loop {
-        let mut a: Vec<f64> = (0..n).map(|_| rng.range(0.0, 2.0 * PI)).collect();
-        a.sort_by(f64::total_cmp);
-        let mut lo = 2.0 * PI + a[0] - a[n - 1];
-        let mut hi = lo;
-        for i in 0..n - 1 {
-            let gp = a[i + 1] - a[i];
-            lo = lo.min(gp);
-            hi = hi.max(gp);
-        }
-        if lo >= min_gap && hi <= PI - 0.05 {
-            break a;
-        }
-    };
-    let rot = rng.range(0.0, 2.0 * PI);
-    let scale = rng.range(0.5, 2.0);
-    let t = [rng.range(-3.0, 3.0), rng.range(-3.0, 3.0)];
-    let (sn, cs) = rot.sin_cos();
-    angles
-        .iter()
-        .map(|&a| {
-            let r = if convex { 1.0 } else { rng.range(0.4, 1.0) };
-            let (y, x) = (r * a.sin(), r * a.cos());
-            [
-                scale * (cs * x - sn * y) + t[0],
-                scale * (sn * x + cs * y) + t[1],
-            ]
-        })
-        .collect()
-}
+// The instances' polygons, from the test crate's own generator (not a copy of it).
+#[path = "../tests/all/rng.rs"]
+#[allow(dead_code)]
+mod rng;
+#[path = "../tests/all/synth_oracle.rs"]
+mod synth_oracle;
+use synth_oracle::random_polygon;
 
 fn main() {
     let seeds: Vec<u64> = std::env::args()
