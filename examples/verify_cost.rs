@@ -13,9 +13,9 @@
 //!    the solver's optimum; a problem that fails to verify is counted and the worst named.
 
 use grasp4::method::verify::{MAX_BOXES, Verification, verify};
-use grasp4::testing::Rng;
+use grasp4::testing::{Rng, fourth_finger};
 use grasp4::{FourthFinger, Interval, Wrench, solve};
-use std::f64::consts::{FRAC_PI_4, TAU};
+use std::f64::consts::TAU;
 use std::time::Instant;
 
 /// The best of `reps` runs of `verify` at the solver's optimum: (verification, seconds).
@@ -97,16 +97,7 @@ fn main() {
         let (mut worst_boxes, mut worst_time, mut total, mut failed) = (0, 0.0f64, 0.0, 0);
         let (mut worst, mut failed_boxes) = (None, 0);
         for _ in 0..n {
-            let p = if family == "random" {
-                let lo = rng.range(-2.0, 1.0);
-                FourthFinger::new(
-                    std::array::from_fn(|_| {
-                        Wrench::new(rng.range(0.0, TAU), scale * rng.range(-1.5, 1.5))
-                    }),
-                    rng.range(0.0, TAU),
-                    Interval::new(scale * lo, scale * (lo + rng.range(0.2, 3.0))),
-                )
-            } else if family == "wide" {
+            let p = if family == "wide" {
                 // Torques of order 1, an edge range up to 2e6 long (the fuzz target's limit).
                 let lo = -rng.range(0.0, 1e6);
                 FourthFinger::new(
@@ -114,17 +105,11 @@ fn main() {
                     rng.range(0.0, TAU),
                     Interval::new(lo, rng.range(0.0, 1e6)),
                 )
+                .ok()
             } else {
-                let lo = rng.below(5) as f64 - 3.0;
-                FourthFinger::new(
-                    std::array::from_fn(|_| {
-                        Wrench::new(rng.below(8) as f64 * FRAC_PI_4, rng.below(5) as f64 - 2.0)
-                    }),
-                    rng.below(8) as f64 * FRAC_PI_4,
-                    Interval::new(lo, lo + 1.0 + rng.below(3) as f64),
-                )
+                fourth_finger(&mut rng, (family == "random").then_some(scale))
             };
-            let Ok(p) = p else { continue };
+            let Some(p) = p else { continue };
             let (v, t) = timed(&p, 3);
             total += t;
             worst_time = worst_time.max(t);

@@ -43,6 +43,41 @@ impl Rng {
     }
 }
 
+/// A seeded wrench-space problem (three fixed wrenches, the fourth edge's α and τ range) of
+/// the tests and examples of `solve --verify`: with `Some(scale)`, random angles and torques
+/// of that scale (torques and edge range scaled together); with `None`, a degenerate one
+/// (angles on multiples of π/4, integer torques: coincident wrenches, parallel and opposite
+/// forces). `None` when the draw is not a valid problem.
+pub fn fourth_finger(rng: &mut Rng, scale: Option<f64>) -> Option<crate::FourthFinger> {
+    use crate::interval::Interval;
+    use crate::{FourthFinger, Wrench};
+    use std::f64::consts::{FRAC_PI_4, TAU};
+    match scale {
+        Some(scale) => {
+            let lo = rng.range(-2.0, 1.0);
+            FourthFinger::new(
+                std::array::from_fn(|_| {
+                    Wrench::new(rng.range(0.0, TAU), scale * rng.range(-1.5, 1.5))
+                }),
+                rng.range(0.0, TAU),
+                Interval::new(scale * lo, scale * (lo + rng.range(0.2, 3.0))),
+            )
+            .ok()
+        }
+        None => {
+            let lo = rng.below(5) as f64 - 3.0;
+            FourthFinger::new(
+                std::array::from_fn(|_| {
+                    Wrench::new(rng.below(8) as f64 * FRAC_PI_4, rng.below(5) as f64 - 2.0)
+                }),
+                rng.below(8) as f64 * FRAC_PI_4,
+                Interval::new(lo, lo + 1.0 + rng.below(3) as f64),
+            )
+            .ok()
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

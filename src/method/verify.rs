@@ -468,33 +468,9 @@ mod tests {
         assert!(ok > 50 && refuted > 20, "{ok} {refuted}");
     }
 
-    /// A seeded problem of one of four families: random angles and torques at scales 1e-6, 1
-    /// and 1e6 (torques and edge range scaled together), and a degenerate one (angles on
-    /// multiples of π/4, integer torques: coincident wrenches, parallel and opposite forces).
+    /// A seeded problem of one of four families ([`crate::testing::fourth_finger`]).
     fn draw(rng: &mut Rng, family: usize) -> Option<FourthFinger> {
-        use std::f64::consts::{FRAC_PI_4, TAU};
-        if family < 3 {
-            let scale = [1e-6, 1.0, 1e6][family];
-            let lo = rng.range(-2.0, 1.0);
-            FourthFinger::new(
-                std::array::from_fn(|_| {
-                    Wrench::new(rng.range(0.0, TAU), scale * rng.range(-1.5, 1.5))
-                }),
-                rng.range(0.0, TAU),
-                Interval::new(scale * lo, scale * (lo + rng.range(0.2, 3.0))),
-            )
-            .ok()
-        } else {
-            let lo = rng.below(5) as f64 - 3.0;
-            FourthFinger::new(
-                std::array::from_fn(|_| {
-                    Wrench::new(rng.below(8) as f64 * FRAC_PI_4, rng.below(5) as f64 - 2.0)
-                }),
-                rng.below(8) as f64 * FRAC_PI_4,
-                Interval::new(lo, lo + 1.0 + rng.below(3) as f64),
-            )
-            .ok()
-        }
+        crate::testing::fourth_finger(rng, [Some(1e-6), Some(1.0), Some(1e6), None][family.min(3)])
     }
 
     /// The box enclosure `[lo, hi]` of [`Setup::enclosure`] (the [`Face`] forms and the
