@@ -105,25 +105,7 @@ fn report(wrenches: &[Wrench], min_support: MinSupport) -> QualityReport {
         .filter(|(_, p)| dot3(u, **p) >= h - tol)
         .map(|(i, _)| i)
         .collect();
-    // Lemma 1 (Q ≤ Q_f) decides where the hull's rounding cannot: forces that do not
-    // positively span the plane give no force closure, whatever h says (found by fuzzing on
-    // slivers 1e-42 thick; `quality_value` does not compute Q_f and lacks this net).
-    let h = if q_f <= eps {
-        h.min(0.0)
-    } else if h > q_f * (1.0 + 1e-9) + eps {
-        // Lemma 1 violated: the hull's choice is wrong; the enumeration decides when it is
-        // affordable, else no force closure is claimed.
-        let n = pts.len();
-        let triples = n * n.saturating_sub(1) * n.saturating_sub(2) / 6;
-        if triples.saturating_mul(n) <= ENUMERATION_WORK {
-            let all: Vec<usize> = (0..n).collect();
-            min_over_triples(&pts, &all).map_or(0.0, |(h, _)| h.min(q_f))
-        } else {
-            0.0
-        }
-    } else {
-        h
-    };
+    let h = lemma1_net(&pts, h, q_f, eps);
     let quality = if h > eps { h } else { 0.0 };
     QualityReport {
         quality,
@@ -134,7 +116,30 @@ fn report(wrenches: &[Wrench], min_support: MinSupport) -> QualityReport {
     }
 }
 
-/// Just the number: `quality(w).quality`.
+/// Lemma 1 (Q ≤ Q_f) decides where the rounding of the faces cannot: forces that do not
+/// positively span the plane give no force closure, whatever the support value `h` says
+/// (found by fuzzing on slivers 1e-42 thick, through the hull and through the triple
+/// enumeration alike). When `h` exceeds Q_f the face found is wrong: the enumeration of every
+/// triple decides when it is affordable (capped at Q_f), else no force closure is claimed.
+fn lemma1_net(pts: &[[f64; 3]], h: f64, q_f: f64, eps: f64) -> f64 {
+    if q_f <= eps {
+        h.min(0.0)
+    } else if h > q_f * (1.0 + 1e-9) + eps {
+        let n = pts.len();
+        let triples = n * n.saturating_sub(1) * n.saturating_sub(2) / 6;
+        if triples.saturating_mul(n) <= ENUMERATION_WORK {
+            let all: Vec<usize> = (0..n).collect();
+            min_over_triples(pts, &all).map_or(0.0, |(h, _)| h.min(q_f))
+        } else {
+            0.0
+        }
+    } else {
+        h
+    }
+}
+
+/// Just the number: `quality(w).quality`, with the same Lemma-1 net (Q_f is computed only
+/// when the faces claim force closure).
 ///
 /// # Performance
 /// Expected O(n log n) for n wrenches (the hull); four wrenches cost a few orientation tests.
@@ -143,7 +148,12 @@ pub fn quality_value(wrenches: &[Wrench]) -> f64 {
     let pts: Vec<[f64; 3]> = wrenches.iter().map(|w| w.vector()).collect();
     let eps = force_closure_eps(torque_scale(wrenches.iter().map(|w| w.tau)));
     let (h, n) = min_support(&pts, eps);
-    if n.is_some() && h > eps { h } else { 0.0 }
+    if n.is_none() || h <= eps {
+        return 0.0;
+    }
+    let q_f = ForceSpace::new(&wrenches.iter().map(|w| w.alpha).collect::<Vec<_>>()).q_f;
+    let h = lemma1_net(&pts, h, q_f, eps);
+    if h > eps { h } else { 0.0 }
 }
 
 /// The old-style support value of the triple `a < b < c` (indices ascending): the unit normal of

@@ -296,5 +296,7 @@ fn regression_fuzz_thin_sets_with_subnormal_coordinates() {
         let t = w.iter().map(|x| x.tau.abs()).fold(0.0, f64::max);
         assert!(r.quality <= t, "outside the torque slab: {r:?}");
         assert_eq!((r.quality, r.force_closure), (0.0, false), "{r:?}");
+        // The number alone (what synthesis evaluates) has the same net.
+        assert_eq!(quality_value(&w), 0.0, "{w:?}");
     }
 }
