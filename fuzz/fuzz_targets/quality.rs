@@ -1,9 +1,10 @@
 //! `quality` on arbitrary wrench sets (up to 64 fingers): never panics; Q is 0 or positive and
 //! at most Q_f (Lemma 1); with force closure the reported face lies at distance Q along the
-//! reported normal and no wrench is beyond that plane (Q is the smallest facet distance).
+//! reported normal and no wrench is beyond that plane (Q is the smallest facet distance); the
+//! number alone (`quality_value`, what synthesis evaluates) is the same Q.
 #![no_main]
 use grasp4::Wrench;
-use grasp4::method::quality::quality;
+use grasp4::method::quality::{quality, quality_value};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|w: Vec<(f64, f64)>| {
@@ -16,6 +17,7 @@ fuzz_target!(|w: Vec<(f64, f64)>| {
     let r = quality(&w);
     assert!(r.quality >= 0.0 && r.quality.is_finite());
     assert!(r.quality <= r.q_f + 1e-9, "Lemma 1: {r:?}");
+    assert_eq!(quality_value(&w), r.quality, "quality_value differs: {r:?}");
     if r.force_closure {
         let u = r.normal.expect("a face with force closure");
         let size = w.iter().map(|x| x.tau.abs()).fold(1.0, f64::max);

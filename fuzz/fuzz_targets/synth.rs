@@ -109,8 +109,19 @@ fuzz_target!(|p: P| {
         }
     }
     let q = quality(&w).quality;
+    // Q is 1-Lipschitz in the wrenches: the recomputed τ differ from the search's by the
+    // rounding of the points (≈ ulps of |p| + |c|, over λ) and the normals by a few ulps, so
+    // the two Q agree to 1e-9 relative or to that absolute rounding, whichever is larger
+    // (found by fuzzing: Q = 2.9e-7 differed by 3.4e-16, 1.2e-9 relative).
+    let reach = r
+        .contacts
+        .iter()
+        .map(|k| k.point[0].abs().max(k.point[1].abs()))
+        .fold(0.0f64, f64::max)
+        + c[0].abs().max(c[1].abs());
+    let rounding = 64.0 * f64::EPSILON * (1.0 + reach / problem.lambda);
     assert!(
-        (q - r.quality).abs() <= 1e-9 * r.quality.abs().max(q.abs()).max(1e-300),
+        (q - r.quality).abs() <= 1e-9 * r.quality.abs().max(q.abs()) + rounding,
         "Q {} vs recomputed {q}",
         r.quality
     );

@@ -93,23 +93,33 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
     assemble(c, units, opts)
 }
 
-/// The cubic pieces usvg makes of one elliptical arc, as kurbo 0.11 counts them
-/// (`Arc::append_iter` with svgtypes' tolerance 0.1): about (r / 0.1)^(1/6) per turn. It grows
-/// without bound with the radius, so an arc whose radius is absurd (an end point near 10²⁸ in a
-/// mutated path: the radii are scaled up to reach it) would take minutes and gigabytes inside
-/// usvg, before this module sees a single piece.
-/// Returns the count and the larger radius of the ellipse.
+/// An upper bound on the cubic pieces usvg makes of one elliptical arc (kurbo 0.11,
+/// `Arc::append_iter` with svgtypes' tolerance 0.1: about (r / 0.1)^(1/6) per turn, r the
+/// larger radius after the SVG rule that scales the radii up until they reach the end
+/// point), and that radius. It grows without bound with the radius, so an arc whose radius is
+/// absurd (an end point near 10²⁸ in a mutated path: the radii are scaled up to reach it)
+/// would take minutes and gigabytes inside usvg, before this module sees a single piece.
+///
+/// A bound, not the count: svgtypes starts each arc at the end of the previous piece *as it
+/// computed it*, which may differ from the end point written in the path by rounding (found by
+/// fuzzing: an arc of radius 2.5·10²⁰ ended 2.5·10⁷ away from its written end, and the next
+/// arc, with radii 20 and 4·10²⁰, was then scaled up to 2.5·10²⁶ and made 28,000 pieces where
+/// the written end points give 4,036). So the chord is widened by 10⁻⁶ of the end points'
+/// size, the radii are scaled by the largest factor that chord can need (`chord / (2 r_min)`,
+/// at least 1), and the arc is counted as a whole turn (the most it can sweep); an arc whose
+/// ends coincide (a line for kurbo) counts as a whole ellipse too, unless its radii are ≤ 10⁻⁵
+/// (then kurbo always draws a line).
 fn arc_cubics(arc: &kurbo::SvgArc) -> (f64, f64) {
-    if arc.is_straight_line() {
+    let (rx, ry) = (arc.radii.x.abs(), arc.radii.y.abs());
+    if rx <= 1e-5 || ry <= 1e-5 {
         return (0.0, 0.0);
     }
-    let Some(a) = kurbo::Arc::from_svg_arc(arc) else {
-        return (0.0, 0.0);
-    };
-    let r = a.radii.x.max(a.radii.y);
-    let n_err = (1.1163 * r / 0.1).powf(1.0 / 6.0).max(3.999_999);
-    let n = (n_err * a.sweep_angle.abs() / std::f64::consts::TAU).ceil();
-    // NaN (a NaN radius or angle) is counted as infinitely many: refused.
+    let (r_min, r_max) = (rx.min(ry), rx.max(ry));
+    let size = arc.from.to_vec2().hypot() + arc.to.to_vec2().hypot();
+    let chord = (arc.to - arc.from).hypot() + 1e-6 * size;
+    let r = r_max * (chord / (2.0 * r_min)).max(1.0);
+    let n = (1.1163 * r / 0.1).powf(1.0 / 6.0).max(3.999_999).ceil();
+    // NaN (a NaN radius or end point) is counted as infinitely many: refused.
     (if n.is_nan() { f64::INFINITY } else { n }, r)
 }
 

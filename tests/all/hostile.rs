@@ -79,8 +79,12 @@ fn regression_fuzz_svg_one_arc_of_huge_radius_is_refused_by_the_per_arc_cap() {
 /// The third SVG slow input (fuzzing campaign 4b): many arcs each below the per-arc cap (16
 /// near-full turns of radius 2.5·10²⁰, ≈ 3,600 cubics each) — svgtypes' conversion of an arc is
 /// quadratic in its pieces, so the total work, not the largest arc, is what takes time (0.3 s
-/// in release, over 1 s in the fuzz build). Refused by the work budget; half as many pieces per
-/// arc (half turns) stays below it and reads, and thousands of ordinary arcs read.
+/// in release, over 1 s in the fuzz build). Refused by the work budget; four such arcs stay
+/// below it and read, and thousands of ordinary arcs read. And the fuzzer's next finding
+/// (campaign 5): an arc whose start svgtypes computed 2.5·10⁷ away from its written end point,
+/// so that the next arc (radii 20 and 4·10²⁰) was scaled up to 2.5·10²⁶ and made 28,000
+/// pieces where the written end points give 4,036: the count is now a bound over such
+/// rounding, and the input is refused at once.
 #[test]
 fn regression_fuzz_svg_many_large_arcs_are_refused_by_the_work_budget() {
     let text = include_str!("../../fuzz/seeds/svg-slow-16arcs.svg.txt");
@@ -89,9 +93,10 @@ fn regression_fuzz_svg_many_large_arcs_are_refused_by_the_work_budget() {
         matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. } if limit == MAX_ARC_CUBICS),
         "{e:?}"
     );
-    // 16 half turns of the same radius: ≈ 1,900 cubics each, 5.8·10⁷ < 2²⁶ of work.
+    // 4 half turns of the same radius: counted as ≈ 3,780 cubics each (a whole turn, the
+    // most an arc can sweep), 5.7·10⁷ < 2²⁶ of work.
     let mut d = String::from("M 0 0");
-    for k in 0..16 {
+    for k in 0..4 {
         let x = if k % 2 == 0 {
             "500000000000000000000"
         } else {
@@ -120,8 +125,14 @@ fn regression_fuzz_svg_many_large_arcs_are_refused_by_the_work_budget() {
     let svg = format!(r#"<svg xmlns="http://www.w3.org/2000/svg"><path d="{d}"/></svg>"#);
     let o = isvg::read(&svg, &ImportOptions::default()).unwrap();
     assert!(o.vertices.len() > 4000, "{}", o.vertices.len());
-    // The two inputs straddle the budget (≈ 3,600² and ≈ 1,900² per arc, 16 arcs).
-    assert!(16.0 * 3600f64.powi(2) > MAX_ARC_WORK && 16.0 * 1900f64.powi(2) < MAX_ARC_WORK);
+    // The two inputs straddle the budget (≈ 3,780² per arc, 16 and 4 arcs).
+    assert!(16.0 * 3780f64.powi(2) > MAX_ARC_WORK && 4.0 * 3780f64.powi(2) < MAX_ARC_WORK);
+    let text = include_str!("../../fuzz/seeds/svg-slow-rounded-start.svg.txt");
+    let e = isvg::read(text, &ImportOptions::default()).unwrap_err();
+    assert!(
+        matches!(e, ImportError::TooManyPoints { limit, tolerance: None, .. } if limit == MAX_ARC_CUBICS),
+        "{e:?}"
+    );
 }
 
 /// A DXF the fuzzer found that makes the dxf crate panic (a header date overflowing chrono):
