@@ -1,6 +1,7 @@
 //! One large outline, for profiling: `cargo run --release --example synth_one -- KIND EDGES [TOL]
-//! [--default-fingers]` (KIND: cam, gear, star, fillet; point fingers unless
-//! `--default-fingers`); prints the result's figures and the time.
+//! [RUN] [--default-fingers]` (KIND: cam, gear, star, fillet; RUN: the seed offset of
+//! `synth_big`'s run, default 0; point fingers unless `--default-fingers`); prints the result's
+//! figures and the time.
 
 use grasp4::synth::{SynthOptions, synthesize};
 use std::time::Instant;
@@ -15,7 +16,8 @@ fn main() {
     let kind = a.get(1).map(String::as_str).unwrap_or("cam");
     let n: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let tol: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(1e-9);
-    let mut p = common::outline(kind, n, 0xB16_0000);
+    let run: u64 = a.get(4).and_then(|s| s.parse().ok()).unwrap_or(0);
+    let mut p = common::outline(kind, n, 0xB16_0000 + run);
     if fingers {
         p = common::with_default_fingers(p);
     }
