@@ -648,7 +648,72 @@ impl Search<'_> {
                 }
             }
         }
+        if !nodes.iter().all(|n| n.is_leaf()) {
+            (best, cert) = self.support_step(parts, best, cert);
+        }
         (best.max(0.0), cert)
+    }
+
+    /// The support-point step of (B2′) (docs/synthesis.md): from the direction u of `cert`
+    /// (bound `best`), the plane through the points where the three largest of the four
+    /// supports `h_i(u)` are attained; its normal v (oriented like u) is tried as one more
+    /// direction. Returns the better of the two bounds with its certificate. Any direction
+    /// gives a valid bound, so this only affects how tight the bound is: on a run the
+    /// candidate normals come from sample points at the run's first and last edges, while the
+    /// run's support is attained in between; the plane through the support points is the
+    /// facet of the hull of the four sets near u (the cutting-plane step for
+    /// `min over u of max_i h_i(u)`).
+    fn support_step(&self, parts: &[Part; 4], best: f64, cert: Cert) -> (f64, Cert) {
+        let Cert::Dir(u) = cert else {
+            return (best, cert);
+        };
+        let mut vx: [(f64, [f64; 3]); 4] = std::array::from_fn(|i| {
+            let n = self.node(&parts[i]);
+            let x = if n.is_leaf() {
+                let t = if u[2] >= 0.0 {
+                    parts[i].iv.max
+                } else {
+                    parts[i].iv.min
+                };
+                [n.arc.a[0], n.arc.a[1], t]
+            } else {
+                n.support_point(u)
+            };
+            (u[0] * x[0] + u[1] * x[1] + u[2] * x[2], x)
+        });
+        vx.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+        // The three largest distinct points (two fingers on one run give the same point).
+        let mut p = [[0.0f64; 3]; 3];
+        let mut np = 0;
+        for &(_, x) in &vx {
+            if np < 3 && !p[..np].contains(&x) {
+                p[np] = x;
+                np += 1;
+            }
+        }
+        if np < 3 {
+            return (best, cert);
+        }
+        let (ab, ac) = (sub3(p[1], p[0]), sub3(p[2], p[0]));
+        let n = cross3(ab, ac);
+        let len = norm3(n);
+        if len <= 1e-14 * norm3(ab) * norm3(ac) || len == 0.0 {
+            return (best, cert);
+        }
+        let s = if n[0] * u[0] + n[1] * u[1] + n[2] * u[2] >= 0.0 {
+            len
+        } else {
+            -len
+        };
+        let v = [n[0] / s, n[1] / s, n[2] / s];
+        let mut m = f64::NEG_INFINITY;
+        for part in parts {
+            m = m.max(self.part_support(part, v));
+            if m >= best {
+                return (best, cert);
+            }
+        }
+        (m, Cert::Dir(v))
     }
 
     /// `h_i(u)` of (B2′) for one part: the exact support of its segment on a single edge, of
@@ -663,7 +728,8 @@ impl Search<'_> {
     }
 
     /// A cheap bound of the box: `min(B1′, min over u in hints of max_i h_i(u))` (the hint is
-    /// the parent box's certificate direction), with its certificate. Valid for the same reason
+    /// the parent box's certificate direction), then one support-point step from the best
+    /// direction ([`Search::support_step`]), with its certificate. Valid for the same reason
     /// as [`Search::bound`] (any u gives a bound); it skips the ranking of the 56 candidates.
     fn quick_bound(&self, parts: &[Part; 4], hints: &Hints) -> (f64, Cert) {
         let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
@@ -686,6 +752,7 @@ impl Search<'_> {
                 cert = Cert::Dir(u);
             }
         }
+        (best, cert) = self.support_step(parts, best, cert);
         (best.max(0.0), cert)
     }
 

@@ -152,6 +152,78 @@ impl Node {
 }
 
 impl Node {
+    /// A point where [`Node::support`] is attained: the maximiser of `u·w` over whichever of
+    /// the two prisms gives the smaller support (a point of that prism, not necessarily a
+    /// wrench of the run). Only used to choose directions (docs/synthesis.md, (B2′), "the
+    /// support-point step"); it proves nothing.
+    pub fn support_point(&self, u: [f64; 3]) -> [f64; 3] {
+        let r2 = u[0] * u[0] + u[1] * u[1];
+        let r = r2.sqrt();
+        let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
+        let (ea, eb) = (self.arc.a, self.arc.b);
+        // Plain prism.
+        let at_a = ea[0] * u[0] + ea[1] * u[1];
+        let at_b = eb[0] * u[0] + eb[1] * u[1];
+        let tp = if u[2] >= 0.0 {
+            self.tau.max
+        } else {
+            self.tau.min
+        };
+        let inside = r > 0.0
+            && self.arc.width > 0.0
+            && if self.arc.width >= TAU {
+                true
+            } else if self.arc.width <= PI {
+                cross(ea, [u[0], u[1]]) >= 0.0 && cross([u[0], u[1]], eb) >= 0.0
+            } else {
+                !(cross(eb, [u[0], u[1]]) > 0.0 && cross([u[0], u[1]], ea) > 0.0)
+            };
+        let (pxy, pv) = if inside {
+            ([u[0] / r, u[1] / r], r)
+        } else if at_a >= at_b {
+            (ea, at_a)
+        } else {
+            (eb, at_b)
+        };
+        let plain = pv + u[2] * tp;
+        let plain_pt = [pxy[0], pxy[1], tp];
+        if self.shear == 0.0 {
+            return plain_pt;
+        }
+        let ts = if u[2] >= 0.0 {
+            self.sheared.max
+        } else {
+            self.sheared.min
+        };
+        let k = u[2] * self.shear;
+        let va = at_a + k * self.end_offsets[0];
+        let vb = at_b + k * self.end_offsets[1];
+        let (mut bv, mut bxy, mut boff) = if va >= vb {
+            (va, ea, self.end_offsets[0])
+        } else {
+            (vb, eb, self.end_offsets[1])
+        };
+        if r2 > k * k {
+            let (sb, cb) = (k / r, (r2 - k * k).sqrt() / r);
+            let d = [(cb * u[0] - sb * u[1]) / r, (sb * u[0] + cb * u[1]) / r];
+            if cross(ea, d) >= 0.0 && cross(d, eb) >= 0.0 {
+                let off = cross(ea, d).atan2(ea[0] * d[0] + ea[1] * d[1]);
+                let o = self.arc.start + off - self.centre;
+                let v = r * cb + k * o;
+                if v > bv {
+                    (bv, bxy, boff) = (v, d, o);
+                }
+            }
+        }
+        if bv + u[2] * ts < plain {
+            [bxy[0], bxy[1], ts + self.shear * boff]
+        } else {
+            plain_pt
+        }
+    }
+}
+
+impl Node {
     /// One edge.
     pub fn is_leaf(&self) -> bool {
         self.lo == self.hi
@@ -369,6 +441,47 @@ mod tests {
                             assert!(v <= h + 1e-12, "{v} > {h}");
                         }
                     }
+                }
+            }
+        }
+    }
+
+    /// The support point attains the support: `u·x = h(u)` (up to rounding), on curve-like
+    /// and random runs.
+    #[test]
+    fn support_point_attains_the_support() {
+        let mut s = Rng::new(81);
+        for trial in 0..40 {
+            let m = 64;
+            let curve = trial % 2 == 0;
+            let alphas: Vec<f64> = (0..m)
+                .map(|j| {
+                    if curve {
+                        (0.05 * j as f64 + 0.01 * s.unit()).rem_euclid(TAU)
+                    } else {
+                        s.unit() * TAU
+                    }
+                })
+                .collect();
+            let ranges: Vec<Interval> = (0..m)
+                .map(|j| {
+                    let a = if curve {
+                        0.02 * j as f64
+                    } else {
+                        s.unit() - 0.5
+                    };
+                    Interval::new(a, a + 0.02 * s.unit())
+                })
+                .collect();
+            let t = Tree::new(&alphas, &ranges);
+            for _ in 0..200 {
+                let u: [f64; 3] = std::array::from_fn(|_| s.unit() * 2.0 - 1.0);
+                for n in t.nodes.iter().filter(|n| !n.is_leaf()) {
+                    let h = n.support(u);
+                    let x = n.support_point(u);
+                    let v = u[0] * x[0] + u[1] * x[1] + u[2] * x[2];
+                    let scale = 1.0 + x[2].abs();
+                    assert!((v - h).abs() <= 1e-12 * scale, "{v} vs {h}");
                 }
             }
         }
