@@ -356,6 +356,12 @@ impl Certifier {
                 .hi
         };
         let mut best = g(n.ea, n.a0).max(g(n.eb, n.a1));
+        let t = uz.mul(n.sheared).hi;
+        if up_add(best, t) >= plain {
+            // The interior maxima can only raise `best`, and `up_add` is monotone: the answer
+            // is `plain` whatever they are (the same value as computing them).
+            return plain;
+        }
         // Interior maxima: sin(α − φ) = k/r with cos(α − φ) ≥ 0, value √(r² − k²) + k(α − c).
         let r2 = ux.sqr().add(uy.sqr());
         let x2 = r2.sub(kk.sqr());
@@ -385,7 +391,7 @@ impl Certifier {
                 }
             }
         }
-        up_add(best, uz.mul(n.sheared).hi).min(plain)
+        up_add(best, t).min(plain)
     }
 
     /// (B2′) rigorously for the direction u: `max(0, max_i h_i(u)) / |u|`, rounded up.
