@@ -1051,26 +1051,31 @@ impl Search<'_> {
             return;
         }
         self.boxes += 1;
-        let (set, tau) = self.centre(&parts);
-        let mut first_visit = false;
-        if all_leaves && self.visited.insert(set) {
-            self.examined += 1;
-            first_visit = true;
+        // A box with a run is bounded first: when its bound is below the incumbent by far more
+        // than rounding, its centre cannot be a better grasp (Q ≤ the bound), so it is not
+        // evaluated; the search is the same as evaluating it.
+        let quick = (!all_leaves).then(|| self.quick_bound(&parts, hints));
+        if !quick.is_some_and(|(own, _)| own + 1e-12 < self.best_q) {
+            let (set, tau) = self.centre(&parts);
+            let mut first_visit = false;
+            if all_leaves && self.visited.insert(set) {
+                self.examined += 1;
+                first_visit = true;
+            }
+            let q = self.q_at(&set, &tau);
+            if q > self.best_q || first_visit {
+                // (A multiset's first box is polished even when it cannot win: a good
+                // incumbent early prunes more.)
+                // A new incumbent: polish it with the analytic one-finger solver, so that the
+                // bound only has to come down to the true optimum, not to a sample.
+                self.ascend(set, tau);
+            } else if all_leaves {
+                self.offer(set, tau, q);
+            }
         }
-        let q = self.q_at(&set, &tau);
-        if q > self.best_q || first_visit {
-            // (A multiset's first box is polished even when it cannot win: a good incumbent
-            // early prunes more.)
-            // A new incumbent: polish it with the analytic one-finger solver, so that the bound
-            // only has to come down to the true optimum, not to a sample.
-            self.ascend(set, tau);
-        } else if all_leaves {
-            self.offer(set, tau, q);
-        }
-        let (own, cert) = if all_leaves {
-            self.bound(&parts)
-        } else {
-            self.quick_bound(&parts, hints)
+        let (own, cert) = match quick {
+            Some(b) => b,
+            None => self.bound(&parts),
         };
         let (ub, cert) = self.audited_min(&parts, own, cert, parent_ub, parent_cert);
         self.queue(parts, ub, cert, all_leaves, tol);
