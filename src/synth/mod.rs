@@ -608,17 +608,21 @@ impl Search<'_> {
                         continue;
                     }
                     let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
-                    // The 8 dot products in one straight pass over the coordinates (the same
-                    // sums, in the same order, as `u·p`), reduced by comparisons.
-                    let mut v = [0.0f64; 8];
-                    for k in 0..8 {
-                        v[k] = u[0] * px[k] + u[1] * py[k] + u[2] * pz[k];
+                    // The 8 dot products (the same sums, in the same order, as `u·p`), two
+                    // points at a time so that they vectorise across points, reduced by
+                    // comparisons in two lanes (the largest and smallest value do not depend
+                    // on the order).
+                    let (mut hi2, mut lo2) = ([f64::NEG_INFINITY; 2], [f64::INFINITY; 2]);
+                    for j in 0..4 {
+                        for l in 0..2 {
+                            let k = 2 * j + l;
+                            let x = u[0] * px[k] + u[1] * py[k] + u[2] * pz[k];
+                            hi2[l] = if x > hi2[l] { x } else { hi2[l] };
+                            lo2[l] = if x < lo2[l] { x } else { lo2[l] };
+                        }
                     }
-                    let (mut hi, mut lo) = (v[0], v[0]);
-                    for &x in &v[1..] {
-                        hi = if x > hi { x } else { hi };
-                        lo = if x < lo { x } else { lo };
-                    }
+                    let hi = if hi2[1] > hi2[0] { hi2[1] } else { hi2[0] };
+                    let lo = if lo2[1] < lo2[0] { lo2[1] } else { lo2[0] };
                     insert(&mut cand, u, hi);
                     insert(&mut cand, [-u[0], -u[1], -u[2]], -lo);
                 }
