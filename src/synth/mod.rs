@@ -1055,16 +1055,12 @@ impl Search<'_> {
             return;
         }
         self.boxes += 1;
-        // A box with a run is bounded first: when its bound is below the incumbent by far more
-        // than rounding, its centre cannot be a better grasp (Q ≤ the bound), so it is not
-        // evaluated; the search is the same as evaluating it.
-        let quick = (!all_leaves).then(|| self.quick_bound(&parts, hints));
-        if !quick.is_some_and(|(own, _)| own + 1e-12 < self.best_q) {
+        // A box with a run is sampled when it is split ([`Search::sample`]), not here.
+        if all_leaves {
             let (set, tau) = self.centre(&parts);
-            let mut first_visit = false;
-            if all_leaves && self.visited.insert(set) {
+            let first_visit = self.visited.insert(set);
+            if first_visit {
                 self.examined += 1;
-                first_visit = true;
             }
             let q = self.q_at(&set, &tau);
             if q > self.best_q || first_visit {
@@ -1073,16 +1069,34 @@ impl Search<'_> {
                 // A new incumbent: polish it with the analytic one-finger solver, so that the
                 // bound only has to come down to the true optimum, not to a sample.
                 self.ascend(set, tau);
-            } else if all_leaves {
+            } else {
                 self.offer(set, tau, q);
             }
         }
-        let (own, cert) = match quick {
-            Some(b) => b,
-            None => self.bound(&parts),
+        let (own, cert) = if all_leaves {
+            self.bound(&parts)
+        } else {
+            self.quick_bound(&parts, hints)
         };
         let (ub, cert) = self.audited_min(&parts, own, cert, parent_ub, parent_cert);
         self.queue(parts, ub, cert, all_leaves, tol);
+    }
+
+    /// Samples the centre of a box with a run that is about to be split (the middle of each
+    /// run's middle edge) and polishes it by coordinate ascent if it beats the incumbent. Done
+    /// once per split rather than for every box created: the search is best-first, so which
+    /// boxes are split does not depend on the incumbent, while the incumbent decides only
+    /// which boxes are dropped instead of queued; the final grasp comes from the all-leaf
+    /// boxes. The samples keep an incumbent early (a search stopped by `max_boxes` still
+    /// reports a grasp).
+    fn sample(&mut self, parts: &[Part; 4]) {
+        if parts.iter().all(|p| self.node(p).is_leaf()) {
+            return;
+        }
+        let (set, tau) = self.centre(parts);
+        if self.q_at(&set, &tau) > self.best_q {
+            self.ascend(set, tau);
+        }
     }
 
     /// `min(own, parent_ub)` with its certificate, after the test hooks (the audit of the
@@ -1455,6 +1469,7 @@ fn search_with(
                 None => continue,
             }
         };
+        search.sample(&parts);
         for child in search.split(&parts) {
             search.consider(child, ub, cert, &hints, tol);
         }
