@@ -1084,11 +1084,11 @@ impl Search<'_> {
 
     /// Samples the centre of a box with a run that is about to be split (the middle of each
     /// run's middle edge) and polishes it by coordinate ascent if it beats the incumbent. Done
-    /// once per split rather than for every box created: the search is best-first, so which
-    /// boxes are split does not depend on the incumbent, while the incumbent decides only
-    /// which boxes are dropped instead of queued; the final grasp comes from the all-leaf
-    /// boxes. The samples keep an incumbent early (a search stopped by `max_boxes` still
-    /// reports a grasp).
+    /// once per split rather than for every box created: the search is best-first, so a box
+    /// is split only if its bound is at least the optimum's box bound, whatever the incumbent
+    /// (which decides which boxes are dropped instead of queued, and drops at the top of the
+    /// queue only within `tol` of it); the final grasp comes from the all-leaf boxes. The
+    /// samples keep an incumbent early (a search stopped by `max_boxes` still reports a grasp).
     fn sample(&mut self, parts: &[Part; 4]) {
         if parts.iter().all(|p| self.node(p).is_leaf()) {
             return;
