@@ -646,17 +646,21 @@ impl Search<'_> {
                         continue;
                     }
                     let u = [nrm[0] / len, nrm[1] / len, nrm[2] / len];
-                    // The 8 dot products in one straight pass over the coordinates (the same
-                    // sums, in the same order, as `u·p`), reduced by comparisons.
-                    let mut v = [0.0f64; 8];
-                    for k in 0..8 {
-                        v[k] = u[0] * px[k] + u[1] * py[k] + u[2] * pz[k];
+                    // The 8 dot products (the same sums, in the same order, as `u·p`), two
+                    // points at a time so that they vectorise across points, reduced by
+                    // comparisons in two lanes (the largest and smallest value do not depend
+                    // on the order).
+                    let (mut hi2, mut lo2) = ([f64::NEG_INFINITY; 2], [f64::INFINITY; 2]);
+                    for j in 0..4 {
+                        for l in 0..2 {
+                            let k = 2 * j + l;
+                            let x = u[0] * px[k] + u[1] * py[k] + u[2] * pz[k];
+                            hi2[l] = if x > hi2[l] { x } else { hi2[l] };
+                            lo2[l] = if x < lo2[l] { x } else { lo2[l] };
+                        }
                     }
-                    let (mut hi, mut lo) = (v[0], v[0]);
-                    for &x in &v[1..] {
-                        hi = if x > hi { x } else { hi };
-                        lo = if x < lo { x } else { lo };
-                    }
+                    let hi = if hi2[1] > hi2[0] { hi2[1] } else { hi2[0] };
+                    let lo = if lo2[1] < lo2[0] { lo2[1] } else { lo2[0] };
                     insert(&mut cand, u, hi);
                     insert(&mut cand, [-u[0], -u[1], -u[2]], -lo);
                 }
@@ -686,7 +690,72 @@ impl Search<'_> {
                 }
             }
         }
+        if !nodes.iter().all(|n| n.is_leaf()) {
+            (best, cert) = self.support_step(parts, best, cert);
+        }
         (best.max(0.0), cert)
+    }
+
+    /// The support-point step of (B2′) (docs/synthesis.md): from the direction u of `cert`
+    /// (bound `best`), the plane through the points where the three largest of the four
+    /// supports `h_i(u)` are attained; its normal v (oriented like u) is tried as one more
+    /// direction. Returns the better of the two bounds with its certificate. Any direction
+    /// gives a valid bound, so this only affects how tight the bound is: on a run the
+    /// candidate normals come from sample points at the run's first and last edges, while the
+    /// run's support is attained in between; the plane through the support points is the
+    /// facet of the hull of the four sets near u (the cutting-plane step for
+    /// `min over u of max_i h_i(u)`).
+    fn support_step(&self, parts: &[Part; 4], best: f64, cert: Cert) -> (f64, Cert) {
+        let Cert::Dir(u) = cert else {
+            return (best, cert);
+        };
+        let mut vx: [(f64, [f64; 3]); 4] = std::array::from_fn(|i| {
+            let n = self.node(&parts[i]);
+            let x = if n.is_leaf() {
+                let t = if u[2] >= 0.0 {
+                    parts[i].iv.max
+                } else {
+                    parts[i].iv.min
+                };
+                [n.arc.a[0], n.arc.a[1], t]
+            } else {
+                n.support_point(u)
+            };
+            (u[0] * x[0] + u[1] * x[1] + u[2] * x[2], x)
+        });
+        vx.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+        // The three largest distinct points (two fingers on one run give the same point).
+        let mut p = [[0.0f64; 3]; 3];
+        let mut np = 0;
+        for &(_, x) in &vx {
+            if np < 3 && !p[..np].contains(&x) {
+                p[np] = x;
+                np += 1;
+            }
+        }
+        if np < 3 {
+            return (best, cert);
+        }
+        let (ab, ac) = (sub3(p[1], p[0]), sub3(p[2], p[0]));
+        let n = cross3(ab, ac);
+        let len = norm3(n);
+        if len <= 1e-14 * norm3(ab) * norm3(ac) || len == 0.0 {
+            return (best, cert);
+        }
+        let s = if n[0] * u[0] + n[1] * u[1] + n[2] * u[2] >= 0.0 {
+            len
+        } else {
+            -len
+        };
+        let v = [n[0] / s, n[1] / s, n[2] / s];
+        let mut m = f64::NEG_INFINITY;
+        for part in parts {
+            m = m.max(self.part_support(part, v));
+            if m >= best {
+                return (best, cert);
+            }
+        }
+        (m, Cert::Dir(v))
     }
 
     /// `h_i(u)` of (B2′) for one part: the exact support of its segment on a single edge, of
@@ -701,7 +770,8 @@ impl Search<'_> {
     }
 
     /// A cheap bound of the box: `min(B1′, min over u in hints of max_i h_i(u))` (the hint is
-    /// the parent box's certificate direction), with its certificate. Valid for the same reason
+    /// the parent box's certificate direction), then one support-point step from the best
+    /// direction ([`Search::support_step`]), with its certificate. Valid for the same reason
     /// as [`Search::bound`] (any u gives a bound); it skips the ranking of the 56 candidates.
     fn quick_bound(&self, parts: &[Part; 4], hints: &Hints) -> (f64, Cert) {
         let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
@@ -724,6 +794,7 @@ impl Search<'_> {
                 cert = Cert::Dir(u);
             }
         }
+        (best, cert) = self.support_step(parts, best, cert);
         (best.max(0.0), cert)
     }
 
@@ -1022,21 +1093,23 @@ impl Search<'_> {
             return;
         }
         self.boxes += 1;
-        let (set, tau) = self.centre(&parts);
-        let mut first_visit = false;
-        if all_leaves && self.visited.insert(set) {
-            self.examined += 1;
-            first_visit = true;
-        }
-        let q = self.q_at(&set, &tau);
-        if q > self.best_q || first_visit {
-            // (A multiset's first box is polished even when it cannot win: a good incumbent
-            // early prunes more.)
-            // A new incumbent: polish it with the analytic one-finger solver, so that the bound
-            // only has to come down to the true optimum, not to a sample.
-            self.ascend(set, tau);
-        } else if all_leaves {
-            self.offer(set, tau, q);
+        // A box with a run is sampled when it is split ([`Search::sample`]), not here.
+        if all_leaves {
+            let (set, tau) = self.centre(&parts);
+            let first_visit = self.visited.insert(set);
+            if first_visit {
+                self.examined += 1;
+            }
+            let q = self.q_at(&set, &tau);
+            if q > self.best_q || first_visit {
+                // (A multiset's first box is polished even when it cannot win: a good
+                // incumbent early prunes more.)
+                // A new incumbent: polish it with the analytic one-finger solver, so that the
+                // bound only has to come down to the true optimum, not to a sample.
+                self.ascend(set, tau);
+            } else {
+                self.offer(set, tau, q);
+            }
         }
         let (own, cert) = if all_leaves {
             self.bound(&parts)
@@ -1045,6 +1118,23 @@ impl Search<'_> {
         };
         let (ub, cert) = self.audited_min(&parts, own, cert, parent_ub, parent_cert);
         self.queue(parts, ub, cert, all_leaves, tol);
+    }
+
+    /// Samples the centre of a box with a run that is about to be split (the middle of each
+    /// run's middle edge) and polishes it by coordinate ascent if it beats the incumbent. Done
+    /// once per split rather than for every box created: the search is best-first, so a box
+    /// is split only if its bound is at least the optimum's box bound, whatever the incumbent
+    /// (which decides which boxes are dropped instead of queued, and drops at the top of the
+    /// queue only within `tol` of it); the final grasp comes from the all-leaf boxes. The
+    /// samples keep an incumbent early (a search stopped by `max_boxes` still reports a grasp).
+    fn sample(&mut self, parts: &[Part; 4]) {
+        if parts.iter().all(|p| self.node(p).is_leaf()) {
+            return;
+        }
+        let (set, tau) = self.centre(parts);
+        if self.q_at(&set, &tau) > self.best_q {
+            self.ascend(set, tau);
+        }
     }
 
     /// `min(own, parent_ub)` with its certificate, after the test hooks (the audit of the
@@ -1432,6 +1522,7 @@ fn search_with(
                 None => continue,
             }
         };
+        search.sample(&parts);
         for child in search.split(&parts) {
             search.consider(child, ub, cert, &hints, tol);
         }
