@@ -399,6 +399,31 @@ mod tests {
         }
     }
 
+    /// The normal directions and torque ranges of `m` edges: a curve-like run (directions
+    /// turning steadily, torques drifting) or random ones.
+    fn random_run(s: &mut Rng, m: usize, curve: bool) -> (Vec<f64>, Vec<Interval>) {
+        let alphas: Vec<f64> = (0..m)
+            .map(|j| {
+                if curve {
+                    (0.05 * j as f64 + 0.01 * s.unit()).rem_euclid(TAU)
+                } else {
+                    s.unit() * TAU
+                }
+            })
+            .collect();
+        let ranges: Vec<Interval> = (0..m)
+            .map(|j| {
+                let a = if curve {
+                    0.02 * j as f64
+                } else {
+                    s.unit() - 0.5
+                };
+                Interval::new(a, a + 0.02 * s.unit())
+            })
+            .collect();
+        (alphas, ranges)
+    }
+
     /// The sheared prism's support is never below any wrench of the run (all segment ends, and
     /// points inside the segments).
     #[test]
@@ -406,27 +431,8 @@ mod tests {
         let mut s = Rng::new(80);
         for trial in 0..40 {
             let m = 64;
-            // A curve-like run (directions turning steadily, torques drifting) or random.
             let curve = trial % 2 == 0;
-            let alphas: Vec<f64> = (0..m)
-                .map(|j| {
-                    if curve {
-                        (0.05 * j as f64 + 0.01 * s.unit()).rem_euclid(TAU)
-                    } else {
-                        s.unit() * TAU
-                    }
-                })
-                .collect();
-            let ranges: Vec<Interval> = (0..m)
-                .map(|j| {
-                    let a = if curve {
-                        0.02 * j as f64
-                    } else {
-                        s.unit() - 0.5
-                    };
-                    Interval::new(a, a + 0.02 * s.unit())
-                })
-                .collect();
+            let (alphas, ranges) = random_run(&mut s, m, curve);
             let t = Tree::new(&alphas, &ranges);
             for _ in 0..200 {
                 let u: [f64; 3] = std::array::from_fn(|_| s.unit() * 2.0 - 1.0);
@@ -454,25 +460,7 @@ mod tests {
         for trial in 0..40 {
             let m = 64;
             let curve = trial % 2 == 0;
-            let alphas: Vec<f64> = (0..m)
-                .map(|j| {
-                    if curve {
-                        (0.05 * j as f64 + 0.01 * s.unit()).rem_euclid(TAU)
-                    } else {
-                        s.unit() * TAU
-                    }
-                })
-                .collect();
-            let ranges: Vec<Interval> = (0..m)
-                .map(|j| {
-                    let a = if curve {
-                        0.02 * j as f64
-                    } else {
-                        s.unit() - 0.5
-                    };
-                    Interval::new(a, a + 0.02 * s.unit())
-                })
-                .collect();
+            let (alphas, ranges) = random_run(&mut s, m, curve);
             let t = Tree::new(&alphas, &ranges);
             for _ in 0..200 {
                 let u: [f64; 3] = std::array::from_fn(|_| s.unit() * 2.0 - 1.0);
