@@ -428,25 +428,18 @@ fn a_cancelled_search_stops_early_with_a_true_bound() {
     let p = problem(v, 1.0, 0.0);
     let full = synthesize(&p, &SynthOptions::default()).unwrap();
     assert!(full.certified && !full.cancelled && full.boxes > 2 * CANCEL_EVERY);
-    let cut = synthesize(
-        &p,
-        &SynthOptions {
-            cancel: Some(Cancel(&SET)),
+    let with = |flag: &'static AtomicBool| {
+        let opts = SynthOptions {
+            cancel: Some(Cancel(flag)),
             ..SynthOptions::default()
-        },
-    )
-    .unwrap();
+        };
+        synthesize(&p, &opts).unwrap()
+    };
+    let cut = with(&SET);
     assert!(cut.cancelled && cut.capped && !cut.certified, "{cut:?}");
     assert!(cut.boxes <= 4 * CANCEL_EVERY, "{}", cut.boxes);
     assert!(cut.upper_bound >= full.q_enclosure[0]);
-    let same = synthesize(
-        &p,
-        &SynthOptions {
-            cancel: Some(Cancel(&UNSET)),
-            ..SynthOptions::default()
-        },
-    )
-    .unwrap();
+    let same = with(&UNSET);
     assert!(!same.cancelled && same.certified);
     assert_eq!((same.quality, same.boxes), (full.quality, full.boxes));
 }
