@@ -401,6 +401,49 @@ pub fn verify(problem: &FourthFinger, tau: Option<f64>, quality: f64) -> Verific
     }
 }
 
+/// [`verify`] over a feasible set made of several pieces of the edge (the fourth finger's
+/// torques that keep the separation from the fixed contacts, `Prepared::pieces`): each piece
+/// is verified against the same reported τ4 and Q, and the claim holds only if it holds on
+/// every piece — a solver that chose the wrong piece is refuted, not verified on the piece it
+/// chose. `upper_bound` is the largest over the pieces, `boxes` their sum, `tau_in_range`
+/// whether some piece holds τ4, `better` the first refuting τ4 met. With no piece, the
+/// problem's own edge range is verified.
+#[must_use]
+pub fn verify_pieces(
+    problem: &FourthFinger,
+    pieces: &[Interval],
+    tau: Option<f64>,
+    quality: f64,
+) -> Verification {
+    if pieces.is_empty() {
+        return verify(problem, tau, quality);
+    }
+    let mut all: Option<Verification> = None;
+    for piece in pieces {
+        let v = verify(
+            &FourthFinger {
+                edge_range: *piece,
+                ..*problem
+            },
+            tau,
+            quality,
+        );
+        all = Some(match all {
+            None => v,
+            Some(a) => Verification {
+                eps: a.eps,
+                q_enclosure: a.q_enclosure,
+                upper_bound: a.upper_bound.max(v.upper_bound),
+                boxes: a.boxes + v.boxes,
+                verified: a.verified && v.verified,
+                tau_in_range: a.tau_in_range.zip(v.tau_in_range).map(|(x, y)| x || y),
+                better: a.better.or(v.better),
+            },
+        });
+    }
+    all.expect("at least one piece")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -556,5 +599,46 @@ mod tests {
             boxes > 100 * per_family && closed > 10 * per_family && tight > per_family,
             "{boxes} {closed} {tight}"
         );
+    }
+
+    /// Over several pieces the claim must hold on each: with the edge range cut in two and
+    /// the optimum of the worse half reported, `verify_pieces` refutes it (a better τ4 in the
+    /// other half) while `verify` on the reported half alone would verify it; the optimum of
+    /// the better half verifies over both.
+    #[test]
+    fn pieces_are_all_verified_and_a_wrong_piece_is_refuted() {
+        let mut rng = Rng::new(4242);
+        let (mut refuted, mut ok) = (0, 0);
+        for _ in 0..400 {
+            let Some(p) = draw(&mut rng, 1) else { continue };
+            let r = p.edge_range;
+            let mid = 0.5 * (r.min + r.max);
+            let halves = [Interval::new(r.min, mid), Interval::new(mid, r.max)];
+            let sols = halves.map(|h| solve(&FourthFinger { edge_range: h, ..p }));
+            let (qa, qb) = (sols[0].quality(), sols[1].quality());
+            let (worse, best) = if qa < qb { (0, 1) } else { (1, 0) };
+            let (qw, qs) = (sols[worse].quality(), sols[best].quality());
+            let good = verify_pieces(&p, &halves, sols[best].tau(), qs);
+            if good.verified {
+                ok += 1;
+            }
+            if qs > qw * (1.0 + 1e-3) + 1e-6 && qw > 0.0 {
+                let wrong = verify_pieces(&p, &halves, sols[worse].tau(), qw);
+                assert!(!wrong.verified, "{p:?}: the worse half's optimum verified");
+                assert!(wrong.upper_bound >= qs - 1e-9);
+                let alone = verify(
+                    &FourthFinger {
+                        edge_range: halves[worse],
+                        ..p
+                    },
+                    sols[worse].tau(),
+                    qw,
+                );
+                if alone.verified {
+                    refuted += 1;
+                }
+            }
+        }
+        assert!(ok > 200 && refuted > 20, "{ok} {refuted}");
     }
 }

@@ -828,16 +828,26 @@ impl<'a> Report<'a> {
         }
     }
 
-    /// `--verify`: proves the reported optimum over the whole edge range (the record gains
-    /// `verified`).
+    /// `--verify`: proves the reported optimum over the whole feasible range (the record gains
+    /// `verified`): every piece of the edge that keeps the separation, or the margin's range.
     pub fn verify(&mut self) {
         // The solution's R_edge is the piece of the edge it was solved on (the margin's range,
-        // or with a binding separation the piece holding the optimum).
+        // or with a binding separation the piece holding the optimum); the claim is checked on
+        // every piece, so a wrong choice of piece is refuted.
         let problem = FourthFinger {
             edge_range: self.sol.r_edge,
             ..*self.fixed()
         };
-        self.verified = Some(verify::verify(&problem, self.sol.tau(), self.sol.quality()));
+        let pieces: &[grasp4::Interval] = match self.ctx {
+            Ctx::Polygon { prepared, .. } => &prepared.pieces,
+            _ => &[],
+        };
+        self.verified = Some(verify::verify_pieces(
+            &problem,
+            pieces,
+            self.sol.tau(),
+            self.sol.quality(),
+        ));
     }
 
     /// Proposition 3's case of the optimum (with force closure only).
