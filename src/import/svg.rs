@@ -340,7 +340,8 @@ fn element_pieces(n: &usvg::roxmltree::Node) -> Pieces {
                 plain(if n.has_tag_name("rect") { 4.0 } else { 0.0 })
             } else {
                 let r = r.min(f64::from(f32::MAX));
-                // Four quarter arcs.
+                // Four quarter arcs, each a quarter of the whole turn that `arc_cubics` counts
+                // (usvg builds them from the radius itself: no end point to round).
                 let quarter = kurbo::SvgArc {
                     from: kurbo::Point::new(r, 0.0),
                     to: kurbo::Point::new(0.0, r),
@@ -349,7 +350,7 @@ fn element_pieces(n: &usvg::roxmltree::Node) -> Pieces {
                     large_arc: false,
                     sweep: true,
                 };
-                let n = arc_cubics(&quarter).0;
+                let n = (arc_cubics(&quarter).0 / 4.0).ceil();
                 Pieces {
                     count: if n > MAX_ARC_CUBICS as f64 {
                         f64::INFINITY

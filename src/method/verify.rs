@@ -53,13 +53,14 @@ pub struct Verification {
     pub eps: f64,
     /// An enclosure `[q_lo, q_hi]` of the true Q at the reported τ4 (`[0, 0]` when none).
     pub q_enclosure: [f64; 2],
-    /// A proven upper bound of Q over the whole edge range.
+    /// A proven upper bound of Q over the whole edge range (every piece, with [`verify_pieces`]).
     pub upper_bound: f64,
     /// Boxes of τ4 evaluated.
     pub boxes: usize,
     /// `upper_bound ≤ q_lo + eps`.
     pub verified: bool,
-    /// The reported τ4 lies in the edge range (`None` when no τ4 was reported).
+    /// The reported τ4 lies in the edge range, or in one of the pieces (`None` when no τ4 was
+    /// reported).
     pub tau_in_range: Option<bool>,
     /// A τ4 whose Q provably exceeds the reported one by more than ε, when one was met.
     pub better: Option<f64>,
@@ -332,6 +333,26 @@ impl Setup {
 /// few hundred floating-point operations; at most [`MAX_BOXES`].
 #[must_use]
 pub fn verify(problem: &FourthFinger, tau: Option<f64>, quality: f64) -> Verification {
+    verify_pieces(problem, &[], tau, quality)
+}
+
+/// [`verify`] over a feasible set made of several pieces of the edge (the fourth finger's
+/// torques that keep the separation from the fixed contacts, `Prepared::pieces`): the claim
+/// holds only if it holds on every piece, so a solver that chose the wrong piece is refuted,
+/// not verified on the piece it chose. The pieces share one box budget; `tau_in_range` says
+/// whether some piece holds τ4. With no piece, the problem's own edge range is verified.
+#[must_use]
+pub fn verify_pieces(
+    problem: &FourthFinger,
+    pieces: &[Interval],
+    tau: Option<f64>,
+    quality: f64,
+) -> Verification {
+    let ranges = if pieces.is_empty() {
+        std::slice::from_ref(&problem.edge_range)
+    } else {
+        pieces
+    };
     let s = Setup::new(problem);
     let scale = torque_scale(problem.fixed.iter().map(|w| w.tau));
     let eps = (VERIFY_REL * quality).max(force_closure_eps(scale));
@@ -349,9 +370,8 @@ pub fn verify(problem: &FourthFinger, tau: Option<f64>, quality: f64) -> Verific
         }
         _ => [0.0, 0.0],
     };
-    let r: Interval = problem.edge_range;
-    let tau_in_range = tau.map(|t| r.contains(t));
-    if !r.is_bounded() {
+    let tau_in_range = tau.map(|t| ranges.iter().any(|r| r.contains(t)));
+    if !ranges.iter().all(Interval::is_bounded) {
         return Verification {
             eps,
             q_enclosure,
@@ -363,7 +383,7 @@ pub fn verify(problem: &FourthFinger, tau: Option<f64>, quality: f64) -> Verific
         };
     }
     let target = q_enclosure[0] + eps;
-    let mut stack = vec![(r.min, r.max)];
+    let mut stack: Vec<(f64, f64)> = ranges.iter().rev().map(|r| (r.min, r.max)).collect();
     let mut boxes = 0;
     let mut upper_bound: f64 = 0.0;
     let mut verified = true;
@@ -389,7 +409,7 @@ pub fn verify(problem: &FourthFinger, tau: Option<f64>, quality: f64) -> Verific
         stack.push((mid, hi));
         stack.push((lo, mid));
     }
-    // The boxes are closed and share their ends, so together they cover R_edge exactly.
+    // The boxes are closed and share their ends, so together they cover the ranges exactly.
     Verification {
         eps,
         q_enclosure,
@@ -399,49 +419,6 @@ pub fn verify(problem: &FourthFinger, tau: Option<f64>, quality: f64) -> Verific
         tau_in_range,
         better,
     }
-}
-
-/// [`verify`] over a feasible set made of several pieces of the edge (the fourth finger's
-/// torques that keep the separation from the fixed contacts, `Prepared::pieces`): each piece
-/// is verified against the same reported τ4 and Q, and the claim holds only if it holds on
-/// every piece — a solver that chose the wrong piece is refuted, not verified on the piece it
-/// chose. `upper_bound` is the largest over the pieces, `boxes` their sum, `tau_in_range`
-/// whether some piece holds τ4, `better` the first refuting τ4 met. With no piece, the
-/// problem's own edge range is verified.
-#[must_use]
-pub fn verify_pieces(
-    problem: &FourthFinger,
-    pieces: &[Interval],
-    tau: Option<f64>,
-    quality: f64,
-) -> Verification {
-    if pieces.is_empty() {
-        return verify(problem, tau, quality);
-    }
-    let mut all: Option<Verification> = None;
-    for piece in pieces {
-        let v = verify(
-            &FourthFinger {
-                edge_range: *piece,
-                ..*problem
-            },
-            tau,
-            quality,
-        );
-        all = Some(match all {
-            None => v,
-            Some(a) => Verification {
-                eps: a.eps,
-                q_enclosure: a.q_enclosure,
-                upper_bound: a.upper_bound.max(v.upper_bound),
-                boxes: a.boxes + v.boxes,
-                verified: a.verified && v.verified,
-                tau_in_range: a.tau_in_range.zip(v.tau_in_range).map(|(x, y)| x || y),
-                better: a.better.or(v.better),
-            },
-        });
-    }
-    all.expect("at least one piece")
 }
 
 #[cfg(test)]

@@ -134,6 +134,11 @@ fn point(e: &EdgeEnc, at: Iv) -> [Iv; 2] {
     ]
 }
 
+/// An enclosure of the distance between two points given as enclosures.
+fn distance(p: [Iv; 2], q: [Iv; 2]) -> Iv {
+    p[0].sub(q[0]).sqr().add(p[1].sub(q[1]).sqr()).sqrt()
+}
+
 /// `max over x in X of x` rounded up, for sums of upper ends.
 fn up_add(a: f64, b: f64) -> f64 {
     (a + b).next_up()
@@ -551,7 +556,7 @@ impl Certifier {
             &self.nodes[parts[i].node as usize],
             &self.nodes[parts[j].node as usize],
         );
-        if !ni.leaf || !nj.leaf || i == j {
+        if !ni.leaf || !nj.leaf || i == j || cut.c == [0.0, 0.0] {
             return false;
         }
         let (ei, ej) = (&self.edges[ni.lo], &self.edges[nj.lo]);
@@ -563,11 +568,8 @@ impl Certifier {
         let g = |px: f64, py: f64| c0.add(cx.mul(Iv::pt(px))).add(cy.mul(Iv::pt(py)));
         // The true contact point at true torque τ: at = (τ − t0)/dt, affine in τ.
         let contact = |e: &EdgeEnc, tau: f64| point(e, Iv::pt(tau).sub(e.t0).div(e.dt));
-        let close = |px: f64, py: f64| {
-            let (p, q) = (contact(ei, px), contact(ej, py));
-            let d2 = p[0].sub(q[0]).sqr().add(p[1].sub(q[1]).sqr());
-            d2.sqrt().hi < self.separation
-        };
+        let close =
+            |px: f64, py: f64| distance(contact(ei, px), contact(ej, py)).hi < self.separation;
         let mut pts: Vec<[f64; 2]> = Vec::with_capacity(12);
         for px in [x.lo, x.hi] {
             for py in [y.lo, y.hi] {
@@ -595,9 +597,6 @@ impl Certifier {
                     pts.push([xx.hi.min(x.hi), py]);
                 }
             }
-        }
-        if cut.c == [0.0, 0.0] {
-            return false;
         }
         pts.iter()
             .all(|p| p[0].is_finite() && p[1].is_finite() && close(p[0], p[1]))
@@ -700,12 +699,7 @@ impl Certifier {
             return true;
         }
         let p: [[Iv; 2]; 4] = std::array::from_fn(|i| point(&self.edges[set[i]], Iv::pt(at[i])));
-        (0..4).all(|i| {
-            (i + 1..4).all(|j| {
-                let d2 = p[i][0].sub(p[j][0]).sqr().add(p[i][1].sub(p[j][1]).sqr());
-                d2.sqrt().lo >= self.separation
-            })
-        })
+        (0..4).all(|i| (i + 1..4).all(|j| distance(p[i], p[j]).lo >= self.separation))
     }
 
     /// An enclosure `[q_lo, q_hi]` of the true Q of the placement with contacts at the

@@ -25,27 +25,15 @@ pub const LP_MAX_PIVOTS: usize = 64;
 pub(super) const MAX_ROWS: usize = 10;
 
 /// `max over τ in the box of min_F (g_F·τ + h_F)` and a maximiser, by a dense simplex (Bland's
-/// rule) on the 8 × 13 tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
+/// rule) on the (n + 4) × (n + 9) tableau of `max s  s.t.  s ≤ g_F·τ + h_F,  lo ≤ τ ≤ hi`.
 /// Returns the value, the maximiser, whether the simplex converged, and the multipliers
-/// `y_F ≥ 0` of the four rows `s ≤ g_F·τ + h_F` (the objective row's reduced costs of their
-/// slacks; at an optimum they sum to 1 and `max over the box of Σ y_F (g_F·τ + h_F)` equals the
-/// max–min, by LP duality — the certificate that `certify.rs` re-checks rigorously). The
-/// search calls [`maxmin_rows`] (this with any number of rows); this four-row form is what the
-/// unit tests check.
-#[cfg(test)]
-pub(super) fn maxmin_affine(
-    g: &[[f64; 4]; 4],
-    h: &[f64; 4],
-    bx: &[Interval; 4],
-    max_pivots: usize,
-) -> (f64, [f64; 4], LpStatus, [f64; 4]) {
-    let (v, tau, status, y) = maxmin_rows(g, h, bx, max_pivots);
-    (v, tau, status, std::array::from_fn(|f| y[f]))
-}
-
-/// [`maxmin_affine`] over any number `n ≤ MAX_ROWS` of affine functions (`g.len() == h.len()`):
-/// the tableau has `n + 4` rows; with `n = 4` it performs exactly the operations of the
-/// four-row simplex. The multipliers are returned in the first `n` entries.
+/// `y_F ≥ 0` of the n rows `s ≤ g_F·τ + h_F`, in the first n entries (the objective row's
+/// reduced costs of their slacks; at an optimum they sum to 1 and `max over the box of
+/// Σ y_F (g_F·τ + h_F)` equals the max–min, by LP duality — the certificate that `certify.rs`
+/// re-checks rigorously).
+///
+/// Any number `n ≤ MAX_ROWS` of affine functions (`g.len() == h.len()`): the four faces of
+/// the relaxation and its separation cuts.
 pub(super) fn maxmin_rows(
     g: &[[f64; 4]],
     h: &[f64],
@@ -152,14 +140,19 @@ mod tests {
     use super::*;
     use crate::testing::Rng;
 
-    /// With 4 to `MAX_ROWS` rows (the faces and the separation cuts), the simplex's max–min
-    /// over a box is attained at the point it returns and not beaten by random points, and its
-    /// multipliers certify it: `max over the box of Σ y_F (g_F·τ + h_F)` is the value.
+    /// With 4 rows (the faces alone; 2,000 trials) and with 5 to `MAX_ROWS` rows (the faces
+    /// and the separation cuts), the simplex's max–min over a box is attained at the point it
+    /// returns and not beaten by random points, and its multipliers certify it: `max over the
+    /// box of Σ y_F (g_F·τ + h_F)` is the value.
     #[test]
     fn maxmin_rows_is_optimal_and_certified_by_its_multipliers() {
         let mut s = Rng::new(41);
-        for trial in 0..1500 {
-            let n = 4 + trial % (MAX_ROWS - 3);
+        for trial in 0..3500 {
+            let n = if trial < 2000 {
+                4
+            } else {
+                4 + trial % (MAX_ROWS - 3)
+            };
             let g: Vec<[f64; 4]> = (0..n)
                 .map(|_| std::array::from_fn(|_| s.unit() * 2.0 - 1.0))
                 .collect();
@@ -179,7 +172,7 @@ mod tests {
             for k in 0..4 {
                 assert!(bx[k].contains(x[k]));
             }
-            for _ in 0..100 {
+            for _ in 0..200 {
                 let t: [f64; 4] = std::array::from_fn(|k| bx[k].min + s.unit() * bx[k].len());
                 assert!(val(&t) <= v + 1e-9, "{} beats {v}", val(&t));
             }

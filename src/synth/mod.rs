@@ -36,8 +36,6 @@ mod lp;
 mod sep;
 mod tree;
 use certify::{Cert, Certifier};
-#[cfg(test)]
-use lp::maxmin_affine;
 pub use lp::{LP_MAX_PIVOTS, LpStatus};
 use lp::{MAX_ROWS, maxmin_rows};
 use sep::{Cut, separation_cuts};
@@ -342,23 +340,13 @@ impl Ord for BoxNode {
     }
 }
 
-/// Directions to try on a box's children ([`Search::quick_bound`]): the direction of the
-/// parent's certificate. (Passing all six candidates of the parent's full bound was measured:
-/// it drops a few more boxes at creation but costs more than it saves.)
-#[derive(Debug, Clone, Copy, Default)]
-struct Hints {
-    dirs: [[f64; 3]; 1],
-    len: usize,
-}
-
-impl Hints {
-    fn of(cert: Cert) -> Self {
-        let mut h = Hints::default();
-        if let Cert::Dir(u) = cert {
-            h.dirs[0] = u;
-            h.len = 1;
-        }
-        h
+/// The direction to try first on a box's children ([`Search::quick_bound`]): that of the
+/// parent's certificate, if it has one. (Passing all six candidates of the parent's full bound
+/// was measured: it drops a few more boxes at creation but costs more than it saves.)
+fn hint_of(cert: Cert) -> Option<[f64; 3]> {
+    match cert {
+        Cert::Dir(u) => Some(u),
+        _ => None,
     }
 }
 
@@ -594,15 +582,6 @@ impl Search<'_> {
                 pts[2 * i + 1] = nodes[i].samples[1];
             }
         }
-        // h_i(u): the exact support of finger i's set (B2′).
-        let support = |i: usize, u: [f64; 3]| -> f64 {
-            if nodes[i].is_leaf() {
-                let t = (u[2] * parts[i].iv.min).max(u[2] * parts[i].iv.max);
-                arcs[i].support(u[0], u[1]) + t
-            } else {
-                nodes[i].support(u)
-            }
-        };
         // The candidate directions: triple normals of the 8 points, ranked by their support
         // over those points; the exact enclosing support is evaluated for the best few only
         // (any direction gives a bound; on single edges the 8 points are the whole set, and the
@@ -678,7 +657,7 @@ impl Search<'_> {
                 let mut m = f64::NEG_INFINITY;
                 for j in 0..4 {
                     let i = (start + j) & 3;
-                    m = m.max(support(i, u));
+                    m = m.max(self.part_support(&parts[i], u));
                     if m >= best {
                         start = i;
                         break;
@@ -748,14 +727,23 @@ impl Search<'_> {
             -len
         };
         let v = [n[0] / s, n[1] / s, n[2] / s];
+        match self.dir_bound(parts, v, best) {
+            Some(m) => (m, Cert::Dir(v)),
+            None => (best, cert),
+        }
+    }
+
+    /// `max_i h_i(u)` over the four parts (the (B2′) bound of direction u) when it is below
+    /// `cap`; `None` as soon as one part's support reaches `cap`.
+    fn dir_bound(&self, parts: &[Part; 4], u: [f64; 3], cap: f64) -> Option<f64> {
         let mut m = f64::NEG_INFINITY;
         for part in parts {
-            m = m.max(self.part_support(part, v));
-            if m >= best {
-                return (best, cert);
+            m = m.max(self.part_support(part, u));
+            if m >= cap {
+                return None;
             }
         }
-        (m, Cert::Dir(v))
+        Some(m)
     }
 
     /// `h_i(u)` of (B2′) for one part: the exact support of its segment on a single edge, of
@@ -769,30 +757,21 @@ impl Search<'_> {
         }
     }
 
-    /// A cheap bound of the box: `min(B1′, min over u in hints of max_i h_i(u))` (the hint is
+    /// A cheap bound of the box: `min(B1′, max_i h_i(hint))` (the hint is
     /// the parent box's certificate direction), then one support-point step from the best
     /// direction ([`Search::support_step`]), with its certificate. Valid for the same reason
     /// as [`Search::bound`] (any u gives a bound); it skips the ranking of the 56 candidates.
-    fn quick_bound(&self, parts: &[Part; 4], hints: &Hints) -> (f64, Cert) {
+    fn quick_bound(&self, parts: &[Part; 4], hint: Option<[f64; 3]>) -> (f64, Cert) {
         let arcs: [Arc; 4] = std::array::from_fn(|i| self.node(&parts[i]).arc);
         let lemma1 = arcs_force_bound(&arcs);
         if lemma1 <= 0.0 {
             return (0.0, Cert::Lemma1);
         }
-        let mut best = lemma1;
-        let mut cert = Cert::Lemma1;
-        for &u in &hints.dirs[..hints.len] {
-            let mut m = f64::NEG_INFINITY;
-            for p in parts {
-                m = m.max(self.part_support(p, u));
-                if m >= best {
-                    break;
-                }
-            }
-            if m < best {
-                best = m;
-                cert = Cert::Dir(u);
-            }
+        let (mut best, mut cert) = (lemma1, Cert::Lemma1);
+        if let Some(u) = hint
+            && let Some(m) = self.dir_bound(parts, u, best)
+        {
+            (best, cert) = (m, Cert::Dir(u));
         }
         (best, cert) = self.support_step(parts, best, cert);
         (best.max(0.0), cert)
@@ -1070,7 +1049,7 @@ impl Search<'_> {
         parts: [Part; 4],
         parent_ub: f64,
         parent_cert: Cert,
-        hints: &Hints,
+        hint: Option<[f64; 3]>,
         tol: f64,
     ) {
         if self.is_mirror(&parts) {
@@ -1114,7 +1093,7 @@ impl Search<'_> {
         let (own, cert) = if all_leaves {
             self.bound(&parts)
         } else {
-            self.quick_bound(&parts, hints)
+            self.quick_bound(&parts, hint)
         };
         let (ub, cert) = self.audited_min(&parts, own, cert, parent_ub, parent_cert);
         self.queue(parts, ub, cert, all_leaves, tol);
@@ -1164,13 +1143,7 @@ impl Search<'_> {
     /// ([`Search::bound`]). Returns the bound to split it with, or `None` when the box has
     /// left the split: dropped (the full bound cannot beat the incumbent by more than `tol`)
     /// or queued again with the full bound (below the next box's, so it is no longer first).
-    fn refine(
-        &mut self,
-        parts: &[Part; 4],
-        ub: f64,
-        cert: Cert,
-        tol: f64,
-    ) -> Option<(f64, Cert, Hints)> {
+    fn refine(&mut self, parts: &[Part; 4], ub: f64, cert: Cert, tol: f64) -> Option<(f64, Cert)> {
         let (own, c) = self.bound(parts);
         let (ub, cert) = self.audited_min(parts, own, c, ub, cert);
         if ub <= self.best_q + tol {
@@ -1182,7 +1155,7 @@ impl Search<'_> {
             self.push(*parts, ub, cert, true);
             return None;
         }
-        Some((ub, cert, Hints::of(cert)))
+        Some((ub, cert))
     }
 }
 
@@ -1490,13 +1463,7 @@ fn search_with(
     };
     let (mut capped, mut cancelled) = (false, false);
     let mut rounds = 0usize;
-    search.consider(
-        [root; 4],
-        f64::INFINITY,
-        Cert::Lemma1,
-        &Hints::default(),
-        tol,
-    );
+    search.consider([root; 4], f64::INFINITY, Cert::Lemma1, None, tol);
     loop {
         let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
         if top_ub <= search.best_q + tol {
@@ -1514,8 +1481,8 @@ fn search_with(
         let Some((ub, parts, cert, tight)) = search.pop() else {
             break;
         };
-        let (ub, cert, hints) = if tight {
-            (ub, cert, Hints::of(cert))
+        let (ub, cert) = if tight {
+            (ub, cert)
         } else {
             match search.refine(&parts, ub, cert, tol) {
                 Some(b) => b,
@@ -1524,7 +1491,7 @@ fn search_with(
         };
         search.sample(&parts);
         for child in search.split(&parts) {
-            search.consider(child, ub, cert, &hints, tol);
+            search.consider(child, ub, cert, hint_of(cert), tol);
         }
     }
     let top_ub = search.heap.peek().map(|b| b.ub).unwrap_or(0.0);
@@ -1535,18 +1502,15 @@ fn search_with(
     // The theorem: the same partition, with every bound re-evaluated rigorously — the boxes
     // still queued, every box dropped (`rigorous_dropped`) and the incumbent's enclosure.
     // The reported fractions (`EdgeTorque::at` clamps them to the usable fractions).
-    let reported_at = |set: &[usize; 4], tau: &[f64; 4]| -> [f64; 4] {
-        std::array::from_fn(|i| edges[set[i]].map.at(tau[i]))
-    };
-    let (q_enclosure, feasible) = match search.best {
-        Some((set, tau)) => {
-            let at = reported_at(&set, &tau);
-            (
-                search.certifier.quality(&set, &at),
-                search.certifier.feasible(&set, &at),
-            )
-        }
-        None => ([0.0, 0.0], true),
+    let best_at: Option<[f64; 4]> = search
+        .best
+        .map(|(set, tau)| std::array::from_fn(|i| edges[set[i]].map.at(tau[i])));
+    let (q_enclosure, feasible) = match (search.best, best_at) {
+        (Some((set, _)), Some(at)) => (
+            search.certifier.quality(&set, &at),
+            search.certifier.feasible(&set, &at),
+        ),
+        _ => ([0.0, 0.0], true),
     };
     let upper_bound = search
         .heap
@@ -1559,8 +1523,7 @@ fn search_with(
         .max(q_enclosure[1]);
     let mut contacts: Vec<SynthContact> = Vec::new();
     let best_set = search.best;
-    if let Some((set, tau)) = best_set {
-        let ats = reported_at(&set, &tau);
+    if let (Some((set, tau)), Some(ats)) = (best_set, best_at) {
         for i in 0..4 {
             let e = &edges[set[i]];
             let at = ats[i];
@@ -1584,23 +1547,19 @@ fn search_with(
     let regions = match (opts.regions, best_set) {
         (Some(f), Some((set, tau))) if quality > 0.0 => {
             let r = grow_regions(&edges, &set, &tau, f * quality);
-            let segs: Vec<Region> = order
-                .iter()
-                .map(|&i| {
-                    let e = &edges[set[i]];
-                    let (a, b) = (e.map.at(r[i].min), e.map.at(r[i].max));
-                    Region {
-                        edge: edge_ids[set[i]],
-                        at_min: a.min(b),
-                        at_max: a.max(b),
-                    }
-                })
-                .collect();
-            let min_quality = box_min_quality(&set.map(|e| edges[e].map.alpha), &r);
             let at: [[f64; 2]; 4] = std::array::from_fn(|i| {
                 let e = &edges[set[i]];
                 [e.map.at(r[i].min), e.map.at(r[i].max)]
             });
+            let segs: Vec<Region> = order
+                .iter()
+                .map(|&i| Region {
+                    edge: edge_ids[set[i]],
+                    at_min: at[i][0].min(at[i][1]),
+                    at_max: at[i][0].max(at[i][1]),
+                })
+                .collect();
+            let min_quality = box_min_quality(&set.map(|e| edges[e].map.alpha), &r);
             Some(Regions {
                 fraction: f,
                 segments: segs,
@@ -1805,40 +1764,6 @@ mod tests {
             }
         }
         assert!(checked > 50);
-    }
-
-    /// The simplex's max–min over a box is not beaten by random points and is attained.
-    #[test]
-    fn maxmin_affine_is_optimal() {
-        let mut s = Rng::new(9);
-        for _ in 0..2000 {
-            let g: [[f64; 4]; 4] =
-                std::array::from_fn(|_| std::array::from_fn(|_| s.unit() * 2.0 - 1.0));
-            let h: [f64; 4] = std::array::from_fn(|_| s.unit() - 0.5);
-            let bx: [Interval; 4] = std::array::from_fn(|_| {
-                let a = s.unit() * 2.0 - 1.0;
-                Interval::new(a, a + s.unit())
-            });
-            let (v, x, status, _) = maxmin_affine(&g, &h, &bx, LP_MAX_PIVOTS);
-            assert_eq!(status, LpStatus::Optimal);
-            let val = |t: &[f64; 4]| {
-                (0..4)
-                    .map(|f| h[f] + (0..4).map(|k| g[f][k] * t[k]).sum::<f64>())
-                    .fold(f64::INFINITY, f64::min)
-            };
-            assert!((val(&x) - v).abs() < 1e-12);
-            for k in 0..4 {
-                assert!(bx[k].contains(x[k]));
-            }
-            for _ in 0..200 {
-                let t: [f64; 4] = std::array::from_fn(|k| bx[k].min + s.unit() * bx[k].len());
-                assert!(
-                    val(&t) <= v + 1e-9,
-                    "random point {} beats simplex {v}",
-                    val(&t)
-                );
-            }
-        }
     }
 
     /// The linear relaxation contains every grasp with Q ≥ t (it is a relaxation).

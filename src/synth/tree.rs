@@ -65,23 +65,31 @@ impl Arc {
         if self.width == 0.0 {
             return at_a;
         }
-        if self.width >= TAU {
-            return norm;
-        }
-        let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
-        let u = [ux, uy];
-        let inside = if self.width <= PI {
-            cross(self.a, u) >= 0.0 && cross(u, self.b) >= 0.0
-        } else {
-            // The complement, from b to a, is narrower than π.
-            !(cross(self.b, u) > 0.0 && cross(u, self.a) > 0.0)
-        };
-        if inside {
+        if self.contains([ux, uy]) {
             norm
         } else {
             at_a.max(self.b[0] * ux + self.b[1] * uy)
         }
     }
+
+    /// Whether the direction of the nonzero vector `u` lies in the arc (of nonzero width), by
+    /// the signs of two cross products (see [`Arc::support`] for their rounding).
+    #[inline]
+    pub fn contains(&self, u: [f64; 2]) -> bool {
+        if self.width >= TAU {
+            true
+        } else if self.width <= PI {
+            cross2(self.a, u) >= 0.0 && cross2(u, self.b) >= 0.0
+        } else {
+            // The complement, from b to a, is narrower than π.
+            !(cross2(self.b, u) > 0.0 && cross2(u, self.a) > 0.0)
+        }
+    }
+}
+
+#[inline]
+fn cross2(p: [f64; 2], q: [f64; 2]) -> f64 {
+    p[0] * q[1] - p[1] * q[0]
 }
 
 /// A run `lo..=hi` of consecutive usable edges.
@@ -136,18 +144,31 @@ impl Node {
             return plain;
         }
         let mut best = ends;
-        if r2 > k * k {
-            // The stationary direction d = u_xy/r turned by β, sin β = k/r, cos β > 0; the
-            // value there is r cos β + k (α_d − c).
-            let (sb, cb) = (k / r, (r2 - k * k).sqrt() / r);
-            let d = [(cb * u[0] - sb * u[1]) / r, (sb * u[0] + cb * u[1]) / r];
-            let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
-            if cross(ea, d) >= 0.0 && cross(d, eb) >= 0.0 {
-                let off = cross(ea, d).atan2(ea[0] * d[0] + ea[1] * d[1]);
-                best = best.max(r * cb + k * (self.arc.start + off - self.centre));
-            }
+        if let Some((v, ..)) = self.stationary(u, r2, r, k) {
+            best = best.max(v);
         }
         (best + t).min(plain)
+    }
+
+    /// The interior maximum of the sheared prism's arc term `r cos(α − φ) + k (α − c)` (k =
+    /// u_z b, r = |u_xy|, `r2 = r²`): at the direction d = u_xy/r turned by β, sin β = k/r,
+    /// cos β > 0, when d lies in the arc (an arc narrower than π, where shears are set).
+    /// Returns the value there `r cos β + k (α_d − c)`, d, and `α_d − c`.
+    #[inline]
+    fn stationary(&self, u: [f64; 3], r2: f64, r: f64, k: f64) -> Option<(f64, [f64; 2], f64)> {
+        if r2 <= k * k {
+            return None;
+        }
+        let (ea, eb) = (self.arc.a, self.arc.b);
+        let (sb, cb) = (k / r, (r2 - k * k).sqrt() / r);
+        let d = [(cb * u[0] - sb * u[1]) / r, (sb * u[0] + cb * u[1]) / r];
+        if cross2(ea, d) >= 0.0 && cross2(d, eb) >= 0.0 {
+            let off = cross2(ea, d).atan2(ea[0] * d[0] + ea[1] * d[1]);
+            let o = self.arc.start + off - self.centre;
+            Some((r * cb + k * o, d, o))
+        } else {
+            None
+        }
     }
 }
 
@@ -159,7 +180,6 @@ impl Node {
     pub fn support_point(&self, u: [f64; 3]) -> [f64; 3] {
         let r2 = u[0] * u[0] + u[1] * u[1];
         let r = r2.sqrt();
-        let cross = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
         let (ea, eb) = (self.arc.a, self.arc.b);
         // Plain prism.
         let at_a = ea[0] * u[0] + ea[1] * u[1];
@@ -169,15 +189,7 @@ impl Node {
         } else {
             self.tau.min
         };
-        let inside = r > 0.0
-            && self.arc.width > 0.0
-            && if self.arc.width >= TAU {
-                true
-            } else if self.arc.width <= PI {
-                cross(ea, [u[0], u[1]]) >= 0.0 && cross([u[0], u[1]], eb) >= 0.0
-            } else {
-                !(cross(eb, [u[0], u[1]]) > 0.0 && cross([u[0], u[1]], ea) > 0.0)
-            };
+        let inside = r > 0.0 && self.arc.width > 0.0 && self.arc.contains([u[0], u[1]]);
         let (pxy, pv) = if inside {
             ([u[0] / r, u[1] / r], r)
         } else if at_a >= at_b {
@@ -203,17 +215,10 @@ impl Node {
         } else {
             (vb, eb, self.end_offsets[1])
         };
-        if r2 > k * k {
-            let (sb, cb) = (k / r, (r2 - k * k).sqrt() / r);
-            let d = [(cb * u[0] - sb * u[1]) / r, (sb * u[0] + cb * u[1]) / r];
-            if cross(ea, d) >= 0.0 && cross(d, eb) >= 0.0 {
-                let off = cross(ea, d).atan2(ea[0] * d[0] + ea[1] * d[1]);
-                let o = self.arc.start + off - self.centre;
-                let v = r * cb + k * o;
-                if v > bv {
-                    (bv, bxy, boff) = (v, d, o);
-                }
-            }
+        if let Some((v, d, o)) = self.stationary(u, r2, r, k)
+            && v > bv
+        {
+            (bv, bxy, boff) = (v, d, o);
         }
         if bv + u[2] * ts < plain {
             [bxy[0], bxy[1], ts + self.shear * boff]
