@@ -42,7 +42,7 @@ fn main() {
         let separation = rng.range(0.05, 0.35) * d;
         let problem = SynthProblem {
             lambda: poly.radius_of_gyration(),
-            center: poly.centroid(),
+            center: None,
             polygon: poly,
             margin,
             separation,

@@ -10,14 +10,18 @@
 //!
 //! # Quick start
 //!
-//! A polygon, three fingers and the edge for the fourth in; the optimal fourth contact out:
+//! A polygon, three fingers and the edge for the fourth in; the optimal fourth contact out.
+//! The finger size is `grasp4 solve`'s default ([`FingerSize::relative`]: a margin from the
+//! corners and a separation between fingers, both relative to the part), so this is the
+//! command line's answer:
 //!
 //! ```
-//! use grasp4::{ContactSpec, Lambda, Outcome, Polygon, PolygonProblem, prepare, solve};
+//! use grasp4::{ContactSpec, FingerSize, Lambda, Outcome, Polygon, PolygonProblem, prepare};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! // A 2 × 1 plate (either orientation; edge i runs from vertex i to vertex i + 1).
 //! let plate = Polygon::new(vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]])?;
+//! let size = FingerSize::relative(&plate); // the command line's defaults
 //! let problem = PolygonProblem {
 //!     polygon: plate.clone(),
 //!     lambda: Lambda::default(), // the radius of gyration: the same answer in every unit
@@ -28,13 +32,13 @@
 //!         ContactSpec::At { edge: 2, at: 0.5 },
 //!     ],
 //!     fourth_edge: 3, // the left side
-//!     margin: 0.0,
-//!     separation: 0.0,
-//!     corner_angle: 20f64.to_radians(),
+//!     margin: size.margin,
+//!     separation: size.separation,
+//!     corner_angle: size.corner_angle,
 //! };
 //! let prepared = prepare(&problem)?; // validated, in wrench space (§III)
-//! // A grasp, or the reason there is none.
-//! match solve(&prepared.problem).outcome {
+//! // A grasp that keeps the margin and the separation, or the reason there is none.
+//! match prepared.solve().outcome {
 //!     Outcome::Grasp(grasp) => {
 //!         let contact = prepared.fourth_contact(&plate, grasp.tau);
 //!         assert_eq!(contact.edge, 3);
@@ -45,6 +49,11 @@
 //! # Ok(())
 //! # }
 //! ```
+//!
+//! [`solve`] itself takes the wrench-space problem of the paper ([`FourthFinger`]: three
+//! wrenches, α4 and R_edge, as in its tables); a [`Prepared`] polygon problem is solved with
+//! [`Prepared::solve`], which also keeps the separation ([`Prepared::wrench_problem`] alone
+//! does not).
 //!
 //! # Modules
 //!

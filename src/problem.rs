@@ -202,15 +202,17 @@ impl EdgeTorque {
 /// A polygon-mode problem resolved into wrench space.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prepared {
-    /// The wrench-space problem.
-    pub problem: FourthFinger,
+    /// The wrench-space problem, R_edge shrunk by the margin only (the separation is in
+    /// `pieces`): private, so that the obvious call is [`Prepared::solve`], which honours both.
+    problem: FourthFinger,
     /// The three fixed contacts.
     pub contacts: [Contact; 3],
     /// The fourth edge.
     pub fourth: EdgeTorque,
     /// λ used.
     pub lambda: f64,
-    /// Centre used.
+    /// Centre used, in absolute coordinates (reported; torques were computed from it in the
+    /// polygon's local frame).
     pub center: [f64; 2],
     /// The torques of the fourth edge's points that are at least `separation` from every fixed
     /// contact, in increasing order: pieces of `problem.edge_range` (which is shrunk by the
@@ -219,6 +221,21 @@ pub struct Prepared {
 }
 
 impl Prepared {
+    /// The optimal fourth finger of the problem as posed: the best over the pieces of the
+    /// fourth edge that keep the margin from the corners *and* the separation from the fixed
+    /// contacts ([`solve_prepared`]; what `grasp4 solve` computes).
+    pub fn solve(&self) -> Solution {
+        solve_prepared(self)
+    }
+
+    /// The wrench-space problem of §III: the three fixed wrenches, α4 and R_edge shrunk by the
+    /// margin only. **The separation is not in it** (it cuts R_edge into
+    /// [`Prepared::pieces`]): `solve(prepared.wrench_problem())` may put the fourth finger
+    /// closer than the separation to a fixed one; [`Prepared::solve`] does not.
+    pub fn wrench_problem(&self) -> &FourthFinger {
+        &self.problem
+    }
+
     /// The contact of the fourth finger producing torque `tau`.
     pub fn fourth_contact(&self, polygon: &Polygon, tau: f64) -> Contact {
         let at = self.fourth.at(tau);
@@ -246,17 +263,20 @@ fn check_edge(field: String, edge: usize, polygon: &Polygon) -> Result<usize, Er
 }
 
 /// The torque map of edge `e`, usable where it is at least `margin` from every corner along
-/// the boundary ([`Corners::margin_interval`]).
+/// the boundary ([`Corners::margin_interval`]). `center_local` is the centre of mass in the
+/// polygon's local frame ([`Polygon::to_local`], [`Polygon::local_centroid`]): torques are
+/// computed there, so that they do not depend on where the part lies.
 pub fn edge_torque(
     polygon: &Polygon,
     corners: &Corners,
     e: usize,
-    center: [f64; 2],
+    center_local: [f64; 2],
     lambda: f64,
     margin: f64,
 ) -> Result<EdgeTorque, ErrorKind> {
+    let center = center_local;
     let n = polygon.inward_normal(e);
-    let (a, b) = polygon.edge(e);
+    let (a, b) = polygon.local_edge(e);
     let len = polygon.edge_length(e);
     let Some((at_min, at_max)) = corners.margin_interval(e, margin) else {
         return Err(ErrorKind::MarginTooLarge {
@@ -275,11 +295,12 @@ pub fn edge_torque(
     })
 }
 
-/// Resolves a contact on the polygon.
+/// Resolves a contact on the polygon; `center_local` is the centre of mass in the polygon's
+/// local frame (its torque is computed there; [`Contact::point`] is absolute).
 pub fn resolve_contact(
     polygon: &Polygon,
     spec: ContactSpec,
-    center: [f64; 2],
+    center_local: [f64; 2],
     lambda: f64,
     field: &str,
 ) -> Result<Contact, Error> {
@@ -306,18 +327,23 @@ pub fn resolve_contact(
                 .map_err(|e| Error::new(format!("{field}.point"), e.into()))?
         }
     };
-    let point = polygon.point_at(edge, at);
     let n = polygon.inward_normal(edge);
+    let local = polygon.local_point_at(edge, at);
     Ok(Contact {
         edge,
         at,
-        point,
-        wrench: Wrench::new(polygon.normal_angle(edge), torque(point, n, center, lambda)),
+        point: polygon.point_at(edge, at),
+        wrench: Wrench::new(
+            polygon.normal_angle(edge),
+            torque(local, n, center_local, lambda),
+        ),
     })
 }
 
 /// λ (a value > 0, or the radius of gyration) and the centre of mass (given, or the area
-/// centroid) of a polygon-mode input.
+/// centroid) of a polygon-mode input; the centre in the polygon's local frame (a given centre
+/// translated by [`Polygon::to_local`], the centroid as computed there,
+/// [`Polygon::local_centroid`], not rounded to absolute coordinates).
 ///
 /// # Errors
 /// `lambda` not finite or ≤ 0; `center` not finite.
@@ -337,11 +363,11 @@ pub fn lambda_and_center(
         Lambda::Gyration => polygon.radius_of_gyration(),
     };
     let center = match center {
-        Some(c) => [
+        Some(c) => polygon.to_local([
             Error::finite("center", c[0])?,
             Error::finite("center", c[1])?,
-        ],
-        None => polygon.centroid(),
+        ]),
+        None => polygon.local_centroid(),
     };
     Ok((lambda, center))
 }
@@ -366,6 +392,7 @@ pub fn prepare(p: &PolygonProblem) -> Result<Prepared, Error> {
 pub fn prepare_with(p: &PolygonProblem, corners: &Corners) -> Result<Prepared, Error> {
     let polygon = &p.polygon;
     let (lambda, center) = lambda_and_center(polygon, p.lambda, p.center)?;
+    let center_abs = p.center.unwrap_or_else(|| polygon.centroid());
     let mut contacts = [Contact {
         edge: 0,
         at: 0.0,
@@ -396,7 +423,7 @@ pub fn prepare_with(p: &PolygonProblem, corners: &Corners) -> Result<Prepared, E
         e,
         (fourth.at_min, fourth.at_max),
         p.separation,
-        &contacts.map(|c| c.point),
+        &contacts.map(|c| polygon.local_point_at(c.edge, c.at)),
     )
     .into_iter()
     .map(|(a, b)| {
@@ -415,7 +442,7 @@ pub fn prepare_with(p: &PolygonProblem, corners: &Corners) -> Result<Prepared, E
         contacts,
         fourth,
         lambda,
-        center,
+        center: center_abs,
         pieces,
     })
 }
@@ -429,7 +456,7 @@ pub fn prepare_with(p: &PolygonProblem, corners: &Corners) -> Result<Prepared, E
 /// its new end; [`solve`] evaluates the ends of the feasible interval among its candidates), and
 /// the best piece wins (the first on a tie). The returned [`Solution`] is that piece's: its
 /// `r_edge` is the piece. With one piece equal to `problem.edge_range` (no separation binds)
-/// this is exactly `solve(&prepared.problem)`. When the separation leaves no room the solution
+/// this is exactly `solve(prepared.wrench_problem())`. When the separation leaves no room the solution
 /// is the edge's (margin only) with the outcome [`NoForceClosure::NoRoom`] and no candidates.
 pub fn solve_prepared(prepared: &Prepared) -> Solution {
     solve_pieces(prepared, solve)

@@ -27,7 +27,7 @@ pub fn star(rng: &mut SplitMix, n: usize) -> SynthProblem {
             return SynthProblem {
                 polygon,
                 lambda: 1.0,
-                center,
+                center: Some(center),
                 margin: 0.0,
                 separation: 0.0,
                 corner_angle: 0.0,
@@ -75,7 +75,7 @@ pub fn outline(kind: &str, n: usize, seed: u64) -> SynthProblem {
     SynthProblem {
         polygon,
         lambda,
-        center,
+        center: Some(center),
         margin: 0.0,
         separation: 0.0,
         corner_angle: 0.0,

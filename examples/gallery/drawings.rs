@@ -155,7 +155,7 @@ pub fn pictures() -> Vec<(&'static str, String)> {
         let problem = grasp4::SynthProblem {
             polygon: polygon.clone(),
             lambda: m.radius_of_gyration,
-            center: m.center,
+            center: Some(m.center),
             margin: 0.0,
             separation: 0.0,
             corner_angle: 0.0,

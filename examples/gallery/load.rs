@@ -136,7 +136,7 @@ pub fn load(path: &Path) -> Result<Option<Loaded>, String> {
         .map_err(|e| e.to_string())?;
         Ok(Some(Loaded {
             name,
-            problem: prepared.problem,
+            problem: *prepared.wrench_problem(),
             polygon: Some((polygon, prepared)),
         }))
     } else {

@@ -42,7 +42,7 @@ fuzz_target!(|p: P| {
         size * (f64::from(p.lambda) + 1.0) / 64.0
     };
     let problem = SynthProblem {
-        center: polygon.centroid(),
+        center: None,
         lambda,
         margin: size * f64::from(p.margin) / 2048.0,
         separation: size * f64::from(p.separation) / 1024.0,

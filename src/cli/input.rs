@@ -644,12 +644,27 @@ fn grasp_from_record(rec: &serde_json::Map<String, serde_json::Value>) -> Result
             Some((lambda, center)) => {
                 let p = point(f.get("point")).ok_or_else(|| missing("point"))?;
                 let n = [alpha.cos(), alpha.sin()];
-                let wrench = Wrench::new(
-                    alpha,
-                    grasp4::geometry::polygon::torque(p, n, center, lambda),
-                );
                 let edge = f.get("edge").and_then(Value::as_u64);
                 let at = num(f.get("at"));
+                // The torque is recomputed from the point, unless the point only differs from
+                // the contact the solver placed by the rounding of its coordinates: then the
+                // record's τ, which the solver computed from `edge` and `at` in the part's own
+                // frame, is kept. Far from the origin the printed `point` and `center` are
+                // rounded to the spacing of doubles there (0.125 at 1e15) and `(point −
+                // center) × n` would be another grasp; a point moved by hand is still honoured.
+                let from_point = grasp4::geometry::polygon::torque(p, n, center, lambda);
+                let ulp = |x: f64| x.abs().next_up() - x.abs();
+                let rounding =
+                    4.0 * (ulp(p[0]).max(ulp(p[1])) + ulp(center[0]).max(ulp(center[1]))) / lambda;
+                let tau = match (edge, at, num(f.get("tau"))) {
+                    (Some(_), Some(_), Some(tau))
+                        if (tau - from_point).abs() <= rounding + 1e-9 * (1.0 + tau.abs()) =>
+                    {
+                        tau
+                    }
+                    _ => from_point,
+                };
+                let wrench = Wrench::new(alpha, tau);
                 GraspFinger {
                     contact: match (edge, at) {
                         (Some(e), Some(at)) => Some(Contact {
@@ -1097,10 +1112,13 @@ pub fn load_synth_with(
         })?;
         let polygon = Polygon::new(vertices.into_iter().map(|p| p.0))
             .map_err(|e| Error::new("vertices", e.into()))?;
-        let (lambda, center) = problem::lambda_and_center(
+        // (Validates λ and the centre; the centre stays as given, absolute, or `None` for the
+        // centroid, which synthesis computes in the polygon's local frame.)
+        let center = pair(raw.center);
+        let (lambda, _) = problem::lambda_and_center(
             &polygon,
             raw.lambda.map(|l| l.0).unwrap_or_default(),
-            pair(raw.center),
+            center,
         )?;
         let (file_size, tol) = match &raw.synth {
             Some(s) => (

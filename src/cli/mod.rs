@@ -816,7 +816,7 @@ fn render_plot(file: &str, solved: &output::Solved, holes: &[Vec<[f64; 2]>]) -> 
     match (solved.prepared(), &loaded.kind) {
         (Some((problem, prep)), _) => render(&PlotInput {
             title: &title,
-            problem: &prep.problem,
+            problem: prep.wrench_problem(),
             solution: &solved.solution,
             polygon: Some(PolygonPlot {
                 polygon: &problem.polygon,
@@ -1096,7 +1096,7 @@ fn plot_synth(
         caption: &caption,
         polygon: &loaded.problem.polygon,
         holes: &holes,
-        center: Some(loaded.problem.center),
+        center: Some(loaded.problem.center_point()),
         contacts: &contacts,
     });
     Ok((svg, result.force_closure))

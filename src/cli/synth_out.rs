@@ -6,7 +6,7 @@ use crate::cli::input::LoadedSynth;
 use crate::cli::output::{
     Num, Precision, Record, cells, columns, csv, fmt_num, fmt_upper, title, unit_of,
 };
-use grasp4::geometry::fingers::{Clearance, Corners, clearances};
+use grasp4::geometry::fingers::{Clearance, Corners, clearances, point_rounding};
 use grasp4::synth::SynthResult;
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::Serialize;
@@ -104,6 +104,10 @@ struct SynthJson<'a> {
     /// An imported outline's source, units, tolerances and part.
     #[serde(skip_serializing_if = "Option::is_none")]
     outline: Option<&'a serde_json::Value>,
+    /// Only when there is something to say: e.g. absolute contact points rounded far from the
+    /// origin (the contacts' `edge` and `at` are exact).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    warnings: Vec<String>,
 }
 
 /// One synthesised input.
@@ -130,7 +134,7 @@ impl SynthReport<'_> {
             .result
             .contacts
             .iter()
-            .map(|c| (c.edge, c.at, c.point))
+            .map(|c| (c.edge, c.at, pr.polygon.local_point_at(c.edge, c.at)))
             .collect();
         clearances(&corners, &list)
     }
@@ -164,7 +168,7 @@ impl Record for SynthReport<'_> {
         let r = &self.result;
         let p = p.with_unit(
             unit_of(r.contacts.iter().map(|c| &c.point))
-                .max(unit_of([&self.loaded.problem.center]))
+                .max(unit_of([&self.loaded.problem.center_point()]))
                 .max(self.loaded.problem.lambda.abs()),
         );
         let clear = self.clearances();
@@ -224,13 +228,23 @@ impl Record for SynthReport<'_> {
                     })
                     .collect(),
             }),
-            lambda: p.length(self.loaded.problem.lambda),
-            center: p.point(self.loaded.problem.center),
+            lambda: p.size(self.loaded.problem.lambda),
+            center: p.point(self.loaded.problem.center_point()),
             margin: p.num(self.loaded.problem.margin),
             separation: p.num(self.loaded.problem.separation),
             corner_angle: p.num(self.loaded.problem.corner_angle.to_degrees()),
             seconds: self.timings.then_some(self.seconds),
             outline: self.loaded.outline.as_ref(),
+            warnings: point_rounding(
+                &self.loaded.problem.polygon,
+                &r.contacts
+                    .iter()
+                    .map(|c| (c.edge, c.at))
+                    .collect::<Vec<_>>(),
+                "contact",
+            )
+            .into_iter()
+            .collect(),
         };
         // Writing into a Vec cannot fail.
         let _ = serde_json::to_writer(&mut *out, &rec);

@@ -97,7 +97,7 @@ impl FingerSize {
 /// its convex hull; monotone chain and rotating calipers). Invariant under rigid motions and
 /// proportional to a uniform scaling, unlike a bounding box's diagonal.
 pub fn part_diameter(polygon: &Polygon) -> f64 {
-    let mut p: Vec<[f64; 2]> = polygon.vertices().to_vec();
+    let mut p: Vec<[f64; 2]> = polygon.local_vertices().to_vec();
     p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     p.dedup();
     let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
@@ -246,7 +246,8 @@ impl Corners {
 
 /// The parts of `[lo, hi]` (fractions of edge `e`) whose points are at least `separation` from
 /// each of `others` in the plane, in increasing order (closed intervals; empty when nothing is
-/// left).
+/// left). `others` are in the polygon's local frame ([`Polygon::local_point_at`]), where
+/// distances carry no rounding of far-away absolute coordinates.
 pub fn separated_intervals(
     polygon: &Polygon,
     e: usize,
@@ -254,7 +255,7 @@ pub fn separated_intervals(
     separation: f64,
     others: &[[f64; 2]],
 ) -> Vec<(f64, f64)> {
-    let (a, b) = polygon.edge(e);
+    let (a, b) = polygon.local_edge(e);
     let l = polygon.edge_length(e);
     let u = [(b[0] - a[0]) / l, (b[1] - a[1]) / l];
     // Each other contact forbids the open interval of fractions within `separation` of it.
@@ -292,6 +293,50 @@ pub fn separated_intervals(
     out
 }
 
+/// A contact's absolute point is said to be rounded (in a record's `warnings`,
+/// [`point_rounding`]) when it is further than this fraction of the part's size
+/// ([`Polygon::diameter_scale`]) from the point it stands for.
+pub const POINT_ROUNDING_WARN: f64 = 1e-9;
+
+/// A sentence for a record's `warnings` when absolute coordinates cannot hold the contacts
+/// `(edge, at)` (named `{noun} 1`, …): far from the origin doubles are coarse (0.125 apart at
+/// 10¹⁵), so a reported point may be further than [`POINT_ROUNDING_WARN`] × the part's size
+/// from the contact it stands for. The contacts themselves are exact (`edge`, `at`), and the
+/// torques, Q and distances were computed in the polygon's local frame; `None` when every point
+/// holds its contact.
+pub fn point_rounding(polygon: &Polygon, contacts: &[(usize, f64)], noun: &str) -> Option<String> {
+    let o = polygon.origin();
+    let size = polygon.diameter_scale();
+    let mut worst = 0.0f64;
+    let mut which = Vec::new();
+    for (k, &(e, at)) in contacts.iter().enumerate() {
+        let l = polygon.local_point_at(e, at);
+        let abs = [o[0] + l[0], o[1] + l[1]];
+        // Back in the local frame (exact: the two are close, Sterbenz's lemma).
+        let back = polygon.to_local(abs);
+        let err = (back[0] - l[0]).hypot(back[1] - l[1]);
+        if err > POINT_ROUNDING_WARN * size {
+            worst = worst.max(err);
+            which.push((k + 1).to_string());
+        }
+    }
+    if which.is_empty() {
+        return None;
+    }
+    let spacing = 2.0 * polygon.absolute_rounding();
+    let names = match which.as_slice() {
+        [one] => format!("the point of {noun} {one} is"),
+        [init @ .., last] => format!("the points of {noun}s {} and {last} are", init.join(", ")),
+        [] => unreachable!("checked above"),
+    };
+    Some(format!(
+        "{names} rounded by up to {worst:.3e} ({:.1e} of the part's size): at these \
+         coordinates doubles are {spacing:e} apart; `edge` and `at` are exact, and torques, Q \
+         and distances were computed in the part's own frame",
+        worst / size
+    ))
+}
+
 /// How far a contact is from what a finger must keep away from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance {
@@ -301,7 +346,9 @@ pub struct Clearance {
     pub contact: Option<f64>,
 }
 
-/// The [`Clearance`] of each contact `(edge, at, point)`.
+/// The [`Clearance`] of each contact `(edge, at, point)`; the points in the polygon's local
+/// frame ([`Polygon::local_point_at`]), so that far from the origin the distances between them
+/// are not those of rounded absolute coordinates.
 pub fn clearances(corners: &Corners, contacts: &[(usize, f64, [f64; 2])]) -> Vec<Clearance> {
     contacts
         .iter()
@@ -429,14 +476,15 @@ mod tests {
     #[test]
     fn separation_cuts_holes() {
         let p = poly(vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]);
-        let iv = separated_intervals(&p, 0, (0.1, 0.9), 2.0, &[[5.0, 0.0], [9.0, 1.0]]);
+        let local = [p.to_local([5.0, 0.0]), p.to_local([9.0, 1.0])];
+        let iv = separated_intervals(&p, 0, (0.1, 0.9), 2.0, &local);
         // Around x = 5: (3, 7); around (9, 1): half-width sqrt(3) → (9 − 1.732, …).
         assert_eq!(iv.len(), 2);
         assert!((iv[0].0 - 0.1).abs() < 1e-15 && (iv[0].1 - 0.3).abs() < 1e-15);
         assert!((iv[1].0 - 0.7).abs() < 1e-15);
         assert!((iv[1].1 - (9.0 - 3f64.sqrt()) / 10.0).abs() < 1e-15);
         assert_eq!(
-            separated_intervals(&p, 0, (0.0, 1.0), 0.0, &[[5.0, 0.0]]),
+            separated_intervals(&p, 0, (0.0, 1.0), 0.0, &[p.to_local([5.0, 0.0])]),
             vec![(0.0, 1.0)]
         );
     }

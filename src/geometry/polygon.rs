@@ -22,9 +22,19 @@
 //!   that normalises torques to force units (1, or the radius of gyration
 //!   [`Polygon::radius_of_gyration`]).
 //!
-//! Area, centroid and second moment are computed in coordinates translated to the bounding-box
-//! centre, so that a polygon far from the origin gives the same shape quantities as the same
-//! polygon near it. Simplicity is checked with the exact orientation predicate of the `robust`
+//! # The local frame
+//! A polygon keeps its vertices as given and, beside them, in a *local frame*: translated by
+//! [`Polygon::origin`] (the lower-left corner of the bounding box), so that local coordinates
+//! are of the size of the part, wherever it was drawn. The origin's coordinates are vertex
+//! coordinates, so a part translated exactly (every `coordinate + offset` a double) has the
+//! same local coordinates bit for bit, and every answer computed from them is the same. Area, centroid, second moment, torques
+//! ([`Polygon::local_point_at`], [`Polygon::local_centroid`]) and distances between contacts are
+//! computed there, so that a part translated by any amount gives the same answers: far from
+//! the origin, `p − c` of two absolute points would carry the rounding of their coordinates
+//! (at 10¹⁵ doubles are 0.125 apart), not of the part. Only reported points
+//! ([`Polygon::point_at`], [`Polygon::centroid`]) are absolute. A part whose size is within a
+//! few units in the last place of its coordinates cannot be resolved at all and is refused
+//! ([`PolygonError::Unresolved`]). Simplicity is checked with the exact orientation predicate of the `robust`
 //! crate.
 
 use crate::math::{EPS_ON_BOUNDARY, cross2, sub2, wrap_angle};
@@ -71,7 +81,24 @@ pub enum PolygonError {
         /// The bounding-box diagonal.
         scale: f64,
     },
+    /// The part is too small for the coordinates it is drawn at: its size (bounding-box
+    /// diagonal) is below [`UNRESOLVED_ULPS`] units in the last place of its largest
+    /// coordinate, so rounding the coordinates to doubles changes its shape.
+    Unresolved {
+        /// The bounding-box diagonal.
+        size: f64,
+        /// The largest absolute coordinate.
+        magnitude: f64,
+        /// The spacing of doubles there (one unit in the last place of `magnitude`).
+        spacing: f64,
+    },
 }
+
+/// A polygon whose size is below this many units in the last place of its largest coordinate
+/// is refused as [`PolygonError::Unresolved`]: its coordinates cannot hold its shape. (The unit
+/// square at 10¹⁵, where doubles are 0.125 apart, is 8 units across and is accepted; its
+/// vertices, integers, are exact.)
+pub const UNRESOLVED_ULPS: f64 = 4.0;
 
 /// Smallest supported polygon size (bounding-box diagonal).
 pub const MIN_SCALE: f64 = 1e-100;
@@ -134,6 +161,16 @@ impl std::fmt::Display for PolygonError {
                 "polygon size {scale:e} is outside the supported range 1e-100 to 1e100 (change \
                  the units)"
             ),
+            PolygonError::Unresolved {
+                size,
+                magnitude,
+                spacing,
+            } => write!(
+                f,
+                "the coordinates cannot resolve the polygon: it is {size:e} across, but its \
+                 coordinates reach {magnitude:e}, where doubles are {spacing:e} apart (move it \
+                 nearer the origin)"
+            ),
         }
     }
 }
@@ -175,9 +212,14 @@ impl std::error::Error for LocateError {}
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polygon {
     vertices: Vec<[f64; 2]>,
+    /// `vertices[i] − origin`.
+    local: Vec<[f64; 2]>,
+    /// The local frame's origin: the lower-left corner of the bounding box.
+    origin: [f64; 2],
     ccw: bool,
     area: f64,
-    centroid: [f64; 2],
+    /// The centroid in the local frame.
+    centroid_local: [f64; 2],
     radius_of_gyration: f64,
     diameter_scale: f64,
 }
@@ -186,7 +228,8 @@ impl Polygon {
     /// Validates and builds a polygon.
     ///
     /// Checks, in this order: at least 3 vertices ([`PolygonError::TooFewVertices`]), finite
-    /// coordinates ([`PolygonError::NonFinite`]), no zero-length edge
+    /// coordinates ([`PolygonError::NonFinite`]), coordinates that can resolve the part
+    /// ([`PolygonError::Unresolved`], see [`UNRESOLVED_ULPS`]), no zero-length edge
     /// ([`PolygonError::DuplicateVertex`]), not all vertices collinear
     /// ([`PolygonError::ZeroArea`]), simple — no two edges intersecting except adjacent edges at
     /// their shared vertex, decided with exact predicates from the `robust` crate
@@ -226,12 +269,23 @@ impl Polygon {
         {
             return Err(PolygonError::NonFinite { vertex });
         }
-        if let Some(vertex) = (0..n).find(|&i| vertices[i] == vertices[(i + 1) % n]) {
-            return Err(PolygonError::DuplicateVertex { vertex });
-        }
         {
             let (lo, hi) = bounding_box(&vertices);
             let scale = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+            let magnitude = vertices
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v[0].abs()).max(v[1].abs()));
+            let spacing = magnitude.next_up() - magnitude;
+            if magnitude > 0.0 && scale < UNRESOLVED_ULPS * spacing {
+                return Err(PolygonError::Unresolved {
+                    size: scale,
+                    magnitude,
+                    spacing,
+                });
+            }
+            if let Some(vertex) = (0..n).find(|&i| vertices[i] == vertices[(i + 1) % n]) {
+                return Err(PolygonError::DuplicateVertex { vertex });
+            }
             if !(MIN_SCALE..=MAX_SCALE).contains(&scale) {
                 return Err(PolygonError::OutOfScale { scale });
             }
@@ -249,16 +303,20 @@ impl Polygon {
 
         let (lo, hi) = bounding_box(&vertices);
         let diameter_scale = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
-        let reference = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+        // The local frame's origin: the lower-left corner of the bounding box. Its coordinates
+        // are vertex coordinates, so a part translated exactly has the same local coordinates,
+        // bit for bit, and every answer computed from them is the same.
+        let origin = lo;
+        let local: Vec<[f64; 2]> = vertices.iter().map(|&v| sub2(v, origin)).collect();
 
-        // Shoelace sums in translated coordinates.
+        // Shoelace sums in the local frame.
         let mut twice_area = 0.0;
         let mut cx = 0.0;
         let mut cy = 0.0;
         let mut j12 = 0.0;
         for i in 0..n {
-            let p = sub2(vertices[i], reference);
-            let q = sub2(vertices[(i + 1) % n], reference);
+            let p = local[i];
+            let q = local[(i + 1) % n];
             let cr = cross2(p, q);
             twice_area += cr;
             cx += (p[0] + q[0]) * cr;
@@ -286,10 +344,12 @@ impl Polygon {
         Ok(Polygon {
             ccw: signed_area > 0.0,
             area: signed_area.abs(),
-            centroid: [c[0] + reference[0], c[1] + reference[1]],
+            centroid_local: c,
+            origin,
             radius_of_gyration,
             diameter_scale,
             vertices,
+            local,
         })
     }
 
@@ -318,9 +378,67 @@ impl Polygon {
         self.area
     }
 
-    /// The area centroid (centre of mass for uniform density).
+    /// The area centroid (centre of mass for uniform density), in absolute coordinates
+    /// (rounded to them: far from the origin, use [`Polygon::local_centroid`] for computing).
     pub fn centroid(&self) -> [f64; 2] {
-        self.centroid
+        [
+            self.centroid_local[0] + self.origin[0],
+            self.centroid_local[1] + self.origin[1],
+        ]
+    }
+
+    /// The origin of the local frame (the lower-left corner of the bounding box): local
+    /// coordinates are absolute ones minus this. See the module documentation.
+    pub fn origin(&self) -> [f64; 2] {
+        self.origin
+    }
+
+    /// The vertices in the local frame (`vertices()[i] − origin()`).
+    pub fn local_vertices(&self) -> &[[f64; 2]] {
+        &self.local
+    }
+
+    /// The area centroid in the local frame (computed there: not rounded to absolute
+    /// coordinates).
+    pub fn local_centroid(&self) -> [f64; 2] {
+        self.centroid_local
+    }
+
+    /// A point in absolute coordinates, in the local frame (`p − origin()`; exact when `p` is
+    /// near the part, by Sterbenz's lemma, wherever the part lies).
+    pub fn to_local(&self, p: [f64; 2]) -> [f64; 2] {
+        sub2(p, self.origin)
+    }
+
+    /// Edge `i` in the local frame.
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn local_edge(&self, i: usize) -> ([f64; 2], [f64; 2]) {
+        let n = self.local.len();
+        assert!(i < n, "edge index {i} out of range (polygon has {n} edges)");
+        (self.local[i], self.local[(i + 1) % n])
+    }
+
+    /// [`Polygon::point_at`] in the local frame: what torques and distances are computed from.
+    ///
+    /// # Panics
+    /// If `i >= self.len()`.
+    pub fn local_point_at(&self, i: usize, at: f64) -> [f64; 2] {
+        let (a, b) = self.local_edge(i);
+        [a[0] + at * (b[0] - a[0]), a[1] + at * (b[1] - a[1])]
+    }
+
+    /// How far a point of absolute coordinates of this polygon can be from the point it
+    /// stands for: half the spacing of doubles at the polygon's largest coordinate. Far from
+    /// the origin this is what an absolute contact point is rounded by (0.0625 at 10¹⁵);
+    /// local coordinates carry no such rounding.
+    pub fn absolute_rounding(&self) -> f64 {
+        let m = self
+            .vertices
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v[0].abs()).max(v[1].abs()));
+        0.5 * (m.next_up() - m)
     }
 
     /// The radius of gyration about the centroid, `sqrt(J_c / A)`, with `J_c` the polar second
@@ -417,8 +535,8 @@ impl Polygon {
                     distance: f64::INFINITY,
                 });
             }
-            let (a, b) = self.edge(e);
-            let (distance, at) = project(p, a, b);
+            let (a, b) = self.local_edge(e);
+            let (distance, at) = project(self.to_local(p), a, b);
             return if distance <= tol {
                 Ok((e, at))
             } else {
@@ -432,8 +550,9 @@ impl Polygon {
         }
 
         // At a vertex (nearest one within tolerance)?
+        let p = self.to_local(p);
         let mut nearest_vertex: Option<(usize, f64)> = None;
-        for (k, &v) in self.vertices.iter().enumerate() {
+        for (k, &v) in self.local.iter().enumerate() {
             let d = sub2(p, v);
             let dist = d[0].hypot(d[1]);
             if dist <= tol && nearest_vertex.is_none_or(|(_, best)| dist < best) {
@@ -449,7 +568,7 @@ impl Polygon {
 
         let mut best: Option<(usize, f64, f64)> = None;
         for e in 0..n {
-            let (a, b) = self.edge(e);
+            let (a, b) = self.local_edge(e);
             let (dist, at) = project(p, a, b);
             if best.is_none_or(|(_, d, _)| dist < d) {
                 best = Some((e, dist, at));

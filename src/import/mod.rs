@@ -177,23 +177,33 @@ impl Outline {
             .map(|h| crate::Polygon::new(h.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let parts = std::iter::once((1.0, &outer)).chain(holes.iter().map(|h| (-1.0, h)));
+        // Every centroid in the outer contour's local frame (a hole's own frame differs from it
+        // by the difference of the two origins, exact far from the origin), so that a part
+        // drawn far from the origin is not summed in rounded absolute coordinates.
+        let o = outer.origin();
+        let local = |p: &crate::Polygon| {
+            let (c, q) = (p.local_centroid(), p.origin());
+            [c[0] + (q[0] - o[0]), c[1] + (q[1] - o[1])]
+        };
         let (mut a, mut mx, mut my) = (0.0, 0.0, 0.0);
         for (sign, p) in parts.clone() {
+            let c = local(p);
             a += sign * p.area();
-            mx += sign * p.area() * p.centroid()[0];
-            my += sign * p.area() * p.centroid()[1];
+            mx += sign * p.area() * c[0];
+            my += sign * p.area() * c[1];
         }
         let c = [mx / a, my / a];
         // Parallel-axis theorem: J about c of each contour, signed.
         let mut j = 0.0;
         for (sign, p) in parts {
-            let d = [p.centroid()[0] - c[0], p.centroid()[1] - c[1]];
+            let pc = local(p);
+            let d = [pc[0] - c[0], pc[1] - c[1]];
             let rg = p.radius_of_gyration();
             j += sign * p.area() * (rg * rg + d[0] * d[0] + d[1] * d[1]);
         }
         Ok(MassProperties {
             area: a,
-            center: c,
+            center: [c[0] + o[0], c[1] + o[1]],
             radius_of_gyration: (j / a).max(0.0).sqrt(),
         })
     }

@@ -221,7 +221,7 @@ mod tests {
         }
         let mut q = p.clone();
         q.fourth_edge = best.edge;
-        let direct = solve(&prepare(&q).unwrap().problem);
+        let direct = solve(prepare(&q).unwrap().wrench_problem());
         assert_eq!(Some(&direct), any.solutions[best.edge].as_ref());
     }
 
@@ -239,7 +239,7 @@ mod tests {
                 quality: q,
                 plateau: None,
             }),
-            ..solve(&prepare(&square(0.0)).unwrap().problem)
+            ..solve(prepare(&square(0.0)).unwrap().wrench_problem())
         };
         let (a, b, c) = (fc(0.5), fc(0.5 + 1e-15), fc(0.7));
         let r = rank(&[None, Some(&b), Some(&a), Some(&c), None]);

@@ -63,9 +63,24 @@ struct EdgeEnc {
     range: Iv,
     /// The float τ of a box moves by at most this to the true one.
     delta: f64,
-    /// Start vertex and end vertex.
-    a: [f64; 2],
-    b: [f64; 2],
+    /// Start vertex and end vertex, in the polygon's local frame (enclosures of the exact
+    /// `vertex − origin`: points where that subtraction is exact, as far from the origin).
+    a: [Iv; 2],
+    b: [Iv; 2],
+}
+
+/// An enclosure of `v − o`: the point itself when the subtraction is exact (two-sum error 0,
+/// e.g. by Sterbenz's lemma for a vertex near the origin of the local frame), else rounded
+/// outwards.
+fn local_iv(v: f64, o: f64) -> Iv {
+    let d = v - o;
+    let bb = d - v;
+    let err = (v - (d - bb)) + (-o - bb);
+    if err == 0.0 {
+        Iv::pt(d)
+    } else {
+        Iv::pt(v).sub(Iv::pt(o))
+    }
 }
 
 /// Rigorous data of one tree node.
@@ -127,7 +142,7 @@ fn angle_margin(theta: f64, n: [Iv; 2]) -> Option<f64> {
 }
 
 fn point(e: &EdgeEnc, at: Iv) -> [Iv; 2] {
-    let (a, b) = (e.a.map(Iv::pt), e.b.map(Iv::pt));
+    let (a, b) = (e.a, e.b);
     [
         a[0].add(at.mul(b[0].sub(a[0]))),
         a[1].add(at.mul(b[1].sub(a[1]))),
@@ -146,7 +161,8 @@ fn up_add(a: f64, b: f64) -> f64 {
 
 impl Certifier {
     /// Encloses the problem's data: usable edges (with their float torque maps), the float
-    /// tree over them, the polygon, the centre, λ and the separation.
+    /// tree over them, the polygon, the centre (in the polygon's local frame, as the float
+    /// search uses it), λ and the separation.
     pub(super) fn new(
         poly: &Polygon,
         edges: &[UEdge],
@@ -178,8 +194,13 @@ impl Certifier {
                         .sub(p[1].sub(c[1]).mul(n[0]))
                         .div(lam)
                 };
-                let t0 = torque([Iv::pt(a[0]), Iv::pt(a[1])]);
-                let t1 = torque([Iv::pt(b[0]), Iv::pt(b[1])]);
+                let o = poly.origin();
+                let (a, b) = (
+                    [local_iv(a[0], o[0]), local_iv(a[1], o[1])],
+                    [local_iv(b[0], o[0]), local_iv(b[1], o[1])],
+                );
+                let t0 = torque(a);
+                let t1 = torque(b);
                 let mut ee = EdgeEnc {
                     n,
                     t0,
@@ -739,12 +760,11 @@ mod tests {
     }
 
     fn problem(polygon: Polygon, margin: f64, separation: f64) -> SynthProblem {
-        let center = polygon.centroid();
         let lambda = polygon.diameter_scale();
         SynthProblem {
             polygon,
             lambda,
-            center,
+            center: None,
             margin,
             separation,
             corner_angle: 20f64.to_radians(),
@@ -816,7 +836,7 @@ mod tests {
             let alphas: Vec<f64> = edges.iter().map(|e| e.map.alpha).collect();
             let ranges: Vec<Interval> = edges.iter().map(|e| e.range).collect();
             let tree = Tree::new(&alphas, &ranges);
-            let cert = Certifier::new(&p.polygon, &edges, &tree, p.center, p.lambda, sep);
+            let cert = Certifier::new(&p.polygon, &edges, &tree, p.local_center(), p.lambda, sep);
             let leaf: Vec<u32> = (0..edges.len())
                 .map(|e| {
                     let k = tree

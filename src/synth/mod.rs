@@ -65,8 +65,10 @@ pub struct SynthProblem {
     pub polygon: Polygon,
     /// λ (> 0).
     pub lambda: f64,
-    /// Centre of mass.
-    pub center: [f64; 2],
+    /// Centre of mass, in absolute coordinates; `None` = the area centroid (computed in the
+    /// polygon's local frame, so that it is not rounded to absolute coordinates far from the
+    /// origin: prefer `None` to `Some(polygon.centroid())`).
+    pub center: Option<[f64; 2]>,
     /// The free distance kept from every corner, along the boundary (object units); see
     /// [`crate::geometry::fingers`].
     pub margin: f64,
@@ -1160,6 +1162,19 @@ impl Search<'_> {
 }
 
 impl SynthProblem {
+    /// The centre of mass in absolute coordinates (reported): `center`, or the centroid.
+    pub fn center_point(&self) -> [f64; 2] {
+        self.center.unwrap_or_else(|| self.polygon.centroid())
+    }
+
+    /// The centre of mass in the polygon's local frame, where every torque is computed.
+    pub fn local_center(&self) -> [f64; 2] {
+        match self.center {
+            Some(c) => self.polygon.to_local(c),
+            None => self.polygon.local_centroid(),
+        }
+    }
+
     /// Checks the problem and the options as [`synthesize`] needs them.
     ///
     /// # Errors
@@ -1176,7 +1191,7 @@ impl SynthProblem {
         if lambda <= 0.0 {
             return Err(Error::new("lambda", ErrorKind::NotPositive(lambda)));
         }
-        for c in self.center {
+        for c in self.center.into_iter().flatten() {
             if !c.is_finite() {
                 return Err(Error::new("center", ErrorKind::NonFinite(c)));
             }
@@ -1216,7 +1231,8 @@ impl SynthProblem {
             ));
         }
         let scale = polygon.diameter_scale() / lambda;
-        let offset = (self.center[0].abs() + self.center[1].abs()) / lambda;
+        let c = self.local_center();
+        let offset = (c[0].abs() + c[1].abs()) / lambda;
         if !scale.is_finite() || !offset.is_finite() {
             return Err(Error::torque_overflow(lambda));
         }
@@ -1232,11 +1248,10 @@ impl SynthProblem {
 ///
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// let polygon = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])?;
-/// let center = polygon.centroid();
 /// let problem = SynthProblem {
 ///     polygon,
 ///     lambda: 1.0,
-///     center,
+///     center: None, // the centroid
 ///     margin: 0.0,
 ///     separation: 0.0,
 ///     corner_angle: 20f64.to_radians(),
@@ -1343,11 +1358,11 @@ fn usable_edges(problem: &SynthProblem) -> (Vec<UEdge>, Vec<usize>) {
             poly,
             &corners,
             e,
-            problem.center,
+            problem.local_center(),
             problem.lambda,
             problem.margin,
         ) {
-            let (a, b) = poly.edge(e);
+            let (a, b) = poly.local_edge(e);
             edges.push(UEdge {
                 map,
                 range: map.range(),
@@ -1409,7 +1424,7 @@ fn search_with(
         poly,
         &edges,
         &tree,
-        problem.center,
+        problem.local_center(),
         problem.lambda,
         problem.separation,
     );
@@ -1421,7 +1436,7 @@ fn search_with(
         separation: problem.separation,
         separation_incumbent: if problem.separation > 0.0 {
             let scale = poly
-                .vertices()
+                .local_vertices()
                 .iter()
                 .fold(0.0f64, |m, v| m.max(v[0].abs()).max(v[1].abs()));
             problem.separation * (1.0 + 1e-12) + 64.0 * f64::EPSILON * scale

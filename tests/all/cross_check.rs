@@ -97,7 +97,7 @@ fn polygon_instance(rng: &mut Rng, size: f64, offset: [f64; 2], lambda: f64) -> 
             corner_angle: 0.0,
         };
         if let Ok(p) = prepare(&problem) {
-            return p.problem;
+            return *p.wrench_problem();
         }
     }
 }

@@ -164,7 +164,7 @@ fn solve_with_margin_and_separation_is_the_constrained_optimum() {
             sol.quality()
         );
         checked += 1;
-        if prep.pieces.len() != 1 || prep.pieces[0] != prep.problem.edge_range {
+        if prep.pieces.len() != 1 || prep.pieces[0] != prep.wrench_problem().edge_range {
             binding += 1;
         }
     }
@@ -202,7 +202,7 @@ fn synth_with_margin_and_separation_is_certified_for_the_constrained_problem() {
         let problem = SynthProblem {
             polygon: poly.clone(),
             lambda,
-            center,
+            center: Some(center),
             margin,
             separation,
             corner_angle: ANGLE.to_radians(),
@@ -319,7 +319,7 @@ fn default_finger_size_is_unit_free() {
             let size = FingerSize::relative(&poly);
             let p = SynthProblem {
                 lambda: poly.radius_of_gyration(),
-                center: poly.centroid(),
+                center: None,
                 polygon: poly,
                 margin: size.margin,
                 separation: size.separation,
@@ -361,7 +361,7 @@ fn default_fingers_do_not_share_a_point_or_sit_on_a_corner() {
         let mk = |m: f64, s: f64| SynthProblem {
             polygon: poly.clone(),
             lambda: poly.radius_of_gyration(),
-            center: poly.centroid(),
+            center: None,
             margin: m,
             separation: s,
             corner_angle: size.corner_angle,
@@ -408,7 +408,7 @@ fn top_k_lists_the_best_distinct_multisets_each_certified() {
         let problem = SynthProblem {
             polygon: poly.clone(),
             lambda,
-            center,
+            center: Some(center),
             margin: 0.0,
             separation: 0.0,
             corner_angle: ANGLE.to_radians(),

@@ -9,7 +9,7 @@ use dxf::entities::{Ellipse, Entity, EntityType, Insert, Polyline, Spline, Verte
 use dxf::enums::Units;
 use dxf::{Block, Point, Vector};
 use grasp4::import::{ImportError, ImportOptions, Outline, dxf as idxf, svg as isvg};
-use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, prepare, solve};
+use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, prepare};
 use std::f64::consts::PI;
 
 fn read(bytes: &[u8]) -> Outline {
@@ -162,7 +162,7 @@ fn bracket_q_with(
         corner_angle: 0.0,
     };
     let prepared = prepare(&problem).unwrap();
-    let sol = solve(&prepared.problem);
+    let sol = prepared.solve();
     assert!(sol.force_closure());
     let c = prepared.fourth_contact(&polygon, sol.tau().unwrap());
     (sol.quality(), c.point)
@@ -886,7 +886,7 @@ fn plate_q(o: &Outline, s: f64) -> (f64, [f64; 2]) {
         corner_angle: 20f64.to_radians(),
     };
     let prepared = prepare(&problem).unwrap();
-    let sol = solve(&prepared.problem);
+    let sol = prepared.solve();
     assert!(sol.force_closure());
     let c = prepared.fourth_contact(&polygon, sol.tau().unwrap());
     (sol.quality(), c.point)

@@ -2,7 +2,7 @@
 //! handed to `Polygon::new` directly, the optimal contact handed back as a `Point2` that lies
 //! on the shape's boundary, and nalgebra `Vector3` wrenches read by `Wrench::from_vector`.
 
-use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, Wrench, prepare, quality, solve};
+use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, Wrench, prepare, quality};
 use parry2d_f64::na::{Point2, Vector3};
 use parry2d_f64::query::PointQuery;
 use parry2d_f64::shape::ConvexPolygon;
@@ -42,7 +42,7 @@ fn a_parry_shape_is_handed_over_directly() {
         corner_angle: 0.0,
     };
     let prepared = prepare(&problem).unwrap();
-    let s = solve(&prepared.problem);
+    let s = prepared.solve();
     assert!(s.force_closure(), "{s:?}");
     let c = prepared.fourth_contact(&polygon, s.tau().unwrap());
     // Back to nalgebra: the contact is on the parry shape's boundary.
@@ -95,7 +95,7 @@ fn two_nalgebra_versions_at_once() {
         corner_angle: 0.0,
     };
     let prepared = prepare(&problem).unwrap();
-    let grasp = *solve(&prepared.problem).grasp().expect("force closure");
+    let grasp = *prepared.solve().grasp().expect("force closure");
     let c = prepared.fourth_contact(&from_035, grasp.tau);
     let (p34, p35) = (
         parry2d_f64::na::Point2::from(c.point),

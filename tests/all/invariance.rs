@@ -122,7 +122,7 @@ fn solve_is_invariant_under_motion_scaling_relabelling() {
             corner_angle: 0.0,
         };
         let p0 = prepare(&make(base.clone(), fingers)).unwrap();
-        let s0 = solve(&p0.problem);
+        let s0 = solve(p0.wrench_problem());
         let rot = rng.range(0.0, TAU);
         let scale = rng.range(0.2, 5.0);
         let shift = [rng.range(-1e3, 1e3), rng.range(-1e3, 1e3)];
@@ -137,7 +137,7 @@ fn solve_is_invariant_under_motion_scaling_relabelling() {
             ("relabelled", base.clone(), relabelled),
         ] {
             let p1 = prepare(&make(v, f)).unwrap();
-            let s1 = solve(&p1.problem);
+            let s1 = solve(p1.wrench_problem());
             assert_eq!(s0.force_closure(), s1.force_closure(), "{what}");
             assert!(
                 (s0.quality() - s1.quality()).abs() <= 1e-9,

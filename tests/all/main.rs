@@ -7,6 +7,7 @@ mod cross_check;
 mod dd;
 mod draw;
 mod drawings;
+mod far;
 mod fingers;
 mod hostile;
 mod import;

@@ -4,7 +4,7 @@
 //! Shrinking gives a minimal failing case when one breaks.
 
 use grasp4::roots::real_roots_in;
-use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, Solution, prepare, solve};
+use grasp4::{ContactSpec, Lambda, Polygon, PolygonProblem, Solution, prepare};
 use proptest::prelude::*;
 use std::f64::consts::TAU;
 
@@ -61,7 +61,7 @@ fn solve_case(
         corner_angle: 0.0,
     };
     let prep = prepare(&p).ok()?;
-    let s = solve(&prep.problem);
+    let s = prep.solve();
     let at = s.tau().map_or(f64::NAN, |t| prep.fourth.at(t));
     Some((s, at))
 }

@@ -109,7 +109,7 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
             corner_angle: 0.0,
         };
         let p = prepare(&problem).unwrap();
-        let sol = solve(&p.problem);
+        let sol = solve(p.wrench_problem());
         let t = sol.tau().expect("force closure");
         assert!((t + 3127.91).abs() < 0.01, "scale {s}: tau4 = {t}");
         assert!(
@@ -117,7 +117,7 @@ fn issue8_polygon_in_the_thousands_with_lambda_one() {
             "Q = {}",
             sol.quality()
         );
-        let (bt, bq) = dd_best(&p.problem);
+        let (bt, bq) = dd_best(p.wrench_problem());
         assert!(
             bq <= sol.quality() * (1.0 + 1e-9),
             "brute force {bq} at {bt}"
@@ -296,7 +296,7 @@ fn random_polygons_are_scale_invariant() {
                 corner_angle: 0.0,
             };
             let prep = prepare(&p)?;
-            let sol = solve(&prep.problem);
+            let sol = prep.solve();
             let contact = sol.tau().map(|t| prep.fourth_contact(&p.polygon, t));
             Ok::<_, grasp4::error::Error>((sol, contact))
         };

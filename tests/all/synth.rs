@@ -88,7 +88,7 @@ fn problem(v: Vec<[f64; 2]>, lambda: f64, margin: f64) -> SynthProblem {
     SynthProblem {
         polygon,
         lambda,
-        center,
+        center: Some(center),
         margin,
         separation: 0.0,
         corner_angle: 0.0,
@@ -206,7 +206,7 @@ fn upper_bound_never_beaten_by_samples_and_margin_respected() {
                     let nrm = p.polygon.inward_normal(e);
                     Wrench::new(
                         p.polygon.normal_angle(e),
-                        grasp4::geometry::polygon::torque(pt, nrm, p.center, p.lambda),
+                        grasp4::geometry::polygon::torque(pt, nrm, p.center_point(), p.lambda),
                     )
                 })
                 .collect();
@@ -248,7 +248,7 @@ fn regions_hold_their_guarantee() {
                     let nrm = p.polygon.inward_normal(s.edge);
                     Wrench::new(
                         p.polygon.normal_angle(s.edge),
-                        grasp4::geometry::polygon::torque(pt, nrm, p.center, p.lambda),
+                        grasp4::geometry::polygon::torque(pt, nrm, p.center_point(), p.lambda),
                     )
                 })
                 .collect();
@@ -358,7 +358,7 @@ fn synthesize_rejects_invalid_problems() {
     );
     assert_eq!(field(problem(sq.clone(), 1.0, 0.6), d()), "margin");
     let mut p = problem(sq.clone(), 1.0, 0.0);
-    p.center = [f64::NAN, 0.5];
+    p.center = Some([f64::NAN, 0.5]);
     assert_eq!(field(p, d()), "center");
     for tol in [0.0, -1e-9, f64::NAN] {
         let o = SynthOptions { tol, ..d() };

@@ -14,7 +14,7 @@ fn problem(v: Vec<[f64; 2]>, lambda: f64) -> SynthProblem {
     SynthProblem {
         polygon,
         lambda,
-        center,
+        center: Some(center),
         margin: 0.0,
         separation: 0.0,
         corner_angle: 0.0,
@@ -131,7 +131,7 @@ fn flattenings_of_one_curve_agree() {
                 let nrm = p2.polygon.inward_normal(e);
                 Wrench::new(
                     p2.polygon.normal_angle(e),
-                    grasp4::geometry::polygon::torque(pt, nrm, p2.center, p2.lambda),
+                    grasp4::geometry::polygon::torque(pt, nrm, p2.center_point(), p2.lambda),
                 )
             })
             .collect();
@@ -168,7 +168,7 @@ fn regions_on_a_large_outline() {
                 let nrm = p.polygon.inward_normal(s.edge);
                 Wrench::new(
                     p.polygon.normal_angle(s.edge),
-                    grasp4::geometry::polygon::torque(pt, nrm, p.center, p.lambda),
+                    grasp4::geometry::polygon::torque(pt, nrm, p.center_point(), p.lambda),
                 )
             })
             .collect();

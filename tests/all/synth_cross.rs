@@ -28,7 +28,7 @@ fn synth_never_beaten_by_brute_force() {
         let p = SynthProblem {
             polygon,
             lambda,
-            center,
+            center: Some(center),
             margin,
             separation: 0.0,
             corner_angle: 0.0,

@@ -33,10 +33,10 @@ pub fn check_text(text: &str, format: InputFormat, first_line: usize) {
         if let Ok(loaded) = input::load_at(text, format, first_line, opts) {
             match &loaded.kind {
                 Kind::Polygon { prepared, .. } => {
-                    check_fourth(&prepared.problem);
+                    check_fourth(prepared.wrench_problem());
                     let s = grasp4::problem::solve_prepared(prepared);
                     if let Some(t) = s.tau() {
-                        assert!(prepared.problem.edge_range.contains(t));
+                        assert!(prepared.wrench_problem().edge_range.contains(t));
                     }
                 }
                 Kind::AnyEdge { edges, .. } => {

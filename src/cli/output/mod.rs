@@ -13,7 +13,7 @@ pub(crate) use table::{cells, columns, fmt_num, fmt_upper, title};
 
 use crate::cli::batch::Good;
 use crate::cli::input::{Kind, Loaded, LoadedGrasp};
-use grasp4::geometry::fingers::{Clearance, Corners, clearances, violations};
+use grasp4::geometry::fingers::{Clearance, Corners, clearances, point_rounding, violations};
 use grasp4::interval::Interval;
 use grasp4::method::any_edge::{self, Ranked};
 use grasp4::method::cases::{PaperCandidate, Step};
@@ -86,6 +86,13 @@ impl Precision {
     /// A length (scale: the unit).
     pub(crate) fn length(self, x: f64) -> Num {
         Num(snap(x, self.1), self.0)
+    }
+
+    /// A positive length of the part itself (λ): rounded to the precision, never snapped to 0
+    /// (the snapping scale of lengths is the size of the coordinates, which far from the
+    /// origin is far larger than the part: λ = 0.41 at 10¹⁵ was written as 0).
+    pub(crate) fn size(self, x: f64) -> Num {
+        Num(x, self.0)
     }
 
     /// A proven upper bound: rounded *up* to the precision (never snapped to 0), so that the
@@ -861,7 +868,7 @@ impl<'a> Report<'a> {
 
     fn fixed(&self) -> &FourthFinger {
         match self.ctx {
-            Ctx::Polygon { prepared, .. } => &prepared.problem,
+            Ctx::Polygon { prepared, .. } => prepared.wrench_problem(),
             Ctx::Wrench(p) => p,
         }
     }
@@ -902,10 +909,10 @@ impl<'a> Report<'a> {
                 let mut list: Vec<(usize, f64, [f64; 2])> = prepared
                     .contacts
                     .iter()
-                    .map(|c| (c.edge, c.at, c.point))
+                    .map(|c| (c.edge, c.at, problem.polygon.local_point_at(c.edge, c.at)))
                     .collect();
                 if let Some(c) = self.contact() {
-                    list.push((c.edge, c.at, c.point));
+                    list.push((c.edge, c.at, problem.polygon.local_point_at(c.edge, c.at)));
                 }
                 clearances(&corners, &list)
             }
@@ -930,7 +937,9 @@ impl<'a> Report<'a> {
                     .collect();
                 let mut w = violations(&problem.finger_size(), &given);
                 if let Ctx::Polygon { prepared, .. } = self.ctx {
-                    let pts = prepared.contacts.map(|c| c.point);
+                    let pts = prepared
+                        .contacts
+                        .map(|c| problem.polygon.local_point_at(c.edge, c.at));
                     for i in 0..3 {
                         for j in i + 1..3 {
                             let d = (pts[i][0] - pts[j][0]).hypot(pts[i][1] - pts[j][1]);
@@ -945,6 +954,12 @@ impl<'a> Report<'a> {
                             }
                         }
                     }
+                    let mut list: Vec<(usize, f64)> =
+                        prepared.contacts.iter().map(|c| (c.edge, c.at)).collect();
+                    if let Some(c) = self.contact() {
+                        list.push((c.edge, c.at));
+                    }
+                    w.extend(point_rounding(&problem.polygon, &list, "finger"));
                 }
                 Some(w)
             }
@@ -1027,7 +1042,7 @@ impl<'a> Report<'a> {
         let (mode, lambda, center) = match self.ctx {
             Ctx::Polygon { prepared, .. } => (
                 "polygon",
-                Some(p.length(prepared.lambda)),
+                Some(p.size(prepared.lambda)),
                 Some(p.point(prepared.center)),
             ),
             Ctx::Wrench(_) => ("wrench", None, None),
