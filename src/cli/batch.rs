@@ -9,6 +9,7 @@
 //! chunk k − 1 and reads chunk k + 1; at most three chunks are in memory, whatever the length of
 //! the input.
 
+use crate::cli::failure::InputError;
 use crate::cli::input::InputFormat;
 use crate::cli::lines;
 use crate::cli::output::{self, Format};
@@ -85,7 +86,7 @@ pub trait Task: Sync {
         "force closure"
     }
     /// Parses, validates and processes one input, appending its record to `out`.
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good>;
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> std::result::Result<Good, InputError>;
 }
 
 /// How a batch runs.
@@ -271,48 +272,6 @@ enum Stop {
     Write(anyhow::Error),
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The progress bar's first frame showed an empty field: `3.71 MiB/4.53 MiB, , eta 0s`.
-    #[test]
-    fn the_first_frame_of_the_progress_bar_has_no_empty_field() {
-        for (len, bytes) in [(Some(100), true), (Some(100), false), (None, true)] {
-            let p = Progress::new(len, bytes, false);
-            assert!(!p.bar.message().is_empty(), "{len:?} {bytes}");
-        }
-    }
-
-    #[test]
-    fn error_positions_are_read_from_the_messages() {
-        let toml =
-            "TOML parse error at line 3, column 7\n  |\n3 | x = \n  |       ^\nexpected a value";
-        assert_eq!(
-            locate(toml),
-            Located {
-                line: Some(3),
-                column: Some(7),
-                field: None
-            }
-        );
-        let json = "JSON parse error at line 12, column 40\n...\nunknown field `colour`, expected one of `name`";
-        assert_eq!(
-            locate(json),
-            Located {
-                line: Some(12),
-                column: Some(40),
-                field: Some("colour".into())
-            }
-        );
-        assert_eq!(
-            locate("invalid problem: fingers[0].at: expected a fraction in [0, 1]").field,
-            Some("fingers[0].at".into())
-        );
-        assert_eq!(locate("no such file or directory"), Located::default());
-    }
-}
-
 /// The progress bar: drawn on stderr only when it is a terminal, `--quiet` is not given and
 /// the batch is long (more than 1,000 inputs, or running for more than a second).
 struct Progress {
@@ -452,32 +411,24 @@ fn run_one<T: Task>(
 ) -> std::result::Result<Good, String> {
     let start = out.len();
     let source = text.as_ref().ok().copied();
-    let result = text
-        .and_then(|(text, format)| {
-            let input = Input {
-                file,
-                line,
-                text,
-                format,
-            };
-            task.run(&input, out)
-        })
-        .map_err(|e| format!("{e:#}"));
-    if let Err(msg) = &result {
+    let result = text.map_err(InputError::from).and_then(|(text, format)| {
+        let input = Input {
+            file,
+            line,
+            text,
+            format,
+        };
+        task.run(&input, out)
+    });
+    if let Err(e) = &result {
         out.truncate(start);
         if batch {
-            // The error record's keys (JSON and CSV): a JSON Lines input's line, else the line
-            // the message points at.
-            let at = locate(msg);
+            // The error record's keys (JSON and CSV), from the error's data: a JSON Lines
+            // input's line, else the line the error points at.
+            let msg = e.to_string();
+            let msg = msg.as_str();
             let name = source.and_then(|(t, f)| problem_name(t, f));
-            let info = output::ErrorInfo {
-                file,
-                line: line.or(at.line),
-                column: at.column,
-                field: at.field.as_deref(),
-                name: name.as_deref(),
-                error: msg,
-            };
+            let info = error_info(file, line, e, name.as_deref(), msg);
             match settings.format {
                 Format::Json => output::write_error_json(&info, out),
                 Format::Table => {
@@ -489,55 +440,25 @@ fn run_one<T: Task>(
             }
         }
     }
-    result
+    result.map_err(|e| e.to_string())
 }
 
-/// Where an error message points: the position its parser gave (`… at line L, column C` on
-/// its first line; a value error's `line L`), and the input field it names (`invalid
-/// problem: FIELD: …`, or serde's ``unknown field `x` `` / ``missing field `x` ``).
-#[derive(Debug, Default, PartialEq)]
-pub(crate) struct Located {
-    pub line: Option<u64>,
-    pub column: Option<u64>,
-    pub field: Option<String>,
-}
-
-/// The [`Located`] of a formatted error message (the messages of input.rs and of the TOML and
-/// JSON parsers, as the error records repeat them).
-pub(crate) fn locate(msg: &str) -> Located {
-    let first = msg.lines().next().unwrap_or("");
-    let number_after = |word: &str| -> Option<u64> {
-        let i = first.find(word)? + word.len();
-        let digits: String = first[i..]
-            .chars()
-            .take_while(|c| c.is_ascii_digit())
-            .collect();
-        digits.parse().ok()
-    };
-    let mut field = None;
-    for prefix in ["invalid problem: ", "invalid grasp: "] {
-        if let Some(rest) = first.find(prefix).map(|i| &first[i + prefix.len()..])
-            && let Some(end) = rest.find(": ")
-            && !rest[..end].contains(' ')
-        {
-            field = Some(rest[..end].to_string());
-        }
-    }
-    if field.is_none() {
-        for word in ["unknown field `", "missing field `", "duplicate field `"] {
-            if let Some(i) = msg.find(word) {
-                let rest = &msg[i + word.len()..];
-                if let Some(end) = rest.find('`') {
-                    field = Some(rest[..end].to_string());
-                    break;
-                }
-            }
-        }
-    }
-    Located {
-        line: number_after("line "),
-        column: number_after("column "),
-        field,
+/// An error record's data: the error's `field`, `line` and `column` (a JSON Lines input's own
+/// line first), never read from its message.
+fn error_info<'r>(
+    file: &'r str,
+    line: Option<u64>,
+    e: &'r InputError,
+    name: Option<&'r str>,
+    msg: &'r str,
+) -> output::ErrorInfo<'r> {
+    output::ErrorInfo {
+        file,
+        line: line.or(e.line()),
+        column: e.column(),
+        field: e.field(),
+        name,
+        error: msg,
     }
 }
 
@@ -1163,5 +1084,118 @@ fn finish<T: Task>(task: &T, settings: &Settings, c: &Counts) {
             "grasp4: solved by case: 1: {}, 2: {}, 3: {}, 4: {}",
             c.cases[0], c.cases[1], c.cases[2], c.cases[3]
         ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every kind of input error, built by the real readers, keeps its record's `field`,
+    /// `line` and `column` when its message is reworded: the keys come from the data.
+    #[test]
+    fn error_records_keep_their_keys_whatever_the_wording() {
+        use crate::cli::failure::Failure;
+        use crate::cli::input::{LoadOptions, load_at};
+        let toml_unknown = "vertices = [[0, 0], [1, 0], [0, 1]]\ncolour = 3\n";
+        let toml_syntax = "vertices = [[0, 0], [1, 0], [0, 1]]\nname = \n";
+        let toml_value = "vertices = [[0, 0], [1, 0], [1, 1], [0, 1]]\n[[fingers]]\nedge = 0\nat = 0.3\n[[fingers]]\nedge = 1\nat = 2.5\n[[fingers]]\nedge = 2\nat = 0.5\n[fourth]\nedge = 3\n";
+        let json_unknown = "{\"vertices\": [[0, 0], [1, 0], [0, 1]],\n \"colour\": 3}";
+        let json_value = "{\"vertices\": [[0, 0], [1, 0], [1, 1], [0, 1]], \"fingers\": [{\"edge\": 0, \"at\": 0.3}, {\"edge\": 9, \"at\": 0.5}, {\"edge\": 2, \"at\": 0.5}], \"fourth\": {\"edge\": 3}}";
+        let opts = LoadOptions::default;
+        // The error, its kind, and the record's field, line and column.
+        type Case<'a> = (
+            anyhow::Error,
+            Failure,
+            Option<&'a str>,
+            Option<u64>,
+            Option<u64>,
+        );
+        let cases: Vec<Case> = vec![
+            (
+                load_at(toml_unknown, InputFormat::Toml, 1, opts()).unwrap_err(),
+                Failure::Parse,
+                Some("colour"),
+                Some(2),
+                Some(1),
+            ),
+            (
+                load_at(toml_syntax, InputFormat::Toml, 1, opts()).unwrap_err(),
+                Failure::Parse,
+                None,
+                Some(2),
+                Some(8),
+            ),
+            (
+                load_at(toml_value, InputFormat::Toml, 1, opts()).unwrap_err(),
+                Failure::Value,
+                Some("fingers[2].at"),
+                Some(7),
+                Some(6),
+            ),
+            (
+                load_at(json_unknown, InputFormat::Json, 7, opts()).unwrap_err(),
+                Failure::Parse,
+                Some("colour"),
+                Some(8),
+                Some(9),
+            ),
+            (
+                load_at("[1, 2]", InputFormat::Json, 3, opts()).unwrap_err(),
+                Failure::Parse,
+                None,
+                Some(3),
+                Some(1),
+            ),
+            (
+                load_at(json_value, InputFormat::Json, 1, opts()).unwrap_err(),
+                Failure::Value,
+                Some("fingers[2].edge"),
+                Some(1),
+                Some(93),
+            ),
+            (
+                load_at("outline = \"part.dxf\"", InputFormat::Toml, 1, opts()).unwrap_err(),
+                Failure::Value,
+                Some("outline"),
+                None,
+                None,
+            ),
+            (
+                crate::cli::drawing::expand_outline(
+                    "outline = \"part.dxf\"\nlayer = 3\n",
+                    false,
+                    Path::new("x.toml"),
+                )
+                .unwrap_err(),
+                Failure::Value,
+                Some("layer"),
+                None,
+                None,
+            ),
+        ];
+        for (e, kind, field, line, column) in cases {
+            let data = InputError::of(&e);
+            let what = format!("{e:#}");
+            assert_eq!(data.kind(), kind, "{what}");
+            let reworded = data.reworded("something else entirely");
+            let info = error_info("x", None, &reworded, None, "something else entirely");
+            let mut out = Vec::new();
+            output::write_error_json(&info, &mut out);
+            let rec: serde_json::Value = serde_json::from_slice(&out).expect("a JSON record");
+            assert_eq!(rec["error"], "something else entirely");
+            assert_eq!(rec["field"].as_str(), field, "{what}");
+            assert_eq!(rec["line"].as_u64(), line, "{what}");
+            assert_eq!(rec["column"].as_u64(), column, "{what}");
+        }
+    }
+
+    /// The progress bar's first frame showed an empty field: `3.71 MiB/4.53 MiB, , eta 0s`.
+    #[test]
+    fn the_first_frame_of_the_progress_bar_has_no_empty_field() {
+        for (len, bytes) in [(Some(100), true), (Some(100), false), (None, true)] {
+            let p = Progress::new(len, bytes, false);
+            assert!(!p.bar.message().is_empty(), "{len:?} {bytes}");
+        }
     }
 }

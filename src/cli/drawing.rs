@@ -8,7 +8,8 @@
 //! ignores. A drawing given directly is the problem file that `grasp4 outline` prints: a polygon
 //! without fingers.
 
-use anyhow::{Context, Result, anyhow, bail};
+use crate::cli::failure::InputError;
+use anyhow::{Context, Result, anyhow};
 use grasp4::import::{self, ImportOptions, Outline};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -379,31 +380,45 @@ pub fn expand_outline(text: &str, json: bool, file: &Path) -> Result<Option<Stri
         return Ok(None);
     };
     let serde_json::Value::String(rel) = outline else {
-        bail!("invalid problem: outline: expected the path of a .dxf or .svg file (a string)");
+        return Err(InputError::problem(
+            "outline",
+            "expected the path of a .dxf or .svg file (a string)",
+        )
+        .into());
     };
     if doc.contains_key("vertices") {
-        bail!("invalid problem: outline: give either `vertices` or `outline`, not both");
+        return Err(InputError::problem(
+            "outline",
+            "give either `vertices` or `outline`, not both",
+        )
+        .into());
     }
     let num =
         |doc: &mut serde_json::Map<String, serde_json::Value>, key: &str| -> Result<Option<f64>> {
             match doc.remove(key) {
                 None => Ok(None),
-                Some(v) => v
-                    .as_f64()
-                    .map(Some)
-                    .ok_or_else(|| anyhow!("invalid problem: {key}: expected a number, got {v}")),
+                Some(v) => v.as_f64().map(Some).ok_or_else(|| {
+                    InputError::problem(key, &format!("expected a number, got {v}")).into()
+                }),
             }
         };
     let opts = ImportOptions {
         layer: match doc.remove("layer") {
             None => None,
             Some(serde_json::Value::String(s)) => Some(s),
-            Some(v) => bail!("invalid problem: layer: expected a string, got {v}"),
+            Some(v) => {
+                return Err(
+                    InputError::problem("layer", &format!("expected a string, got {v}")).into(),
+                );
+            }
         },
         part: match doc.remove("part") {
             None => None,
             Some(v) => Some(v.as_u64().map(|p| p as usize).ok_or_else(|| {
-                anyhow!("invalid problem: part: expected an integer >= 0, got {v}")
+                anyhow::Error::from(InputError::problem(
+                    "part",
+                    &format!("expected an integer >= 0, got {v}"),
+                ))
             })?),
         },
         tolerance: num(&mut doc, "tolerance")?,
@@ -411,7 +426,9 @@ pub fn expand_outline(text: &str, json: bool, file: &Path) -> Result<Option<Stri
     };
     let path = file.parent().unwrap_or(Path::new("")).join(&rel);
     if !is_drawing(&path) {
-        bail!("invalid problem: outline: {rel:?} is not a .dxf or .svg file");
+        return Err(
+            InputError::problem("outline", &format!("{rel:?} is not a .dxf or .svg file")).into(),
+        );
     }
     let o = read_outline(&path, &opts).with_context(|| format!("outline {}", path.display()))?;
     // The rewritten problem, in TOML (JSON values convert; key order is kept).
@@ -421,7 +438,7 @@ pub fn expand_outline(text: &str, json: bool, file: &Path) -> Result<Option<Stri
             continue;
         }
         let v: toml::Value =
-            serde_json::from_value(v).map_err(|e| anyhow!("invalid problem: {k}: {e}"))?;
+            serde_json::from_value(v).map_err(|e| InputError::problem(&k, &e.to_string()))?;
         out.insert(k, v);
     }
     let vertices: toml::Value = o

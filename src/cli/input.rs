@@ -6,6 +6,7 @@
 //! 1, as in the records) and give the line and column of its value
 //! ([`crate::cli::position::ValueError`]).
 
+use crate::cli::failure::{InputError, toml_position};
 use anyhow::{Result, anyhow, bail};
 use grasp4::error::{Error, ErrorKind};
 use grasp4::geometry::fingers::FingerSize;
@@ -453,9 +454,20 @@ pub struct LoadedGrasp {
 
 fn parse<T: de::DeserializeOwned>(text: &str, format: InputFormat, first_line: usize) -> Result<T> {
     match format {
-        InputFormat::Toml => {
-            toml::from_str(text).map_err(|e| anyhow!("{}", e.to_string().trim_end()))
-        }
+        InputFormat::Toml => toml::from_str(text).map_err(|e| {
+            let (line, column) = match e.span() {
+                Some(span) => {
+                    let (l, c) = toml_position(text, span.start);
+                    (Some(l + first_line as u64 - 1), Some(c))
+                }
+                None => (None, None),
+            };
+            anyhow::Error::new(InputError::parse(
+                e.to_string().trim_end().to_string(),
+                line,
+                column,
+            ))
+        }),
         InputFormat::Json => {
             serde_json::from_str(text).map_err(|e| json_error(text, &e, first_line))
         }
@@ -472,9 +484,15 @@ fn json_error(text: &str, e: &serde_json::Error, first_line: usize) -> anyhow::E
     if let Ok(v) = serde_json::from_str::<serde_json::Value>(text)
         && !v.is_object()
     {
-        return anyhow!(
-            "JSON parse error at line {first_line}, column 1: expected an object {{...}} at the top level"
-        );
+        return InputError::parse(
+            format!(
+                "JSON parse error at line {first_line}, column 1: expected an object {{...}} at \
+                 the top level"
+            ),
+            Some(first_line as u64),
+            Some(1),
+        )
+        .into();
     }
     let (line, col) = (e.line(), e.column());
     let msg = e.to_string();
@@ -483,7 +501,7 @@ fn json_error(text: &str, e: &serde_json::Error, first_line: usize) -> anyhow::E
         .strip_suffix(&format!(" at line {line} column {col}"))
         .unwrap_or(&msg);
     let Some(src) = line.checked_sub(1).and_then(|i| text.lines().nth(i)) else {
-        return anyhow!("JSON parse error: {msg}");
+        return InputError::parse(format!("JSON parse error: {msg}"), None, None).into();
     };
     let line = line + first_line - 1;
     // Columns are bytes; show at most ~60 characters before the error and 20 after.
@@ -508,12 +526,16 @@ fn json_error(text: &str, e: &serde_json::Error, first_line: usize) -> anyhow::E
     let shown = format!("{pre}{}{post}", &src[start..end]);
     let caret = pre.len() + src[start..at].chars().count();
     let w = line.to_string().len();
-    anyhow!(
-        "JSON parse error at line {line}, column {col}\n{:w$} |\n{line} | {shown}\n{:w$} | {:caret$}^\n{msg}",
-        "",
-        "",
-        ""
+    InputError::parse(
+        format!(
+            "JSON parse error at line {line}, column {col}\n{:w$} |\n{line} | {shown}\n{:w$} | \
+             {:caret$}^\n{msg}",
+            "", "", ""
+        ),
+        Some(line as u64),
+        Some(col as u64),
     )
+    .into()
 }
 
 /// Parses and validates one problem whose text starts at line `first_line` of its source (1
@@ -716,11 +738,12 @@ fn missing_fourth_contact(polygon: bool) -> Error {
 
 /// `outline` where no problem file is read (standard input, `--lines`).
 fn outline_not_here() -> anyhow::Error {
-    anyhow!(
-        "invalid problem: outline: a drawing is read only from a problem file (its path is \
-         relative to the file), not from standard input or --lines; run `grasp4 outline \
-         DRAWING` and use its `vertices`"
+    InputError::problem(
+        "outline",
+        "a drawing is read only from a problem file (its path is relative to the file), not \
+         from standard input or --lines; run `grasp4 outline DRAWING` and use its `vertices`",
     )
+    .into()
 }
 
 /// A library error of the input `text` as the message and data the command line reports: the

@@ -6,6 +6,7 @@
 
 pub mod batch;
 pub mod drawing;
+pub mod failure;
 pub mod input;
 pub mod lines;
 pub mod output;
@@ -664,7 +665,7 @@ impl Task for SolveTask {
         "solved"
     }
 
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good, failure::InputError> {
         let (file, line) = (input.file, input.line);
         no_fingers_in_a_drawing(file, "solve")?;
         let loaded = input::load_at(input.text, input.format, input.first_line(), self.opts)?;
@@ -695,7 +696,7 @@ impl Task for QualityTask {
         "quality"
     }
 
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good, failure::InputError> {
         let (file, line) = (input.file, input.line);
         no_fingers_in_a_drawing(file, "quality")?;
         let loaded = input::load_grasp_at(input.text, input.format, input.first_line())?;
@@ -760,7 +761,7 @@ impl Task for SynthTask {
         "synth"
     }
 
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good> {
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good, failure::InputError> {
         let (file, line) = (input.file, input.line);
         let loaded =
             input::load_synth_with(input.text, input.format, input.first_line(), self.size)?;
@@ -783,7 +784,7 @@ impl Task for SynthTask {
                 "regions" => "--regions",
                 other => other,
             };
-            anyhow::anyhow!("invalid problem: {}: {}", field, e.kind)
+            failure::InputError::problem(field, &e.kind.to_string())
         })?;
         let report = crate::cli::synth_out::SynthReport {
             file,
@@ -1069,7 +1070,7 @@ fn plot_synth(
         ..Default::default()
     };
     let result = grasp4::synth::synthesize(&loaded.problem, &opts)
-        .map_err(|e| anyhow::anyhow!("invalid problem: {e}"))?;
+        .map_err(|e| failure::InputError::problem(&e.field, &e.kind.to_string()))?;
     let contacts: Vec<PartContact> = result
         .contacts
         .iter()

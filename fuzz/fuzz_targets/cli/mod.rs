@@ -1,9 +1,12 @@
-//! The command line's own reader sources (`src/cli/input.rs`, `position.rs`, `lines.rs`),
+//! The command line's own reader sources (`src/cli/input.rs`, `failure.rs`, `position.rs`,
+//! `lines.rs`),
 //! compiled into the reader targets as they are: the fuzzed path is the one `grasp4 solve`,
 //! `quality` and `synth` run on a problem file or a JSON Lines stream, not a copy. Plus the
 //! checks every reader target applies to what parses.
 #![allow(dead_code)]
 
+#[path = "../../../src/cli/failure.rs"]
+pub mod failure;
 #[path = "../../../src/cli/input.rs"]
 pub mod input;
 #[path = "../../../src/cli/lines.rs"]
