@@ -7,16 +7,36 @@
 
 use crate::geometry::polygon::{LocateError, PolygonError};
 
-/// An invalid problem, with the field it concerns.
+/// An invalid problem, with the field it concerns: read with [`Error::field`] and
+/// [`Error::kind`] (the fields are private, so that the error can grow without breaking its
+/// users, as ripgrep's and hyperfine's library errors do).
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Error {
-    /// The input field, e.g. `vertices`, `fingers[2].at`, `fourth.margin`.
-    pub field: String,
-    /// What is wrong with it.
-    pub kind: ErrorKind,
+    field: String,
+    kind: ErrorKind,
 }
 
 impl Error {
+    /// The input field, as a path in the library's terms (indices 0-based): `vertices`,
+    /// `fingers[2].at`, `fourth.margin`.
+    pub fn field(&self) -> &str {
+        &self.field
+    }
+
+    /// What is wrong with it.
+    pub fn kind(&self) -> &ErrorKind {
+        &self.kind
+    }
+
+    /// The same error under another field name (a caller reporting it in its own terms).
+    pub fn with_field(self, field: impl Into<String>) -> Error {
+        Error {
+            field: field.into(),
+            ..self
+        }
+    }
+
     /// An error of `kind` at `field`.
     pub fn new(field: impl Into<String>, kind: ErrorKind) -> Self {
         Error {

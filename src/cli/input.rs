@@ -424,8 +424,10 @@ impl SizeFlags {
             separation: self.separation.unwrap_or(d.separation),
             corner_angle: self.corner_angle.map_or(d.corner_angle, f64::to_radians),
         };
-        size.validate()
-            .map_err(|e| Error::new(format!("{section}.{}", e.field), e.kind))?;
+        size.validate().map_err(|e| {
+            let field = format!("{section}.{}", e.field());
+            e.with_field(field)
+        })?;
         Ok(size)
     }
 }
@@ -804,14 +806,14 @@ fn wrench_finger(i: usize, f: &RawFinger) -> Result<(f64, f64), Error> {
 /// A library error's field (named in the library's terms: `margin`, `fourth_edge`, `alpha4`,
 /// `tau_range`, `fingers[i]`…) as the key of the problem file.
 fn file_field(e: Error) -> Error {
-    let field = match e.field.as_str() {
+    let field = match e.field() {
         "fourth_edge" => "fourth.edge".to_string(),
         "margin" => "fourth.margin".to_string(),
         "alpha4" => "fourth.alpha".to_string(),
         "tau_range" => "fourth.tau_range".to_string(),
         other => other.to_string(),
     };
-    Error::new(field, e.kind)
+    e.with_field(field)
 }
 
 /// `lambda` and `center` are for polygon mode only.
@@ -1010,10 +1012,8 @@ fn build_grasp(
                 .enumerate()
                 .map(|(i, f)| {
                     polygon_finger(i, f).map_err(|e| {
-                        Error::new(
-                            e.field.replacen(&format!("fingers[{i}]"), &name(i), 1),
-                            e.kind,
-                        )
+                        let field = e.field().replacen(&format!("fingers[{i}]"), &name(i), 1);
+                        e.with_field(field)
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()?;
@@ -1041,10 +1041,8 @@ fn build_grasp(
             let mut out = Vec::with_capacity(fingers.len());
             for (i, f) in fingers.iter().enumerate() {
                 let (a, t) = wrench_finger(i, f).map_err(|e| {
-                    Error::new(
-                        e.field.replacen(&format!("fingers[{i}]"), &name(i), 1),
-                        e.kind,
-                    )
+                    let field = e.field().replacen(&format!("fingers[{i}]"), &name(i), 1);
+                    e.with_field(field)
                 })?;
                 out.push(GraspFinger {
                     contact: None,
@@ -1169,13 +1167,14 @@ pub fn load_synth_with(
             ..Default::default()
         };
         problem.validate(&opts).map_err(|e| {
-            let field = match e.field.as_str() {
+            let field = match e.field() {
                 "margin" => "synth.margin",
                 "tol" => "synth.tol",
                 "polygon" => "vertices",
                 other => other,
-            };
-            Error::new(field, e.kind)
+            }
+            .to_string();
+            e.with_field(field)
         })?;
         Ok(LoadedSynth {
             name: raw.name.clone(),

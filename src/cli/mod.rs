@@ -779,12 +779,12 @@ impl Task for SynthTask {
         let start = std::time::Instant::now();
         let result = grasp4::synth::synthesize(&loaded.problem, &opts).map_err(|e| {
             // Only the flags can be wrong here (the file was validated on loading).
-            let field = match e.field.as_str() {
+            let field = match e.field() {
                 "tol" => "--tol",
                 "regions" => "--regions",
                 other => other,
             };
-            failure::InputError::problem(field, &e.kind.to_string())
+            failure::InputError::problem(field, &e.kind().to_string())
         })?;
         let report = crate::cli::synth_out::SynthReport {
             file,
@@ -1070,7 +1070,7 @@ fn plot_synth(
         ..Default::default()
     };
     let result = grasp4::synth::synthesize(&loaded.problem, &opts)
-        .map_err(|e| failure::InputError::problem(&e.field, &e.kind.to_string()))?;
+        .map_err(|e| failure::InputError::problem(e.field(), &e.kind().to_string()))?;
     let contacts: Vec<PartContact> = result
         .contacts
         .iter()

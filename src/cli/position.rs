@@ -38,7 +38,7 @@ impl ValueError {
         first_line: usize,
         e: &Error,
     ) -> Self {
-        let path = parse_path(&e.field);
+        let path = parse_path(e.field());
         let at = match format {
             InputFormat::Toml => toml_locate(text, &path),
             InputFormat::Json => json_locate(text, &path),
@@ -51,10 +51,10 @@ impl ValueError {
             None => (None, None),
         };
         ValueError {
-            field: renumber(&e.field),
+            field: renumber(e.field()),
             line,
             column,
-            what: e.kind.to_string(),
+            what: e.kind().to_string(),
             context,
         }
     }

@@ -24,10 +24,7 @@ pub fn prepare_edges(p: &PolygonProblem) -> Result<Vec<Option<Prepared>>, Error>
         q.fourth_edge = e;
         match prepare_with(&q, &corners) {
             Ok(prep) => edges.push(Some(prep)),
-            Err(Error {
-                kind: ErrorKind::MarginTooLarge { .. },
-                ..
-            }) => edges.push(None),
+            Err(err) if matches!(err.kind(), ErrorKind::MarginTooLarge { .. }) => edges.push(None),
             Err(err) => return Err(err),
         }
     }
@@ -228,7 +225,7 @@ mod tests {
     #[test]
     fn margin_too_large_for_every_edge_is_an_error() {
         let err = prepare_edges(&square(0.6)).unwrap_err();
-        assert_eq!(err.field, "margin");
+        assert_eq!(err.field(), "margin");
     }
 
     #[test]

@@ -148,7 +148,7 @@ fn invalid_fourth_finger_problems_are_refused() {
     ];
     for (field, p) in cases {
         let e = grasp4::FourthFinger::new(p.fixed, p.alpha, p.edge_range).unwrap_err();
-        assert_eq!(e.field, field);
+        assert_eq!(e.field(), field);
         let s = solve(&p);
         assert!(!s.force_closure() && s.tau().is_none() && s.quality() == 0.0);
         assert_eq!(s.reason(), Some(NoForceClosure::InvalidProblem));

@@ -345,7 +345,8 @@ fn coordinate_ascent_alone_stalls_below_the_optimum() {
 #[test]
 fn synthesize_rejects_invalid_problems() {
     let sq = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-    let field = |p: SynthProblem, o: SynthOptions| synthesize(&p, &o).unwrap_err().field;
+    let field =
+        |p: SynthProblem, o: SynthOptions| synthesize(&p, &o).unwrap_err().field().to_string();
     let d = SynthOptions::default;
     assert_eq!(field(problem(sq.clone(), f64::NAN, 0.0), d()), "lambda");
     assert_eq!(field(problem(sq.clone(), -1.0, 0.0), d()), "lambda");
