@@ -30,13 +30,27 @@ use usvg::{Node, Tree};
 /// The text is not SVG ([`ImportError::Parse`]), no element has the `layer` id, the document
 /// has no closed shape, or any bad drawing of [`ImportError`].
 pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
-    arc_budget(text)?;
-    let tree = Tree::from_str(text, &usvg::Options::default()).map_err(|e| ImportError::Parse {
+    let parse_error = |e: usvg::Error| ImportError::Parse {
         format: "SVG",
         message: e.to_string(),
-    })?;
+    };
+    // The XML parsed once, as usvg parses it (a DOCTYPE allowed: Illustrator and older
+    // Inkscape write one), for every look at the document: the arc budget, the size, the text
+    // count and usvg itself. Parsed without the DOCTYPE allowed, such a document used to be
+    // read by usvg but not here: its `width="100mm"` was ignored (coordinates in pixels,
+    // reported as `px`), its text was not counted and its arcs were not budgeted.
+    let doc = usvg::roxmltree::Document::parse_with_options(
+        text,
+        usvg::roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| parse_error(usvg::Error::ParsingFailed(e)))?;
+    arc_budget(&doc)?;
+    let tree = Tree::from_xmltree(&doc, &usvg::Options::default()).map_err(parse_error)?;
     let height = f64::from(tree.size().height());
-    let (units, px_per_unit) = physical_units(text);
+    let (units, px_per_unit) = physical_units(&doc);
     let k = 1.0 / px_per_unit;
     // Canvas pixels to the document's unit, y turned upwards.
     let flip = Affine([k, 0.0, 0.0, -k, 0.0, k * height]);
@@ -52,7 +66,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
                 });
             };
             visit(node, flip, &mut c);
-            if c.entities == 0 && c.skipped.is_empty() && !has_text(text, id) {
+            if c.entities == 0 && c.skipped.is_empty() && !has_text(&doc, id) {
                 return Err(ImportError::EmptyLayer {
                     layer: id.clone(),
                     layers: Vec::new(),
@@ -66,17 +80,15 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
         }
     }
     // Text elements, counted from the XML (under the layer's element, if any).
-    if let Ok(doc) = usvg::roxmltree::Document::parse(text) {
-        let top = match &opts.layer {
-            Some(id) => doc
-                .descendants()
-                .find(|n| n.attribute("id") == Some(id.as_str())),
-            None => Some(doc.root()),
-        };
-        if let Some(top) = top {
-            for _ in top.descendants().filter(|n| n.has_tag_name("text")) {
-                c.skip("text");
-            }
+    let top = match &opts.layer {
+        Some(id) => doc
+            .descendants()
+            .find(|n| n.attribute("id") == Some(id.as_str())),
+        None => Some(doc.root()),
+    };
+    if let Some(top) = top {
+        for _ in top.descendants().filter(|n| n.has_tag_name("text")) {
+            c.skip("text");
         }
     }
     let largest = c
@@ -235,11 +247,7 @@ struct Pieces {
 /// refuses it). Elements inside `defs` are counted once more than they are drawn (an upper
 /// bound). A radius given with a unit is counted as if in inches (96 px, the largest factor
 /// of the common units).
-fn arc_budget(text: &str) -> Result<(), ImportError> {
-    let Ok(doc) = usvg::roxmltree::Document::parse(text) else {
-        // usvg refuses it too, with the parser's message.
-        return Ok(());
-    };
+fn arc_budget(doc: &usvg::roxmltree::Document) -> Result<(), ImportError> {
     let mut largest = 0.0f64;
     let mut arc_capped = false;
     let mut own = |n: &usvg::roxmltree::Node| -> Pieces {
@@ -368,10 +376,7 @@ fn element_pieces(n: &usvg::roxmltree::Node) -> Pieces {
 
 /// The unit of the document and the CSS pixels in one of it, from the root element's `width`
 /// (else `height`): `(Units::SvgPixels, 1)` when neither states a physical unit.
-fn physical_units(text: &str) -> (Units, f64) {
-    let Ok(doc) = usvg::roxmltree::Document::parse(text) else {
-        return (Units::SvgPixels, 1.0);
-    };
+fn physical_units(doc: &usvg::roxmltree::Document) -> (Units, f64) {
     let root = doc.root_element();
     for attr in ["width", "height"] {
         if let Some(v) = root.attribute(attr)
@@ -497,10 +502,8 @@ fn path(data: &usvg::tiny_skia_path::Path, map: Affine, c: &mut Collected) {
 }
 
 /// Whether the element with `id` holds text (which makes it a non-empty layer).
-fn has_text(text: &str, id: &str) -> bool {
-    usvg::roxmltree::Document::parse(text).is_ok_and(|doc| {
-        doc.descendants()
-            .find(|n| n.attribute("id") == Some(id))
-            .is_some_and(|n| n.descendants().any(|d| d.has_tag_name("text")))
-    })
+fn has_text(doc: &usvg::roxmltree::Document, id: &str) -> bool {
+    doc.descendants()
+        .find(|n| n.attribute("id") == Some(id))
+        .is_some_and(|n| n.descendants().any(|d| d.has_tag_name("text")))
 }

@@ -833,6 +833,35 @@ fn svg_without_a_closed_shape_and_bad_svg_are_errors() {
     assert!((area(&o.vertices) - 100.0).abs() < 1e-9);
 }
 
+/// A DOCTYPE (Illustrator and older Inkscape write one) used to make this reader's own XML
+/// parse fail while usvg, which allows it, read the drawing: `width="100mm"` was ignored (the
+/// coordinates came out in pixels, reported as `px`), the text was not counted and the arc
+/// budget was skipped. Now the XML is parsed once, as usvg parses it.
+#[test]
+fn regression_svg_with_a_doctype_keeps_its_millimetres_its_text_and_its_arc_budget() {
+    let doctype = "<?xml version=\"1.0\" standalone=\"no\"?>\n<!DOCTYPE svg PUBLIC \
+                   \"-//W3C//DTD SVG 1.1//EN\" \
+                   \"http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd\">\n";
+    let text = format!(
+        "{doctype}<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"100mm\" height=\"50mm\" \
+         viewBox=\"0 0 100 50\"><rect x=\"10\" y=\"10\" width=\"50\" height=\"20\"/>\
+         <text x=\"1\" y=\"5\">T</text></svg>"
+    );
+    let o = isvg::read(&text, &ImportOptions::default()).unwrap();
+    assert_eq!(o.units.name(), "millimeters");
+    // 1 user unit = 1 mm: the 50 × 20 rect is 1,000 mm², from x 10 to 60 and (y turned
+    // upwards, y' = 50 − y) from y 20 to 40.
+    assert!(
+        (area(&o.vertices) - 1000.0).abs() < 1e-3,
+        "{:?}",
+        o.vertices
+    );
+    assert_eq!(o.skipped.get("text"), Some(&1), "{:?}", o.skipped);
+    let arc = include_str!("../../fuzz/seeds/svg-timeout-1ebcb205.svg.txt");
+    let e = isvg::read(&format!("{doctype}{arc}"), &ImportOptions::default()).unwrap_err();
+    assert!(matches!(e, ImportError::TooManyPoints { .. }), "{e:?}");
+}
+
 /// The plate of `plate_svg` in another document: root `width`/`height`, an optional viewBox,
 /// and a transform on the drawing's group.
 fn plate_in(width: &str, height: &str, view_box: Option<&str>, transform: &str) -> String {
