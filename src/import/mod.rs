@@ -68,11 +68,13 @@ pub enum Units {
     Unitless,
     /// A DXF `$INSUNITS` unit (its name, e.g. `millimeters`, `inches`).
     Dxf(&'static str),
-    /// SVG canvas units when the document states no physical size (no `width`, or one in
-    /// pixels): CSS pixels, 96 per inch.
+    /// An SVG whose root `width` and `height` state no physical unit (absent, bare numbers,
+    /// `px`, `%`, `em`, `ex`): the coordinates are CSS pixels of its viewport, 96 per inch (one
+    /// per user unit when it states no size at all). [`svg`] gives the rules.
     SvgPixels,
-    /// The physical unit of an SVG's `width` (`millimeters`, `centimeters`, `inches`, `points`,
-    /// `picas`): the coordinates are converted to it.
+    /// The physical unit of an SVG's root `width`, else of its `height` (`millimeters`, for
+    /// `mm` and `Q`; `centimeters`, `inches`, `points`, `picas`): one coordinate unit is one of
+    /// it, along x and y. [`svg`] gives how the viewport and the viewBox set the scale.
     Svg(&'static str),
 }
 
@@ -280,6 +282,19 @@ pub enum ImportError {
         /// The parts there are.
         parts: Vec<PartSummary>,
     },
+    /// The root `<svg>`'s `width`, `height`, `viewBox` or `preserveAspectRatio` cannot be read
+    /// (an unknown unit such as `100furlong`, a space inside `12 mm`, a size that is not > 0,
+    /// a viewBox that is not four numbers): the drawing's size, and so the scale of every
+    /// coordinate, would be a guess. usvg ignores such a value (it takes `100%`, or no
+    /// viewBox); this reader refuses it.
+    SvgSize {
+        /// The attribute (`width`, `height`, `viewBox`, `preserveAspectRatio`).
+        attribute: &'static str,
+        /// Its value, as written.
+        value: String,
+        /// What is wrong and what is accepted.
+        reason: String,
+    },
     /// The chord tolerance is not a finite number > 0.
     InvalidTolerance(f64),
     /// The gap tolerance is not a finite number ≥ 0.
@@ -432,6 +447,14 @@ impl fmt::Display for ImportError {
                 )?;
                 fmt_parts(f, parts)
             }
+            ImportError::SvgSize {
+                attribute,
+                value,
+                reason,
+            } => write!(
+                f,
+                "the root <svg> has {attribute}={value:?}, which gives no size: {reason}"
+            ),
             ImportError::InvalidTolerance(t) => {
                 write!(f, "tolerance must be a finite number > 0, got {t}")
             }

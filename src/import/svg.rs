@@ -2,21 +2,67 @@
 //!
 //! usvg resolves the document first: `rect` (with rounded corners), `circle`, `ellipse`,
 //! `polygon`, `polyline`, `line` and `path` all become paths of lines and quadratic or cubic
-//! Béziers (elliptical arcs become cubics), with every `transform` and the `viewBox` composed
-//! into one map per path. Each subpath is one piece; `Z` closes it exactly. Images and text are
-//! skipped and counted; elements that draw nothing (no fill and no stroke, `display="none"`) are
-//! dropped by usvg before this module sees them.
+//! Béziers (elliptical arcs become cubics), with every `transform` (and the root's `viewBox`,
+//! whose map this reader replaces by its own: below) composed into one map per path. Each
+//! subpath is one piece; `Z` closes it exactly. Images and text are skipped and counted;
+//! elements that draw nothing (no fill and no stroke, `display="none"`) are dropped by usvg
+//! before this module sees them.
 //!
-//! Coordinates are those of the canvas, with y turned upwards (`y' = height − y`) so that the
-//! part is not mirrored. When the root `<svg>` states its `width` (or else its `height`) in a
-//! physical unit (`mm`, `cm`, `in`, `pt`, `pc`, `Q`), the canvas is measured in that unit
-//! ([`Units::Svg`]: `width="100mm" viewBox="0 0 100 50"` gives coordinates in millimetres, a
-//! user unit being 1 mm; `width="100mm"` without a viewBox gives user units of 1 CSS pixel,
-//! converted to millimetres at 96 pixels per inch). Otherwise (no width, a bare number, `px`,
-//! `%`, `em`) the coordinates are CSS pixels ([`Units::SvgPixels`]), and the outputs say that
-//! the drawing states no physical unit. usvg stores
-//! coordinates in single precision; the default gap tolerance is never below the resulting
-//! rounding (16 ε₃₂ × the largest coordinate).
+//! # Size and unit
+//!
+//! The coordinates are those of the drawing's viewport, in the unit its root `<svg>` states,
+//! with y turned upwards (`y' = H − y`, H the viewport's height) so that the part is not
+//! mirrored. CSS lengths: 96 px per inch, 25.4 mm per inch, 72 pt and 6 pc per inch, 4 Q per mm.
+//!
+//! - **The unit** is that of the root's `width` if it is physical (`mm`, `cm`, `Q`, `in`, `pt`,
+//!   `pc`), else that of its `height`: [`Units::Svg`] (`millimeters`, also for `Q`,
+//!   `centimeters`, `inches`, `points`, `picas`), one coordinate unit being one of it. The other
+//!   size is converted (`width="100mm" height="2in"`: millimetres, the height 50.8 mm;
+//!   `width="200px" height="50mm"`: millimetres, the width 200 × 25.4/96 mm). When neither is
+//!   physical (absent, a bare number, `px`, `%`, `em`, `ex`) the coordinates are CSS pixels,
+//!   [`Units::SvgPixels`], computed by the same rules, and the outputs say that the drawing
+//!   states no physical size.
+//! - **The viewport** `W × H` is the drawing's own size as SVG 2 (§8.2, intrinsic sizing) and
+//!   CSS 2 (§10.3.2) give it for an SVG used as an image: a `width` or `height` that is a
+//!   length (a unit above, `px`, a bare number, or `em`/`ex` at usvg's font size: the root's
+//!   `font-size`, 12 px by default) is its own; a missing one, or a percentage (a drawing has no
+//!   containing block), follows from the other and the viewBox's aspect ratio:
+//!   `height="50mm" viewBox="0 0 100 50"` is 100 mm wide, 1 mm per user unit;
+//!   `width="200mm" viewBox="0 0 100 50"` is 100 mm tall, 2 mm per user unit. With a viewBox
+//!   and neither size the viewport is the viewBox, one CSS pixel per user unit.
+//! - **The viewBox** `vx vy vw vh` maps onto the viewport: `sx = W / vw`, `sy = H / vh`. With
+//!   `preserveAspectRatio` `meet` (the default is `xMidYMid meet`) both become min(sx, sy), with
+//!   `slice` max(sx, sy): one scale, and the alignment only moves the part, to
+//!   `tx = −vx·sx + fx·(W − vw·sx)` (fx = 0, ½, 1 for `xMin`, `xMid`, `xMax`; ty likewise with
+//!   `YMin`, `YMid`, `YMax`). With `none` each axis keeps its own scale: the part is stretched as
+//!   the drawing prints (a circle in it is an ellipse on paper) and the coordinates are still
+//!   in the stated unit along both axes (a transform in the document that scales x and y
+//!   differently is honoured the same way). When one size follows from the other the viewport
+//!   has the viewBox's shape, so every alignment gives the same map. A user point `(x, y)` is
+//!   at `((tx + sx·x) / u, (H − ty − sy·y) / u)`, u the CSS pixels in the reported unit.
+//!   Nothing is clipped to the viewport (a `slice` drawing's part outside it is kept).
+//! - **Without a viewBox** a user unit is one CSS pixel (`width="100mm" height="50mm"`: user
+//!   units × 25.4/96 mm) and H is the `height`. Without a height (absent or a percentage), y is
+//!   turned about usvg's canvas height, the drawing's bounding box: the part's lowest point
+//!   lands at y = 0 (so too for a height in `em` or `ex` when the width is missing or a
+//!   percentage: usvg then sizes its canvas by the bounding box); only the position depends on
+//!   it.
+//! - **Refused**, with [`ImportError::SvgSize`] naming the attribute, the value and what is
+//!   accepted (usvg itself ignores such a value and takes `100%` or no viewBox, so the scale
+//!   would be a guess): a `width` or `height` that is not a number > 0 followed at once by one
+//!   of these units, lowercase, or by nothing (`100furlong`, `12 mm`, `5MM`, `-5mm`, `0`); a
+//!   `viewBox` that is not four numbers with its width and height > 0; a `preserveAspectRatio`
+//!   that is not `none` or `x(Min|Mid|Max)Y(Min|Mid|Max)`, optionally followed by `meet` or
+//!   `slice` (a leading `defer`, for images only, is ignored); sizes beyond single precision.
+//!
+//! usvg's own canvas, what resvg renders, differs: usvg takes a missing or percentage size as
+//! that percentage of the viewBox's (so `height="50mm" viewBox="0 0 100 50"` is a canvas 100 px
+//! wide holding the drawing at 1 px per user unit, centred). This reader undoes usvg's root
+//! transform (computed as usvg computes it) and applies the map above.
+//!
+//! usvg stores coordinates in single precision; the default gap tolerance is never below the
+//! resulting rounding (16 ε₃₂ × the largest coordinate, of the outline or of usvg's canvas
+//! carried to the outline's unit).
 
 use super::contour::{Affine, Collected, Curve, MAX_POINTS, Piece, Seg, assemble};
 use super::{ImportError, ImportOptions, Outline, Units};
@@ -48,12 +94,23 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
     )
     .map_err(|e| parse_error(usvg::Error::ParsingFailed(e)))?;
     arc_budget(&doc)?;
+    // The size is checked before usvg, which would ignore a size it cannot read (a root that
+    // is not `svg` is left to usvg to refuse).
+    let root = doc.root_element();
+    let size = if root.tag_name().name() == "svg" {
+        root_size(&root)?
+    } else {
+        RootSize {
+            width: Extent::Auto,
+            height: Extent::Auto,
+            view_box: None,
+            align: None,
+            slice: false,
+        }
+    };
     let tree = Tree::from_xmltree(&doc, &usvg::Options::default()).map_err(parse_error)?;
-    let height = f64::from(tree.size().height());
-    let (units, px_per_unit) = physical_units(&doc);
-    let k = 1.0 / px_per_unit;
-    // Canvas pixels to the document's unit, y turned upwards.
-    let flip = Affine([k, 0.0, 0.0, -k, 0.0, k * height]);
+    // usvg's canvas to the document's unit, y turned upwards.
+    let (units, flip) = canvas_map(&root, &size, tree.size())?;
     let mut c = Collected::default();
     match &opts.layer {
         Some(id) => {
@@ -101,7 +158,8 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
             _ => Vec::new(),
         })
         .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
-    c.gap_floor = 16.0 * f64::from(f32::EPSILON) * largest;
+    // (and never below the rounding of usvg's canvas coordinates, counted in `visit`)
+    c.gap_floor = c.gap_floor.max(16.0 * f64::from(f32::EPSILON) * largest);
     assemble(c, units, opts)
 }
 
@@ -374,46 +432,363 @@ fn element_pieces(n: &usvg::roxmltree::Node) -> Pieces {
     }
 }
 
-/// The unit of the document and the CSS pixels in one of it, from the root element's `width`
-/// (else `height`): `(Units::SvgPixels, 1)` when neither states a physical unit.
-fn physical_units(doc: &usvg::roxmltree::Document) -> (Units, f64) {
-    let root = doc.root_element();
-    for attr in ["width", "height"] {
-        if let Some(v) = root.attribute(attr)
-            && let Some(u) = unit_of(v)
-        {
-            return u;
-        }
-    }
-    (Units::SvgPixels, 1.0)
+// ---------------------------------------------------------------------------------------------
+// The drawing's size: from the root's `width`, `height`, `viewBox` and `preserveAspectRatio` to
+// the map from user units to the reported unit (the module header says what is computed).
+
+const SVG_NS: &str = "http://www.w3.org/2000/svg";
+
+/// What a root `width` or `height` may be, for messages.
+const LENGTHS: &str = "a number > 0 followed at once (no space) by mm, cm, Q, in, pt, pc or px, \
+                       by nothing (CSS pixels), or by %, em or ex (which state no physical size)";
+
+/// A root `width` or `height`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Extent {
+    /// Absent, or a percentage (of a containing block a drawing does not have): no size of its
+    /// own; it follows from the other one and the viewBox's aspect ratio.
+    Auto,
+    /// An absolute length in CSS pixels, and the physical unit it is written in with the CSS
+    /// pixels in one of it (`None`: `px` or a bare number).
+    Px(f64, Option<(Units, f64)>),
+    /// In `em` or `ex`: a length usvg resolves with the root's font size (no physical unit).
+    Font,
 }
 
-/// The physical unit of a length like `100mm` (CSS: 96 px per inch), if it has one.
-fn unit_of(length: &str) -> Option<(Units, f64)> {
-    let v = length.trim();
-    let split = v
-        .find(|c: char| c.is_ascii_alphabetic() || c == '%')
-        .unwrap_or(v.len());
-    let (num, unit) = v.split_at(split);
-    if num
-        .trim()
-        .parse::<f64>()
-        .ok()
-        .is_none_or(|x| !(x.is_finite() && x > 0.0))
-    {
+/// The root element's size attributes, read and checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RootSize {
+    width: Extent,
+    height: Extent,
+    /// `[min-x, min-y, width, height]`.
+    view_box: Option<[f64; 4]>,
+    /// Where the viewBox sits in the viewport along x and y (0, ½, 1 for min, mid, max);
+    /// `None` for `none` (each axis scaled by itself).
+    align: Option<[f64; 2]>,
+    /// `slice` (cover the viewport) rather than `meet` (fit inside it).
+    slice: bool,
+}
+
+/// An attribute of `n` as usvg reads it (no namespace, or the SVG namespace).
+fn svg_attribute<'a>(n: &usvg::roxmltree::Node<'a, '_>, name: &str) -> Option<&'a str> {
+    n.attributes()
+        .find(|a| a.name() == name && matches!(a.namespace(), None | Some(SVG_NS)))
+        .map(|a| a.value())
+}
+
+/// A number at the start of `v` (SVG's syntax: sign, digits, fraction, exponent) and the rest.
+fn split_number(v: &str) -> Option<(f64, &str)> {
+    let b = v.as_bytes();
+    let digits = |mut i: usize| {
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        i
+    };
+    let mut i = usize::from(matches!(b.first(), Some(b'+' | b'-')));
+    let int_end = digits(i);
+    let mut any = int_end > i;
+    i = int_end;
+    if b.get(i) == Some(&b'.') {
+        let frac_end = digits(i + 1);
+        any |= frac_end > i + 1;
+        i = frac_end;
+    }
+    if !any {
         return None;
     }
-    let (name, px) = match unit.trim() {
-        "mm" => ("millimeters", 96.0 / 25.4),
-        // A quarter-millimetre: reported in millimetres.
-        "Q" | "q" => ("millimeters", 96.0 / 25.4),
-        "cm" => ("centimeters", 96.0 / 2.54),
-        "in" => ("inches", 96.0),
-        "pt" => ("points", 96.0 / 72.0),
-        "pc" => ("picas", 16.0),
-        _ => return None,
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        let j = i + 1 + usize::from(matches!(b.get(i + 1), Some(b'+' | b'-')));
+        let exp_end = digits(j);
+        // `1em` and `1ex` are units, not exponents.
+        if exp_end > j {
+            i = exp_end;
+        }
+    }
+    Some((v[..i].parse().ok()?, &v[i..]))
+}
+
+/// Reads a root `width` or `height`.
+fn extent(attribute: &'static str, value: Option<&str>) -> Result<Extent, ImportError> {
+    let Some(value) = value else {
+        return Ok(Extent::Auto);
     };
-    Some((Units::Svg(name), px))
+    let bad = |reason: String| ImportError::SvgSize {
+        attribute,
+        value: value.to_string(),
+        reason,
+    };
+    let v = value.trim_matches([' ', '\t', '\n', '\r']);
+    let Some((x, unit)) = split_number(v) else {
+        return Err(bad(format!(
+            "it is not a length; a {attribute} is {LENGTHS}"
+        )));
+    };
+    let mm = (Units::Svg("millimeters"), 96.0 / 25.4);
+    let physical = match unit {
+        "" | "px" => None,
+        "mm" => Some((1.0, mm)),
+        // A quarter-millimetre: reported in millimetres.
+        "Q" | "q" => Some((0.25, mm)),
+        "cm" => Some((1.0, (Units::Svg("centimeters"), 96.0 / 2.54))),
+        "in" => Some((1.0, (Units::Svg("inches"), 96.0))),
+        "pt" => Some((1.0, (Units::Svg("points"), 96.0 / 72.0))),
+        "pc" => Some((1.0, (Units::Svg("picas"), 16.0))),
+        "%" | "em" | "ex" => None,
+        _ => {
+            return Err(bad(format!(
+                "{unit:?} is not a unit this reader knows; a {attribute} is {LENGTHS}"
+            )));
+        }
+    };
+    if !x.is_finite() {
+        return Err(bad("its number is not finite".to_string()));
+    }
+    if x <= 0.0 {
+        return Err(bad(format!(
+            "a {attribute} must be > 0 (SVG: a negative one is an error, zero disables \
+             rendering)"
+        )));
+    }
+    Ok(match unit {
+        "%" => Extent::Auto,
+        "em" | "ex" => Extent::Font,
+        _ => {
+            let px = physical.map_or(x, |(f, (_, px))| x * f * px);
+            // usvg computes in single precision: a size it cannot hold is refused here.
+            if !(px as f32).is_normal() {
+                return Err(bad(format!(
+                    "{px:e} CSS pixels is beyond single precision, in which usvg computes"
+                )));
+            }
+            Extent::Px(px, physical.map(|(_, u)| u))
+        }
+    })
+}
+
+/// Reads and checks the root element's `width`, `height`, `viewBox` and `preserveAspectRatio`
+/// ([`ImportError::SvgSize`] for any that cannot be read).
+fn root_size(root: &usvg::roxmltree::Node) -> Result<RootSize, ImportError> {
+    let bad = |attribute: &'static str, value: &str, reason: &str| ImportError::SvgSize {
+        attribute,
+        value: value.to_string(),
+        reason: reason.to_string(),
+    };
+    let width = extent("width", svg_attribute(root, "width"))?;
+    let height = extent("height", svg_attribute(root, "height"))?;
+    let view_box = match svg_attribute(root, "viewBox") {
+        None => None,
+        Some(value) => {
+            let numbers: Vec<_> = svgtypes::NumberListParser::from(value).collect();
+            let reason = "a viewBox is four numbers, min-x min-y width height, with the width \
+                          and the height > 0 (SVG: a negative one is an error, zero disables \
+                          rendering)";
+            let &[Ok(x), Ok(y), Ok(w), Ok(h)] = numbers.as_slice() else {
+                return Err(bad("viewBox", value, reason));
+            };
+            if !([x, y, w, h].iter().all(|v| v.is_finite()) && w > 0.0 && h > 0.0) {
+                return Err(bad("viewBox", value, reason));
+            }
+            if usvg::NonZeroRect::from_xywh(x as f32, y as f32, w as f32, h as f32).is_none() {
+                return Err(bad(
+                    "viewBox",
+                    value,
+                    "it is beyond single precision, in which usvg computes",
+                ));
+            }
+            Some([x, y, w, h])
+        }
+    };
+    let (align, slice) = match svg_attribute(root, "preserveAspectRatio") {
+        None => (Some([0.5, 0.5]), false),
+        Some(value) => {
+            let reason = "a preserveAspectRatio is none or xMinYMin, xMidYMin, xMaxYMin, \
+                          xMinYMid, xMidYMid, xMaxYMid, xMinYMax, xMidYMax or xMaxYMax, \
+                          optionally followed by meet or slice";
+            let mut words = value.split_ascii_whitespace().peekable();
+            // `defer` applies to images only.
+            if words.peek() == Some(&"defer") {
+                words.next();
+            }
+            let frac = |s: &str| match s {
+                "Min" => Some(0.0),
+                "Mid" => Some(0.5),
+                "Max" => Some(1.0),
+                _ => None,
+            };
+            let align = match words.next() {
+                Some("none") => None,
+                Some(a)
+                    if a.len() == 8
+                        && a.is_char_boundary(4)
+                        && a.starts_with('x')
+                        && a[4..].starts_with('Y') =>
+                {
+                    match (frac(&a[1..4]), frac(&a[5..])) {
+                        (Some(fx), Some(fy)) => Some([fx, fy]),
+                        _ => return Err(bad("preserveAspectRatio", value, reason)),
+                    }
+                }
+                _ => return Err(bad("preserveAspectRatio", value, reason)),
+            };
+            let slice = match words.next() {
+                None | Some("meet") => false,
+                Some("slice") => true,
+                Some(_) => return Err(bad("preserveAspectRatio", value, reason)),
+            };
+            if words.next().is_some() {
+                return Err(bad("preserveAspectRatio", value, reason));
+            }
+            (align, slice)
+        }
+    };
+    Ok(RootSize {
+        width,
+        height,
+        view_box,
+        align,
+        slice,
+    })
+}
+
+/// The document's unit and the map from its user units (the root's coordinate system, inside
+/// the viewBox) to that unit with y turned upwards. `font` is the width and height in CSS
+/// pixels of a root `width` or `height` in `em` or `ex` (usvg resolves them); `fallback_height`
+/// the height the y axis is turned about when the document sets none (usvg's canvas height).
+fn user_map(size: &RootSize, font: [Option<f64>; 2], fallback_height: f64) -> (Units, Affine) {
+    let resolve = |e: Extent, font: Option<f64>| match e {
+        Extent::Px(px, _) => Some(px),
+        Extent::Font => font,
+        Extent::Auto => None,
+    };
+    let (w, h) = (resolve(size.width, font[0]), resolve(size.height, font[1]));
+    let (units, px_per_unit) = [size.width, size.height]
+        .into_iter()
+        .find_map(|e| match e {
+            Extent::Px(_, u) => u,
+            _ => None,
+        })
+        .unwrap_or((Units::SvgPixels, 1.0));
+    // The viewport's height and the map from user units to its pixels (y down): [sx, sy, tx, ty].
+    let (viewport_height, [sx, sy, tx, ty]) = match size.view_box {
+        // No viewBox: a user unit is a CSS pixel, the origin the viewport's top left corner.
+        None => (h, [1.0, 1.0, 0.0, 0.0]),
+        Some([vx, vy, vw, vh]) => {
+            // A missing size follows from the other and the viewBox's aspect ratio (the
+            // intrinsic size of the drawing as a replaced element: SVG 2 §8.2, CSS 2 §10.3.2);
+            // with neither, the viewport is the viewBox itself, one user unit a CSS pixel.
+            let (w, h) = match (w, h) {
+                (Some(w), Some(h)) => (w, h),
+                (Some(w), None) => (w, w * vh / vw),
+                (None, Some(h)) => (h * vw / vh, h),
+                (None, None) => (vw, vh),
+            };
+            let (sx, sy) = (w / vw, h / vh);
+            let (sx, sy) = match size.align {
+                None => (sx, sy),
+                Some(_) if size.slice => (sx.max(sy), sx.max(sy)),
+                Some(_) => (sx.min(sy), sx.min(sy)),
+            };
+            let [fx, fy] = size.align.unwrap_or([0.0, 0.0]);
+            let tx = -vx * sx + fx * (w - vw * sx);
+            let ty = -vy * sy + fy * (h - vh * sy);
+            (Some(h), [sx, sy, tx, ty])
+        }
+    };
+    let k = 1.0 / px_per_unit;
+    let height = viewport_height.unwrap_or(fallback_height);
+    (
+        units,
+        Affine([k * sx, 0.0, 0.0, -k * sy, k * tx, k * (height - ty)]),
+    )
+}
+
+/// The root's viewBox as usvg reads it (`parse_viewbox`: what svgtypes parses, in single
+/// precision, if not empty).
+fn usvg_view_box(root: &usvg::roxmltree::Node) -> Option<usvg::NonZeroRect> {
+    svg_attribute(root, "viewBox")
+        .and_then(|v| v.parse::<svgtypes::ViewBox>().ok())
+        .and_then(|v| usvg::NonZeroRect::from_xywh(v.x as f32, v.y as f32, v.w as f32, v.h as f32))
+}
+
+/// The transform usvg puts on the whole document, from the root's viewBox (as usvg reads it) to
+/// its canvas of `canvas` pixels, exactly as usvg computes it (`ViewBox::to_transform`, single
+/// precision): `[sx, sy, tx, ty]`.
+fn usvg_root_transform(root: &usvg::roxmltree::Node, canvas: usvg::Size) -> [f32; 4] {
+    let Some(vr) = usvg_view_box(root) else {
+        // usvg's view box is then the canvas itself.
+        return [1.0, 1.0, 0.0, 0.0];
+    };
+    let aspect: svgtypes::AspectRatio = svg_attribute(root, "preserveAspectRatio")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_default();
+    let sx = canvas.width() / vr.width();
+    let sy = canvas.height() / vr.height();
+    let (sx, sy) = if aspect.align == svgtypes::Align::None {
+        (sx, sy)
+    } else {
+        let s = if aspect.slice { sx.max(sy) } else { sx.min(sy) };
+        (s, s)
+    };
+    let x = -vr.x() * sx;
+    let y = -vr.y() * sy;
+    let w = canvas.width() - vr.width() * sx;
+    let h = canvas.height() - vr.height() * sy;
+    use svgtypes::Align as A;
+    let (tx, ty) = match aspect.align {
+        A::None | A::XMinYMin => (x, y),
+        A::XMidYMin => (x + w / 2.0, y),
+        A::XMaxYMin => (x + w, y),
+        A::XMinYMid => (x, y + h / 2.0),
+        A::XMidYMid => (x + w / 2.0, y + h / 2.0),
+        A::XMaxYMid => (x + w, y + h / 2.0),
+        A::XMinYMax => (x, y + h),
+        A::XMidYMax => (x + w / 2.0, y + h),
+        A::XMaxYMax => (x + w, y + h),
+    };
+    [sx, sy, tx, ty]
+}
+
+/// The map from usvg's canvas (where its paths' `abs_transform` lands) to the document's unit,
+/// y turned upwards: usvg's root transform undone, then [`user_map`]; and the unit.
+fn canvas_map(
+    root: &usvg::roxmltree::Node,
+    size: &RootSize,
+    canvas: usvg::Size,
+) -> Result<(Units, Affine), ImportError> {
+    // usvg's canvas is the root's own size when usvg did not fall back to the bounding box
+    // (it does when a size is a percentage or missing and there is no viewBox): only then is
+    // it the value of an `em` or `ex` size.
+    let usvg_view_box = usvg_view_box(root).is_some();
+    let percent = |a: &str| {
+        svg_attribute(root, a)
+            .and_then(|v| v.parse::<svgtypes::Length>().ok())
+            .is_none_or(|l| l.unit == svgtypes::LengthUnit::Percent)
+    };
+    let canvas_is_size = usvg_view_box || !(percent("width") || percent("height"));
+    let font = [
+        (canvas_is_size && size.width == Extent::Font).then(|| f64::from(canvas.width())),
+        (canvas_is_size && size.height == Extent::Font).then(|| f64::from(canvas.height())),
+    ];
+    let (units, user) = user_map(size, font, f64::from(canvas.height()));
+    let [sx, sy, tx, ty] = usvg_root_transform(root, canvas).map(f64::from);
+    let undo = Affine([1.0 / sx, 0.0, 0.0, 1.0 / sy, -tx / sx, -ty / sy]);
+    let map = user.then_after(undo);
+    let [a, _, _, d, e, f] = map.0;
+    if !([a, d, e, f].iter().all(|v| v.is_finite()) && a != 0.0 && d != 0.0) {
+        let (attribute, value) = ["viewBox", "width", "height"]
+            .into_iter()
+            .find_map(|a| svg_attribute(root, a).map(|v| (a, v)))
+            .unwrap_or(("width", ""));
+        return Err(ImportError::SvgSize {
+            attribute,
+            value: value.to_string(),
+            reason: "the scale from user units to the drawing's unit is beyond single \
+                     precision, in which usvg computes"
+                .to_string(),
+        });
+    }
+    Ok((units, map))
 }
 
 fn group_ids(g: &usvg::Group, out: &mut Vec<String>) {
@@ -436,14 +811,34 @@ fn visit(node: &Node, flip: Affine, c: &mut Collected) {
         }
         Node::Path(p) => {
             let t = p.abs_transform();
-            let map = flip.then_after(Affine([
+            let abs = Affine([
                 f64::from(t.sx),
                 f64::from(t.kx),
                 f64::from(t.ky),
                 f64::from(t.sy),
                 f64::from(t.tx),
                 f64::from(t.ty),
-            ]));
+            ]);
+            let map = flip.then_after(abs);
+            // usvg's canvas coordinates are single precision: their rounding, carried to the
+            // document's unit, is a floor of the gap tolerance too (the canvas may be larger
+            // than the outline's coordinates: usvg centres a viewBox in a canvas of its own
+            // size, which this reader undoes).
+            let b = p.data().bounds();
+            let canvas = [
+                [b.left(), b.top()],
+                [b.right(), b.top()],
+                [b.left(), b.bottom()],
+                [b.right(), b.bottom()],
+            ]
+            .into_iter()
+            .map(|[x, y]| abs.apply([f64::from(x), f64::from(y)]))
+            .fold(0.0f64, |m, q| m.max(q[0].abs()).max(q[1].abs()));
+            let [a, b, c2, d, _, _] = flip.0;
+            let gain = (a.abs() + b.abs()).max(c2.abs() + d.abs());
+            c.gap_floor = c
+                .gap_floor
+                .max(16.0 * f64::from(f32::EPSILON) * gain * canvas);
             let before = c.pieces.len();
             path(p.data(), map, c);
             if c.pieces.len() > before {
@@ -506,4 +901,236 @@ fn has_text(doc: &usvg::roxmltree::Document, id: &str) -> bool {
     doc.descendants()
         .find(|n| n.attribute("id") == Some(id))
         .is_some_and(|n| n.descendants().any(|d| d.has_tag_name("text")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc(root_attributes: &str) -> String {
+        format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" {root_attributes}>\
+             <rect x=\"10\" y=\"10\" width=\"50\" height=\"20\"/></svg>"
+        )
+    }
+
+    #[test]
+    fn numbers_and_units_split_as_svg_writes_them() {
+        assert_eq!(split_number("100mm"), Some((100.0, "mm")));
+        assert_eq!(split_number("-1.5e2px"), Some((-150.0, "px")));
+        assert_eq!(split_number(".5in"), Some((0.5, "in")));
+        assert_eq!(split_number("2.em"), Some((2.0, "em")));
+        // `e` followed by a unit letter is the unit, not an exponent.
+        assert_eq!(split_number("1em"), Some((1.0, "em")));
+        assert_eq!(split_number("1ex"), Some((1.0, "ex")));
+        assert_eq!(split_number("1e"), Some((1.0, "e")));
+        assert_eq!(split_number("12 mm"), Some((12.0, " mm")));
+        assert_eq!(split_number("mm"), None);
+        assert_eq!(split_number("."), None);
+        assert_eq!(split_number("+"), None);
+        assert_eq!(split_number(""), None);
+    }
+
+    #[test]
+    fn root_lengths_in_each_unit_and_the_refused_ones() {
+        let px = |v: &str| match extent("width", Some(v)).unwrap() {
+            Extent::Px(px, u) => (px, u.map(|(u, _)| u.name())),
+            e => panic!("{v}: {e:?}"),
+        };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
+        let (p, u) = px("25.4mm");
+        assert!(close(p, 96.0) && u == Some("millimeters"), "{p} {u:?}");
+        let (p, u) = px("101.6Q");
+        assert!(close(p, 96.0) && u == Some("millimeters"), "{p} {u:?}");
+        let (p, u) = px("2.54cm");
+        assert!(close(p, 96.0) && u == Some("centimeters"), "{p} {u:?}");
+        assert_eq!(px("1in"), (96.0, Some("inches")));
+        assert_eq!(px("72pt"), (96.0, Some("points")));
+        assert_eq!(px("6pc"), (96.0, Some("picas")));
+        assert_eq!(px("96px"), (96.0, None));
+        assert_eq!(px(" 96 "), (96.0, None));
+        assert_eq!(extent("width", None), Ok(Extent::Auto));
+        assert_eq!(extent("width", Some("50%")), Ok(Extent::Auto));
+        assert_eq!(extent("width", Some("3em")), Ok(Extent::Font));
+        assert_eq!(extent("width", Some("3ex")), Ok(Extent::Font));
+        for (bad, says) in [
+            ("100furlong", "\"furlong\" is not a unit"),
+            ("12 mm", "\" mm\" is not a unit"),
+            ("100MM", "\"MM\" is not a unit"),
+            ("mm", "not a length"),
+            ("", "not a length"),
+            ("-5mm", "must be > 0"),
+            ("0", "must be > 0"),
+            ("1e400mm", "not finite"),
+            ("1e39in", "single precision"),
+            ("1e-50mm", "single precision"),
+        ] {
+            let e = extent("height", Some(bad)).unwrap_err();
+            let m = e.to_string();
+            assert!(
+                matches!(&e, ImportError::SvgSize { attribute: "height", value, .. } if value == bad)
+                    && m.contains(says)
+                    && m.contains(&format!("height={bad:?}")),
+                "{bad}: {m}"
+            );
+            // The accepted units are named.
+            if says.contains("unit") || says.contains("length") {
+                assert!(m.contains("mm, cm, Q, in, pt, pc or px"), "{m}");
+            }
+        }
+    }
+
+    #[test]
+    fn view_boxes_and_alignments_are_read_and_garbage_is_refused() {
+        let size = |a: &str| {
+            let text = doc(a);
+            let d = usvg::roxmltree::Document::parse(&text).unwrap();
+            root_size(&d.root_element())
+        };
+        let s = size("viewBox=\" -1,2 3e1\t40 \" preserveAspectRatio=\"defer xMaxYMin slice\"")
+            .unwrap();
+        assert_eq!(s.view_box, Some([-1.0, 2.0, 30.0, 40.0]));
+        assert_eq!((s.align, s.slice), (Some([1.0, 0.0]), true));
+        let s = size("preserveAspectRatio=\"none\"").unwrap();
+        assert_eq!((s.view_box, s.align, s.slice), (None, None, false));
+        let s = size("").unwrap();
+        assert_eq!((s.align, s.slice), (Some([0.5, 0.5]), false));
+        for bad in [
+            "viewBox=\"0 0 100\"",
+            "viewBox=\"0 0 100 50 7\"",
+            "viewBox=\"0 0 !00 50\"",
+            "viewBox=\"0 0 -100 50\"",
+            "viewBox=\"0 0 100 0\"",
+            "viewBox=\"\"",
+            "viewBox=\"0 0 1e39 50\"",
+            "preserveAspectRatio=\"xMidYMid stretch\"",
+            "preserveAspectRatio=\"xmidymid\"",
+            "preserveAspectRatio=\"xMidYMid meet meet\"",
+            "preserveAspectRatio=\"\"",
+            // Eight bytes, not eight ASCII letters: refused, not sliced inside a character.
+            "preserveAspectRatio=\"x\u{e9}nYMid\"",
+            "preserveAspectRatio=\"xMi\u{e9}Mid\"",
+        ] {
+            let e = size(bad).unwrap_err();
+            assert!(matches!(e, ImportError::SvgSize { .. }), "{bad}: {e}");
+        }
+    }
+
+    /// Every combination of root attributes, good and bad: never a panic. The ordinary ones
+    /// (the first seven sizes, the first two viewBoxes, the first four alignments) read, with
+    /// finite coordinates and the rect's 5 : 2 shape unless `preserveAspectRatio="none"`
+    /// stretches it; garbage is refused with [`ImportError::SvgSize`]; absurd sizes (10³⁰
+    /// user units) may also give no closed shape.
+    #[test]
+    fn every_combination_of_root_sizes_reads_or_is_refused() {
+        let sizes = [
+            None,
+            Some("100mm"),
+            Some("2in"),
+            Some("300"),
+            Some("50%"),
+            Some("3em"),
+            Some("7Q"),
+            Some("1e30pc"),
+            Some("1e-30mm"),
+            Some("0"),
+            Some("100furlong"),
+        ];
+        let boxes = [
+            None,
+            Some("0 0 100 50"),
+            Some("-1e6 3 0.001 1e3"),
+            Some("0 0 1e-30 1e30"),
+            Some("0,0,0,0"),
+            Some("x"),
+        ];
+        let aspects = [
+            None,
+            Some("xMaxYMin slice"),
+            Some("none"),
+            Some("xMinYMax meet"),
+            Some("bogus"),
+        ];
+        let attr =
+            |name: &str, v: Option<&str>| v.map_or(String::new(), |v| format!(" {name}=\"{v}\""));
+        let ordinary = |i: usize, j: usize, k: usize, l: usize| i < 7 && j < 7 && k < 2 && l < 4;
+        for (i, w) in sizes.into_iter().enumerate() {
+            for (j, h) in sizes.into_iter().enumerate() {
+                for (k, vb) in boxes.into_iter().enumerate() {
+                    for (l, par) in aspects.into_iter().enumerate() {
+                        let root = format!(
+                            "{}{}{}{}",
+                            attr("width", w),
+                            attr("height", h),
+                            attr("viewBox", vb),
+                            attr("preserveAspectRatio", par)
+                        );
+                        match read(&doc(&root), &ImportOptions::default()) {
+                            Ok(o) => {
+                                let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+                                for p in &o.vertices {
+                                    assert!(p[0].is_finite() && p[1].is_finite(), "{root}");
+                                    for k in 0..2 {
+                                        lo[k] = lo[k].min(p[k]);
+                                        hi[k] = hi[k].max(p[k]);
+                                    }
+                                }
+                                let ratio = (hi[0] - lo[0]) / (hi[1] - lo[1]);
+                                if par != Some("none") {
+                                    assert!((ratio - 2.5).abs() < 1e-4, "{root}: {ratio}");
+                                }
+                            }
+                            Err(e) if ordinary(i, j, k, l) => panic!("{root}: {e}"),
+                            Err(ImportError::SvgSize { .. } | ImportError::NoGeometry { .. }) => {}
+                            Err(e) => panic!("{root}: {e}"),
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The transform undone is the one usvg applied: for every kind of root, the rect's
+    /// `abs_transform` (its path is in its own coordinates, under the root alone) is
+    /// `usvg_root_transform`, to the bit.
+    #[test]
+    fn the_root_transform_is_usvgs_own() {
+        let roots = [
+            "",
+            "width=\"100\" height=\"50\"",
+            "viewBox=\"0 0 100 50\"",
+            "width=\"200mm\" viewBox=\"0 0 100 50\"",
+            "height=\"50mm\" viewBox=\"0 0 100 50\"",
+            "width=\"200mm\" height=\"50mm\" viewBox=\"-3 7 100 50\"",
+            "width=\"200mm\" height=\"50mm\" viewBox=\"0 0 100 50\" preserveAspectRatio=\"none\"",
+            "width=\"7in\" height=\"50mm\" viewBox=\"0.1 0 100.3 50\" preserveAspectRatio=\"xMaxYMax slice\"",
+            "width=\"7in\" height=\"50mm\" viewBox=\"0 0 100 50\" preserveAspectRatio=\"xMinYMid\"",
+            "width=\"30%\" height=\"2em\" viewBox=\"5 5 100 50\" preserveAspectRatio=\"xMidYMax meet\"",
+            "width=\"100Q\" viewBox=\"0 0 100 50\"",
+        ];
+        for r in roots {
+            let text = doc(r);
+            let d = usvg::roxmltree::Document::parse(&text).unwrap();
+            let tree = Tree::from_xmltree(&d, &usvg::Options::default()).unwrap();
+            let mut paths = Vec::new();
+            fn collect(g: &usvg::Group, out: &mut Vec<usvg::Transform>) {
+                for n in g.children() {
+                    match n {
+                        Node::Group(g) => collect(g, out),
+                        Node::Path(p) => out.push(p.abs_transform()),
+                        _ => {}
+                    }
+                }
+            }
+            collect(tree.root(), &mut paths);
+            let t = paths[0];
+            assert_eq!(t.kx, 0.0, "{r}");
+            assert_eq!(t.ky, 0.0, "{r}");
+            assert_eq!(
+                usvg_root_transform(&d.root_element(), tree.size()),
+                [t.sx, t.sy, t.tx, t.ty],
+                "{r}"
+            );
+        }
+    }
 }

@@ -862,8 +862,8 @@ fn regression_svg_with_a_doctype_keeps_its_millimetres_its_text_and_its_arc_budg
     assert!(matches!(e, ImportError::TooManyPoints { .. }), "{e:?}");
 }
 
-/// The plate of `plate_svg` in another document: root `width`/`height`, an optional viewBox,
-/// and a transform on the drawing's group.
+/// The plate of `plate_svg` in another document: root `width`/`height` (an empty one left
+/// out), an optional viewBox, and a transform on the drawing's group.
 fn plate_in(width: &str, height: &str, view_box: Option<&str>, transform: &str) -> String {
     let body = drawings::plate_svg();
     let start = body.find("<g id=\"cut\"").unwrap();
@@ -871,9 +871,18 @@ fn plate_in(width: &str, height: &str, view_box: Option<&str>, transform: &str) 
     let vb = view_box
         .map(|v| format!(" viewBox=\"{v}\""))
         .unwrap_or_default();
+    let attr = |name: &str, v: &str| {
+        if v.is_empty() {
+            String::new()
+        } else {
+            format!(" {name}=\"{v}\"")
+        }
+    };
     format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\"{vb}>\n\
+        "<svg xmlns=\"http://www.w3.org/2000/svg\"{}{}{vb}>\n\
          <g transform=\"{transform}\">{}</g>\n</svg>",
+        attr("width", width),
+        attr("height", height),
         &body[start..end]
     )
 }
@@ -1003,6 +1012,41 @@ fn svg_physical_units_are_converted_and_reported_and_q_is_the_same_in_every_unit
             "px",
             1.0,
         ),
+        // One size alone (issue 20): the other follows from the viewBox's aspect ratio, so
+        // 280 mm wide is 200 mm tall, a user unit 2 mm; 50 mm tall is 70 mm wide, 0.5 mm; 5 cm
+        // tall, 0.05 cm; 280 px wide, 2 px. Q is the same, the contacts scale.
+        (
+            "280mm".into(),
+            String::new(),
+            Some("0 0 140 100"),
+            String::new(),
+            "millimeters",
+            2.0,
+        ),
+        (
+            String::new(),
+            "50mm".into(),
+            Some("0 0 140 100"),
+            String::new(),
+            "millimeters",
+            0.5,
+        ),
+        (
+            "100%".into(),
+            "5cm".into(),
+            Some("0 0 140 100"),
+            String::new(),
+            "centimeters",
+            0.05,
+        ),
+        (
+            "280".into(),
+            String::new(),
+            Some("0 0 140 100"),
+            String::new(),
+            "px",
+            2.0,
+        ),
     ];
     let reference = isvg::read(&drawings::plate_svg(), &ImportOptions::default()).unwrap();
     let (q0, c0) = plate_q(&reference, 1.0);
@@ -1052,6 +1096,433 @@ fn millimetre_and_inch_svgs_give_the_same_q() {
     // usvg works in single precision: the shapes agree to its accuracy.
     let ratio = pm.radius_of_gyration() / pi.radius_of_gyration();
     assert!((ratio - 25.4).abs() < 1e-4 * 25.4, "{ratio}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The drawing's size (issue 20, part 2): every width / height / viewBox / preserveAspectRatio
+// combination against sizes computed by hand.
+
+/// One 50 × 20 rect at user (10, 10), under a root `<svg>` with these attributes.
+fn rect_in(root: &str) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" {root}>\
+         <rect x=\"10\" y=\"10\" width=\"50\" height=\"20\"/></svg>"
+    )
+}
+
+/// `[x_min, x_max, y_min, y_max]` of the vertices.
+fn bbox(v: &[[f64; 2]]) -> [f64; 4] {
+    v.iter().fold(
+        [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, p| {
+            [
+                b[0].min(p[0]),
+                b[1].max(p[0]),
+                b[2].min(p[1]),
+                b[3].max(p[1]),
+            ]
+        },
+    )
+}
+
+/// The outline has this unit, bounding box and area (to usvg's single precision).
+fn assert_rect(what: &str, v: &[[f64; 2]], units: &str, got_units: &str, want: [f64; 4], a: f64) {
+    assert_eq!(got_units, units, "{what}");
+    assert_eq!(v.len(), 4, "{what}: {v:?}");
+    let b = bbox(v);
+    let size = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for k in 0..4 {
+        assert!(
+            (b[k] - want[k]).abs() <= 1e-6 * size,
+            "{what}: box {b:?}, want {want:?}"
+        );
+    }
+    assert!(
+        (area(v) - a).abs() <= 1e-6 * a,
+        "{what}: area {}, want {a}",
+        area(v)
+    );
+}
+
+/// The root's size, by hand. The rect spans user x 10…60, y 10…30. With a viewBox the viewport
+/// is `W × H` (a missing or percentage size follows from the other and the viewBox's aspect
+/// ratio; with neither, the viewport is the viewBox); `sx = W / vb_w`, `sy = H / vb_h`, made
+/// one `s` (the smaller for meet, the larger for slice) unless `none`; the viewBox is placed
+/// at `tx = −vb_x·sx + fx·(W − vb_w·sx)` (fx = 0, ½, 1 for xMin, xMid, xMax; likewise ty);
+/// then `x' = tx + sx·x`, `y' = H − (ty + sy·y)` (y upwards), in the unit of `width` (else
+/// `height`). Without a viewBox a user unit is a CSS pixel (`k = 25.4 / 96` mm).
+#[test]
+fn svg_sizes_follow_the_svg_rules_for_every_width_height_viewbox_and_alignment() {
+    let k = 25.4 / 96.0;
+    let vb = "viewBox=\"0 0 100 50\"";
+    // (root attributes, unit, [x_min, x_max, y_min, y_max], area)
+    let cases: Vec<(String, &str, [f64; 4], f64)> = vec![
+        // Height alone: W = 50 mm × 100/50 = 100 mm, s = 1 mm: x 10…60, y' = 50 − y: 20…40.
+        (
+            format!("height=\"50mm\" {vb}"),
+            "millimeters",
+            [10.0, 60.0, 20.0, 40.0],
+            1000.0,
+        ),
+        // Width alone: H = 200 mm × 50/100 = 100 mm, s = 2 mm: x 20…120, y' = 100 − 2y.
+        (
+            format!("width=\"200mm\" {vb}"),
+            "millimeters",
+            [20.0, 120.0, 40.0, 80.0],
+            4000.0,
+        ),
+        // A percentage is no size of its own: as if absent.
+        (
+            format!("width=\"200mm\" height=\"100%\" {vb}"),
+            "millimeters",
+            [20.0, 120.0, 40.0, 80.0],
+            4000.0,
+        ),
+        (
+            format!("width=\"50%\" height=\"50mm\" {vb}"),
+            "millimeters",
+            [10.0, 60.0, 20.0, 40.0],
+            1000.0,
+        ),
+        // 'none' with one size: the viewport has the viewBox's shape, the scale is uniform.
+        (
+            format!("width=\"200mm\" {vb} preserveAspectRatio=\"none\""),
+            "millimeters",
+            [20.0, 120.0, 40.0, 80.0],
+            4000.0,
+        ),
+        // Both, the viewBox's shape: s = 1 mm.
+        (
+            format!("width=\"100mm\" height=\"50mm\" {vb}"),
+            "millimeters",
+            [10.0, 60.0, 20.0, 40.0],
+            1000.0,
+        ),
+        // 200 × 50 mm, meet (default xMidYMid): s = min(2, 1) = 1, tx = ½(200 − 100) = 50.
+        (
+            format!("width=\"200mm\" height=\"50mm\" {vb}"),
+            "millimeters",
+            [60.0, 110.0, 20.0, 40.0],
+            1000.0,
+        ),
+        (
+            format!("width=\"200mm\" height=\"50mm\" {vb} preserveAspectRatio=\"xMinYMin\""),
+            "millimeters",
+            [10.0, 60.0, 20.0, 40.0],
+            1000.0,
+        ),
+        (
+            format!("width=\"200mm\" height=\"50mm\" {vb} preserveAspectRatio=\"xMaxYMax meet\""),
+            "millimeters",
+            [110.0, 160.0, 20.0, 40.0],
+            1000.0,
+        ),
+        // slice: s = max(2, 1) = 2, ty = ½(50 − 100) = −25: y' = 50 − (−25 + 2y) = 75 − 2y.
+        (
+            format!("width=\"200mm\" height=\"50mm\" {vb} preserveAspectRatio=\"xMidYMid slice\""),
+            "millimeters",
+            [20.0, 120.0, 15.0, 55.0],
+            4000.0,
+        ),
+        // xMinYMin slice: ty = 0: y' = 50 − 2y: −10…30.
+        (
+            format!("width=\"200mm\" height=\"50mm\" {vb} preserveAspectRatio=\"xMinYMin slice\""),
+            "millimeters",
+            [20.0, 120.0, -10.0, 30.0],
+            4000.0,
+        ),
+        // none: sx = 2, sy = 1, each axis by itself: x 20…120, y' = 50 − y; 100 × 20.
+        (
+            format!("width=\"200mm\" height=\"50mm\" {vb} preserveAspectRatio=\"none\""),
+            "millimeters",
+            [20.0, 120.0, 20.0, 40.0],
+            2000.0,
+        ),
+        // 100 × 100 mm: sx = 1, sy = 2. meet: s = 1, ty = ½(100 − 50) = 25: y' = 75 − y.
+        (
+            format!("width=\"100mm\" height=\"100mm\" {vb}"),
+            "millimeters",
+            [10.0, 60.0, 45.0, 65.0],
+            1000.0,
+        ),
+        (
+            format!("width=\"100mm\" height=\"100mm\" {vb} preserveAspectRatio=\"xMidYMin\""),
+            "millimeters",
+            [10.0, 60.0, 70.0, 90.0],
+            1000.0,
+        ),
+        (
+            format!("width=\"100mm\" height=\"100mm\" {vb} preserveAspectRatio=\"defer xMidYMax\""),
+            "millimeters",
+            [10.0, 60.0, 20.0, 40.0],
+            1000.0,
+        ),
+        // slice: s = 2, tx = ½(100 − 200) = −50: x' = 2x − 50: −30…70, y' = 100 − 2y: 40…80.
+        (
+            format!("width=\"100mm\" height=\"100mm\" {vb} preserveAspectRatio=\"xMidYMid slice\""),
+            "millimeters",
+            [-30.0, 70.0, 40.0, 80.0],
+            4000.0,
+        ),
+        // none: x' = x, y' = 100 − 2y: 50 × 40.
+        (
+            format!("width=\"100mm\" height=\"100mm\" {vb} preserveAspectRatio=\"none\""),
+            "millimeters",
+            [10.0, 60.0, 40.0, 80.0],
+            2000.0,
+        ),
+        // A viewBox away from the origin: tx = 50, ty = 25: x' = x + 50, y' = 50 − (y + 25).
+        (
+            "width=\"100mm\" height=\"50mm\" viewBox=\"-50 -25 100 50\"".into(),
+            "millimeters",
+            [60.0, 110.0, -5.0, 15.0],
+            1000.0,
+        ),
+        // Mixed units, reported in the width's: 254 mm × 5 in = 127 mm, s = 2.54 mm:
+        // x 25.4…152.4, y' = 127 − 2.54y: 50.8…101.6.
+        (
+            format!("width=\"254mm\" height=\"5in\" {vb}"),
+            "millimeters",
+            [25.4, 152.4, 50.8, 101.6],
+            127.0 * 50.8,
+        ),
+        // 10 in × 127 mm = 5 in: s = 0.1 in: x 1…6, y' = 5 − 0.1y: 2…4.
+        (
+            format!("width=\"10in\" height=\"127mm\" {vb}"),
+            "inches",
+            [1.0, 6.0, 2.0, 4.0],
+            10.0,
+        ),
+        // A width in px and a height in mm: reported in mm. W = 200 px = 200k mm, H = 50 mm;
+        // s = min(2k, 1) = 2k mm, ty = ½(50 − 50·2k) = 25 − 50k: y' = 25 + 50k − 2ky.
+        (
+            format!("width=\"200px\" height=\"50mm\" {vb}"),
+            "millimeters",
+            [20.0 * k, 120.0 * k, 25.0 - 10.0 * k, 25.0 + 30.0 * k],
+            4000.0 * k * k,
+        ),
+        // Each physical unit: 800 Q = 200 mm; 5 cm tall → 10 cm wide, s = 0.1 cm; 72 pt wide →
+        // s = 0.72 pt, H = 36 pt; 10 pc wide → s = 0.1 pc, H = 5 pc.
+        (
+            format!("width=\"800Q\" {vb}"),
+            "millimeters",
+            [20.0, 120.0, 40.0, 80.0],
+            4000.0,
+        ),
+        (
+            format!("height=\"5cm\" {vb}"),
+            "centimeters",
+            [1.0, 6.0, 2.0, 4.0],
+            10.0,
+        ),
+        (
+            format!("width=\"72pt\" {vb}"),
+            "points",
+            [7.2, 43.2, 14.4, 28.8],
+            36.0 * 14.4,
+        ),
+        (
+            format!("width=\"10pc\" {vb}"),
+            "picas",
+            [1.0, 6.0, 2.0, 4.0],
+            10.0,
+        ),
+        // No physical unit: CSS pixels by the same rules. 200 px wide → s = 2 px, H = 100.
+        (
+            format!("width=\"200\" {vb}"),
+            "px",
+            [20.0, 120.0, 40.0, 80.0],
+            4000.0,
+        ),
+        (
+            format!("width=\"200px\" {vb}"),
+            "px",
+            [20.0, 120.0, 40.0, 80.0],
+            4000.0,
+        ),
+        // 10 em at usvg's font size of 12 px = 120 px: s = 1.2, H = 60: y' = 60 − 1.2y.
+        (
+            format!("width=\"10em\" {vb}"),
+            "px",
+            [12.0, 72.0, 24.0, 48.0],
+            1440.0,
+        ),
+        // The root's own font size: 10 em = 200 px, s = 2 px.
+        (
+            format!("width=\"10em\" font-size=\"20\" {vb}"),
+            "px",
+            [20.0, 120.0, 40.0, 80.0],
+            4000.0,
+        ),
+        // Neither size: the viewport is the viewBox, a user unit one pixel.
+        (vb.to_string(), "px", [10.0, 60.0, 20.0, 40.0], 1000.0),
+        (
+            format!("width=\"100%\" height=\"50%\" {vb}"),
+            "px",
+            [10.0, 60.0, 20.0, 40.0],
+            1000.0,
+        ),
+        // No viewBox: a user unit is a CSS pixel, k mm; y' = H − k·y.
+        (
+            "width=\"100mm\" height=\"50mm\"".into(),
+            "millimeters",
+            [10.0 * k, 60.0 * k, 50.0 - 30.0 * k, 50.0 - 10.0 * k],
+            1000.0 * k * k,
+        ),
+        (
+            "width=\"100mm\" height=\"2in\"".into(),
+            "millimeters",
+            [10.0 * k, 60.0 * k, 50.8 - 30.0 * k, 50.8 - 10.0 * k],
+            1000.0 * k * k,
+        ),
+        // No height and no viewBox: no viewport height; y is turned about usvg's canvas, the
+        // drawing's bounding box (bottom at y = 30): y' = k(30 − y).
+        (
+            "width=\"100mm\"".into(),
+            "millimeters",
+            [10.0 * k, 60.0 * k, 0.0, 20.0 * k],
+            1000.0 * k * k,
+        ),
+        (
+            "width=\"100\" height=\"50\"".into(),
+            "px",
+            [10.0, 60.0, 20.0, 40.0],
+            1000.0,
+        ),
+        (String::new(), "px", [10.0, 60.0, 0.0, 20.0], 1000.0),
+    ];
+    for (root, units, want, a) in &cases {
+        let o = isvg::read(&rect_in(root), &ImportOptions::default())
+            .unwrap_or_else(|e| panic!("{root}: {e}"));
+        assert_rect(root, &o.vertices, units, o.units.name(), *want, *a);
+        assert_eq!(o.units.is_physical(), *units != "px", "{root}");
+    }
+}
+
+/// Issue 20: `<svg height="50mm" viewBox="0 0 100 50">` gave area 70.0043 mm² for a 50 × 20
+/// rect (usvg's canvas, the viewBox's 100 user units wide, read as pixels). The width follows
+/// from the viewBox's aspect ratio, 100 mm: 1 user unit = 1 mm, 1,000 mm², x 10…60 and
+/// (y' = 50 − y) y 20…40.
+#[test]
+fn regression_issue_20_svg_height_alone_sets_the_scale() {
+    let text = rect_in("height=\"50mm\" viewBox=\"0 0 100 50\"");
+    let o = isvg::read(&text, &ImportOptions::default()).unwrap();
+    let want = [10.0, 60.0, 20.0, 40.0];
+    assert_rect(
+        "library",
+        &o.vertices,
+        "millimeters",
+        o.units.name(),
+        want,
+        1000.0,
+    );
+    let (v, units) = outline_cli("height.svg", &text);
+    assert_rect("grasp4 outline", &v, "millimeters", &units, want, 1000.0);
+}
+
+/// Issue 20: `<svg width="200mm" viewBox="0 0 100 50">` gave the same 70.0043 mm² (and moved
+/// the rect), though the module's documentation gave this very case as handled. The height is
+/// 100 mm, 1 user unit = 2 mm: 100 × 40 mm = 4,000 mm², x 20…120, y' = 100 − 2y: 40…80.
+#[test]
+fn regression_issue_20_svg_width_alone_sets_the_scale() {
+    let text = rect_in("width=\"200mm\" viewBox=\"0 0 100 50\"");
+    let o = isvg::read(&text, &ImportOptions::default()).unwrap();
+    let want = [20.0, 120.0, 40.0, 80.0];
+    assert_rect(
+        "library",
+        &o.vertices,
+        "millimeters",
+        o.units.name(),
+        want,
+        4000.0,
+    );
+    let (v, units) = outline_cli("width.svg", &text);
+    assert_rect("grasp4 outline", &v, "millimeters", &units, want, 4000.0);
+}
+
+/// Issue 20: `width="100furlong"` was read as pixels. An unknown unit (or any size that cannot
+/// be read) is refused, naming the attribute, the value and the accepted units; the command
+/// line exits 2 naming the file.
+#[test]
+fn regression_issue_20_svg_unknown_unit_is_refused() {
+    for (root, attribute, value) in [
+        (
+            "width=\"100furlong\" viewBox=\"0 0 100 50\"",
+            "width",
+            "100furlong",
+        ),
+        ("width=\"12 mm\" viewBox=\"0 0 100 50\"", "width", "12 mm"),
+        ("height=\"5MM\"", "height", "5MM"),
+    ] {
+        let text = rect_in(root);
+        let e = isvg::read(&text, &ImportOptions::default()).unwrap_err();
+        assert!(
+            matches!(&e, ImportError::SvgSize { attribute: a, value: v, .. }
+                if *a == attribute && v == value),
+            "{root}: {e:?}"
+        );
+        let m = e.to_string();
+        assert!(
+            m.contains(&format!("{attribute}=\"{value}\""))
+                && m.contains("mm, cm, Q, in, pt, pc or px"),
+            "{m}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("furlong.svg");
+        std::fs::write(&file, &text).unwrap();
+        let out = grasp4().arg("outline").arg(&file).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("furlong.svg") && err.contains(&m), "{err}");
+    }
+    // Sizes that are not > 0 and viewBoxes or alignments that cannot be read: refused too.
+    for (root, attribute) in [
+        ("width=\"-5mm\"", "width"),
+        ("width=\"0\"", "width"),
+        ("viewBox=\"0 0 !00 50\"", "viewBox"),
+        ("viewBox=\"0 0 100\"", "viewBox"),
+        ("viewBox=\"0 0 -100 50\"", "viewBox"),
+        (
+            "viewBox=\"0 0 100 50\" preserveAspectRatio=\"stretch\"",
+            "preserveAspectRatio",
+        ),
+    ] {
+        let e = isvg::read(&rect_in(root), &ImportOptions::default()).unwrap_err();
+        assert!(
+            matches!(&e, ImportError::SvgSize { attribute: a, .. } if *a == attribute),
+            "{root}: {e:?}"
+        );
+    }
+}
+
+/// `grasp4 outline FILE` on `text`: the vertices of the problem file it prints and the unit
+/// its comment states.
+fn outline_cli(name: &str, text: &str) -> (Vec<[f64; 2]>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join(name);
+    std::fs::write(&file, text).unwrap();
+    let toml_text = stdout(grasp4().arg("outline").arg(&file));
+    let parsed: toml::Table = toml::from_str(&toml_text).unwrap();
+    let v = parsed["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let p = p.as_array().unwrap();
+            [p[0].as_float().unwrap(), p[1].as_float().unwrap()]
+        })
+        .collect();
+    let units = parsed["import"]["units"].as_str().unwrap().to_string();
+    assert!(
+        toml_text.contains(&format!("# Units: {units}")),
+        "{toml_text}"
+    );
+    (v, units)
 }
 
 // ---------------------------------------------------------------------------------------------
