@@ -69,7 +69,7 @@ fuzz_target!(|p: P| {
     assert_eq!(r.contacts.len(), 4);
     let poly = &problem.polygon;
     let eps = 1e-9 * size;
-    let c = problem.center;
+    let c = problem.center_point();
     let mut w = Vec::new();
     for k in &r.contacts {
         let (a, b) = poly.edge(k.edge);

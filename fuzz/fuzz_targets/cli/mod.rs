@@ -45,7 +45,7 @@ pub fn check_text(text: &str, format: InputFormat, first_line: usize) {
                 Kind::AnyEdge { edges, .. } => {
                     // Bounded: a fuzzed polygon has few edges (the input is ≤ 4 KiB).
                     for e in edges.iter().flatten().take(16) {
-                        check_fourth(&e.problem);
+                        check_fourth(e.wrench_problem());
                     }
                     if edges.len() <= 64 && edges.iter().any(Option::is_some) {
                         let _ = grasp4::solve_edges(edges);
