@@ -99,10 +99,10 @@ pub use geometry::polygon::Polygon;
 pub use interval::Interval;
 pub use method::any_edge::{AnyEdge, Ranked, Unranked, prepare_edges, solve_edges};
 pub use method::quality::{QualityReport, quality};
-pub use method::solver::{Grasp, NoForceClosure, Outcome, Solution, solve, solve_optimum};
+pub use method::solver::{
+    Grasp, NoForceClosure, Outcome, Solution, solve, solve_optimum, solve_pieces, solve_prepared,
+};
 pub use method::wrench::Wrench;
 pub use plot::{PlotInput, render};
-pub use problem::{
-    ContactSpec, FourthFinger, Lambda, PolygonProblem, Prepared, prepare, solve_prepared,
-};
+pub use problem::{ContactSpec, FourthFinger, Lambda, PolygonProblem, Prepared, prepare};
 pub use synth::{SynthOptions, SynthProblem, SynthResult, synthesize};

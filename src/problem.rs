@@ -10,7 +10,6 @@ use crate::error::{Error, ErrorKind};
 use crate::geometry::fingers::{Corners, FingerSize, separated_intervals};
 use crate::geometry::polygon::{Polygon, torque};
 use crate::interval::Interval;
-use crate::method::solver::{NoForceClosure, Outcome, Solution, solve};
 use crate::method::wrench::Wrench;
 
 /// The problem of §III in wrench space: three fixed wrenches, the direction of the fourth force
@@ -216,22 +215,16 @@ pub struct Prepared {
     pub center: [f64; 2],
     /// The torques of the fourth edge's points that are at least `separation` from every fixed
     /// contact, in increasing order: pieces of `problem.edge_range` (which is shrunk by the
-    /// margin only). Empty when the separation leaves no room; see [`solve_prepared`].
+    /// margin only). Empty when the separation leaves no room; see [`crate::solve_prepared`].
     pub pieces: Vec<Interval>,
 }
 
 impl Prepared {
-    /// The optimal fourth finger of the problem as posed: the best over the pieces of the
-    /// fourth edge that keep the margin from the corners *and* the separation from the fixed
-    /// contacts ([`solve_prepared`]; what `grasp4 solve` computes).
-    pub fn solve(&self) -> Solution {
-        solve_prepared(self)
-    }
-
     /// The wrench-space problem of §III: the three fixed wrenches, α4 and R_edge shrunk by the
     /// margin only. **The separation is not in it** (it cuts R_edge into
     /// [`Prepared::pieces`]): `solve(prepared.wrench_problem())` may put the fourth finger
-    /// closer than the separation to a fixed one; [`Prepared::solve`] does not.
+    /// closer than the separation to a fixed one; `Prepared::solve`
+    /// ([`crate::method::solver`]) does not.
     pub fn wrench_problem(&self) -> &FourthFinger {
         &self.problem
     }
@@ -445,54 +438,6 @@ pub fn prepare_with(p: &PolygonProblem, corners: &Corners) -> Result<Prepared, E
         center: center_abs,
         pieces,
     })
-}
-
-/// Solves a prepared polygon problem with the fingers' size: the optimum of Q over the pieces
-/// of the fourth edge that keep the margin from the corners and the separation from the fixed
-/// contacts ([`Prepared::pieces`]).
-///
-/// # Behaviour
-/// Q is maximised exactly on each piece by [`solve`] (the optimum over a sub-interval may be at
-/// its new end; [`solve`] evaluates the ends of the feasible interval among its candidates), and
-/// the best piece wins (the first on a tie). The returned [`Solution`] is that piece's: its
-/// `r_edge` is the piece. With one piece equal to `problem.edge_range` (no separation binds)
-/// this is exactly `solve(prepared.wrench_problem())`. When the separation leaves no room the solution
-/// is the edge's (margin only) with the outcome [`NoForceClosure::NoRoom`] and no candidates.
-pub fn solve_prepared(prepared: &Prepared) -> Solution {
-    solve_pieces(prepared, solve)
-}
-
-/// [`solve_prepared`] with a given solver ([`solve`] or [`crate::solve_optimum`]).
-pub fn solve_pieces(prepared: &Prepared, solver: fn(&FourthFinger) -> Solution) -> Solution {
-    let problem = &prepared.problem;
-    match prepared.pieces.as_slice() {
-        [] => {
-            let mut s = solver(problem);
-            s.outcome = Outcome::NoGrasp(NoForceClosure::NoRoom);
-            s.candidates.clear();
-            s.distances = None;
-            s.feasible = None;
-            s
-        }
-        [one] if *one == problem.edge_range => solver(problem),
-        pieces => {
-            let mut best: Option<Solution> = None;
-            for piece in pieces {
-                let s = solver(&FourthFinger {
-                    edge_range: *piece,
-                    ..*problem
-                });
-                let better = match &best {
-                    None => true,
-                    Some(b) => s.quality() > b.quality(),
-                };
-                if better {
-                    best = Some(s);
-                }
-            }
-            best.unwrap_or_else(|| solver(problem))
-        }
-    }
 }
 
 /// A wrench-mode problem (the paper's tables): validates and builds the [`FourthFinger`].

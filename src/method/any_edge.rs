@@ -7,8 +7,9 @@
 use crate::error::{Error, ErrorKind};
 use crate::geometry::fingers::Corners;
 use crate::math::EPS_QUALITY;
+use crate::method::solver::solve_prepared;
 use crate::method::solver::{NoForceClosure, Outcome, Solution};
-use crate::problem::{PolygonProblem, Prepared, prepare_with, solve_prepared};
+use crate::problem::{PolygonProblem, Prepared, prepare_with};
 
 /// Every edge resolved into wrench space: `None` for an edge too short for the margin.
 ///

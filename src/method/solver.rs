@@ -28,7 +28,7 @@ use crate::method::cases::{Classification, PaperOutcome, classify, paper_procedu
 use crate::method::force::{ForceSpace, chord_distance, same_direction};
 use crate::method::range::{EmptyRange, ForceClosureRange, force_closure_range_of_forces};
 use crate::method::wrench::{FaceDistance, Wrench, crossing_scale, origin_plane_distance};
-use crate::problem::FourthFinger;
+use crate::problem::{FourthFinger, Prepared};
 use crate::roots::Roots;
 
 /// Why no force-closure position exists on the fourth edge.
@@ -49,7 +49,7 @@ pub enum NoForceClosure {
     /// torque, or an R_edge that is reversed or unbounded. Nothing is solved.
     InvalidProblem,
     /// Every point of the fourth edge left by the margin is closer than the separation to a
-    /// fixed contact ([`crate::problem::solve_prepared`]).
+    /// fixed contact ([`solve_prepared`]).
     NoRoom,
 }
 
@@ -549,5 +549,62 @@ fn optimise(
         quality,
         plateau,
         candidates: cands,
+    }
+}
+
+/// Solves a prepared polygon problem with the fingers' size: the optimum of Q over the pieces
+/// of the fourth edge that keep the margin from the corners and the separation from the fixed
+/// contacts ([`Prepared::pieces`]).
+///
+/// # Behaviour
+/// Q is maximised exactly on each piece by [`solve`] (the optimum over a sub-interval may be at
+/// its new end; [`solve`] evaluates the ends of the feasible interval among its candidates), and
+/// the best piece wins (the first on a tie). The returned [`Solution`] is that piece's: its
+/// `r_edge` is the piece. With one piece equal to `problem.edge_range` (no separation binds)
+/// this is exactly `solve(prepared.wrench_problem())`. When the separation leaves no room the solution
+/// is the edge's (margin only) with the outcome [`NoForceClosure::NoRoom`] and no candidates.
+pub fn solve_prepared(prepared: &Prepared) -> Solution {
+    solve_pieces(prepared, solve)
+}
+
+/// [`solve_prepared`] with a given solver ([`solve`] or [`crate::solve_optimum`]).
+pub fn solve_pieces(prepared: &Prepared, solver: fn(&FourthFinger) -> Solution) -> Solution {
+    let problem = prepared.wrench_problem();
+    match prepared.pieces.as_slice() {
+        [] => {
+            let mut s = solver(problem);
+            s.outcome = Outcome::NoGrasp(NoForceClosure::NoRoom);
+            s.candidates.clear();
+            s.distances = None;
+            s.feasible = None;
+            s
+        }
+        [one] if *one == problem.edge_range => solver(problem),
+        pieces => {
+            let mut best: Option<Solution> = None;
+            for piece in pieces {
+                let s = solver(&FourthFinger {
+                    edge_range: *piece,
+                    ..*problem
+                });
+                let better = match &best {
+                    None => true,
+                    Some(b) => s.quality() > b.quality(),
+                };
+                if better {
+                    best = Some(s);
+                }
+            }
+            best.unwrap_or_else(|| solver(problem))
+        }
+    }
+}
+
+impl Prepared {
+    /// The optimal fourth finger of the problem as posed: the best over the pieces of the
+    /// fourth edge that keep the margin from the corners *and* the separation from the fixed
+    /// contacts ([`solve_prepared`]; what `grasp4 solve` computes).
+    pub fn solve(&self) -> Solution {
+        solve_prepared(self)
     }
 }

@@ -9,7 +9,8 @@ use crate::rng::Rng;
 use crate::synth_oracle::random_polygon;
 use grasp4::Polygon;
 use grasp4::geometry::fingers::{FingerSize, part_diameter};
-use grasp4::problem::{ContactSpec, Lambda, PolygonProblem, prepare, solve_prepared};
+use grasp4::problem::{ContactSpec, Lambda, PolygonProblem, prepare};
+use grasp4::solve_prepared;
 use grasp4::synth::{SynthOptions, SynthProblem, synthesize};
 
 const ANGLE: f64 = 20.0;

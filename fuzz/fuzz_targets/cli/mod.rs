@@ -37,7 +37,7 @@ pub fn check_text(text: &str, format: InputFormat, first_line: usize) {
             match &loaded.kind {
                 Kind::Polygon { prepared, .. } => {
                     check_fourth(prepared.wrench_problem());
-                    let s = grasp4::problem::solve_prepared(prepared);
+                    let s = grasp4::solve_prepared(prepared);
                     if let Some(t) = s.tau() {
                         assert!(prepared.wrench_problem().edge_range.contains(t));
                     }

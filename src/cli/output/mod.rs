@@ -715,7 +715,7 @@ impl<'a> Solved<'a> {
         match &loaded.kind {
             Kind::Polygon { prepared, .. } => Solved {
                 loaded,
-                solution: grasp4::problem::solve_prepared(prepared),
+                solution: grasp4::solve_prepared(prepared),
                 any: None,
             },
             Kind::Wrench(p) => Solved {
