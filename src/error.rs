@@ -5,7 +5,7 @@
 //! "No force-closure position" is *not* an error: it is a [`crate::method::solver::Solution`] with
 //! `force_closure == false`.
 
-use crate::geometry::polygon::{LocateError, PolygonError};
+use crate::math::EPS_ON_BOUNDARY;
 
 /// An invalid problem, with the field it concerns: read with [`Error::field`] and
 /// [`Error::kind`] (the fields are private, so that the error can grow without breaking its
@@ -171,3 +171,157 @@ impl From<LocateError> for ErrorKind {
         ErrorKind::Locate(e)
     }
 }
+
+// The geometry's own errors, defined here (and re-exported by `geometry::polygon`) so that
+// the import graph has no cycle: the geometry uses the library's `Error`, not the reverse.
+
+/// Why a vertex list is not a valid simple polygon.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq)]
+pub enum PolygonError {
+    /// Fewer than three vertices were given.
+    TooFewVertices {
+        /// The number of vertices given.
+        found: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    NonFinite {
+        /// Index of the offending vertex.
+        vertex: usize,
+    },
+    /// `vertices[vertex] == vertices[(vertex + 1) % n]`: edge `vertex` has zero length.
+    DuplicateVertex {
+        /// Index of the first of the two coincident consecutive vertices (= the edge index).
+        vertex: usize,
+    },
+    /// Two edges cross, touch or overlap other than adjacent edges at their shared vertex
+    /// (this includes a vertex repeated non-consecutively, and adjacent edges folding back onto
+    /// each other). `edge_a < edge_b`.
+    SelfIntersecting {
+        /// The lower edge index of the first offending pair found.
+        edge_a: usize,
+        /// The higher edge index of that pair.
+        edge_b: usize,
+    },
+    /// The signed area is negligible (see
+    /// [`EPS_ZERO_AREA`](crate::geometry::polygon::EPS_ZERO_AREA)), e.g. all vertices collinear.
+    ZeroArea,
+    /// The polygon's size (bounding-box diagonal) is outside
+    /// [[`MIN_SCALE`](crate::geometry::polygon::MIN_SCALE),
+    /// [`MAX_SCALE`](crate::geometry::polygon::MAX_SCALE)]: its area or second moment would
+    /// overflow or underflow in double precision.
+    OutOfScale {
+        /// The bounding-box diagonal.
+        scale: f64,
+    },
+    /// The part is too small for the coordinates it is drawn at: its size (bounding-box
+    /// diagonal) is below [`UNRESOLVED_ULPS`](crate::geometry::polygon::UNRESOLVED_ULPS) units in the last place of its largest
+    /// coordinate, so rounding the coordinates to doubles changes its shape.
+    Unresolved {
+        /// The bounding-box diagonal.
+        size: f64,
+        /// The largest absolute coordinate.
+        magnitude: f64,
+        /// The spacing of doubles there (one unit in the last place of `magnitude`).
+        spacing: f64,
+    },
+}
+
+/// Why a point could not be placed on the polygon boundary by [`Polygon::locate`](crate::Polygon::locate).
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq)]
+pub enum LocateError {
+    /// No edge is within the boundary tolerance of the point.
+    OffBoundary {
+        /// Distance to the nearest edge (infinite for a non-finite point).
+        distance: f64,
+    },
+    /// The requested edge is not within the boundary tolerance of the point.
+    NotOnEdge {
+        /// The requested edge.
+        edge: usize,
+        /// Distance from the point to that edge (infinite for a non-finite point).
+        distance: f64,
+    },
+    /// No edge was given and the point is (within tolerance) a vertex, shared by two edges.
+    AtVertex {
+        /// The vertex index.
+        vertex: usize,
+        /// The edge ending at the vertex, then the edge starting at it.
+        edges: [usize; 2],
+    },
+    /// The requested edge index is not below the number of edges.
+    EdgeOutOfRange {
+        /// The requested edge.
+        edge: usize,
+        /// The number of edges of the polygon.
+        edges: usize,
+    },
+}
+
+impl std::fmt::Display for PolygonError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PolygonError::TooFewVertices { found } => {
+                write!(f, "polygon needs at least 3 vertices, found {found}")
+            }
+            PolygonError::NonFinite { vertex } => {
+                write!(f, "vertex {vertex} has a non-finite coordinate")
+            }
+            PolygonError::DuplicateVertex { vertex } => write!(
+                f,
+                "vertex {vertex} coincides with the next vertex (zero-length edge {vertex})"
+            ),
+            PolygonError::SelfIntersecting { edge_a, edge_b } => write!(
+                f,
+                "polygon is self-intersecting: edges {edge_a} and {edge_b} intersect"
+            ),
+            PolygonError::ZeroArea => f.write_str("polygon has zero area"),
+            PolygonError::OutOfScale { scale } => write!(
+                f,
+                "polygon size {scale:e} is outside the supported range 1e-100 to 1e100 (change \
+                 the units)"
+            ),
+            PolygonError::Unresolved {
+                size,
+                magnitude,
+                spacing,
+            } => write!(
+                f,
+                "the coordinates cannot resolve the polygon: it is {size:e} across, but its \
+                 coordinates reach {magnitude:e}, where doubles are {spacing:e} apart (move it \
+                 nearer the origin)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PolygonError {}
+
+impl std::fmt::Display for LocateError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LocateError::OffBoundary { distance } => write!(
+                f,
+                "point is not on the polygon boundary (nearest edge is {distance} away; the \
+                 tolerance is {EPS_ON_BOUNDARY:e} × the diagonal of the polygon's bounding box)"
+            ),
+            LocateError::NotOnEdge { edge, distance } => write!(
+                f,
+                "point is not on edge {edge} ({distance} away; the tolerance is \
+                 {EPS_ON_BOUNDARY:e} × the diagonal of the polygon's bounding box)"
+            ),
+            LocateError::AtVertex { vertex, edges } => write!(
+                f,
+                "point is vertex {vertex}, shared by edges {} and {}: give `edge` to choose",
+                edges[0], edges[1]
+            ),
+            LocateError::EdgeOutOfRange { edge, edges } => write!(
+                f,
+                "edge {edge} is out of range (the polygon has {edges} edges)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LocateError {}

@@ -76,7 +76,7 @@
 //! | [`math`] | — | named tolerances |
 //! | [`error`] | — | the library's error type |
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 pub mod error;
 pub mod geometry;

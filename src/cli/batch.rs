@@ -9,6 +9,7 @@
 //! chunk k − 1 and reads chunk k + 1; at most three chunks are in memory, whatever the length of
 //! the input.
 
+use crate::cli::answer::{Answer, Severity};
 use crate::cli::failure::InputError;
 use crate::cli::input::InputFormat;
 use crate::cli::lines;
@@ -20,40 +21,6 @@ use std::io::{BufRead, BufReader, IsTerminal, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
-
-/// Severity of one input's outcome, ordered so that the worst wins (it is the exit code).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Outcome {
-    /// An optimum (`solve`) or a force-closure grasp (`quality`).
-    Solved = 0,
-    /// A valid input without force closure.
-    NoForceClosure = 1,
-    /// A bad input.
-    Bad = 2,
-}
-
-/// What a good input gave.
-#[derive(Debug, Clone, Copy)]
-pub struct Good {
-    /// Solved or no force closure.
-    pub outcome: Outcome,
-    /// Proposition 3's case (`solve` with force closure).
-    pub case: Option<u8>,
-}
-
-impl Good {
-    /// A good input with or without force closure, and its case (`solve`).
-    pub fn new(force_closure: bool, case: Option<u8>) -> Self {
-        Good {
-            outcome: if force_closure {
-                Outcome::Solved
-            } else {
-                Outcome::NoForceClosure
-            },
-            case,
-        }
-    }
-}
 
 /// One input as a task sees it: its text and where it came from.
 #[derive(Debug, Clone, Copy)]
@@ -81,12 +48,12 @@ pub trait Task: Sync {
     fn csv_header(&self) -> &'static str;
     /// The command's name (`solve`, `quality`), for the table format's error blocks.
     fn name(&self) -> &'static str;
-    /// The summary's word for [`Outcome::Solved`].
+    /// The summary's word for [`Severity::Solved`].
     fn solved_word(&self) -> &'static str {
         "force closure"
     }
     /// Parses, validates and processes one input, appending its record to `out`.
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> std::result::Result<Good, InputError>;
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> std::result::Result<Answer, InputError>;
 }
 
 /// How a batch runs.
@@ -146,7 +113,7 @@ struct Done {
     out: Vec<u8>,
     /// Each input's outcome (`Err`: bad, with the message for stderr) and where its record
     /// ends in `out`.
-    items: Vec<(std::result::Result<Good, String>, Who, usize)>,
+    items: Vec<(std::result::Result<Answer, String>, Who, usize)>,
     /// A stop was requested before all its inputs were run: the inputs after these are not
     /// done, and nothing after this buffer may be written (the output stays a prefix).
     cut: bool,
@@ -170,7 +137,7 @@ impl Done {
     }
 
     /// Records the outcome of the input whose record was just appended to `out`.
-    fn push(&mut self, r: std::result::Result<Good, String>, who: Who) {
+    fn push(&mut self, r: std::result::Result<Answer, String>, who: Who) {
         let end = self.out.len();
         self.items.push((r, who, end));
     }
@@ -198,9 +165,9 @@ struct Counts {
 }
 
 impl Counts {
-    fn add(&mut self, r: &std::result::Result<Good, String>) {
+    fn add(&mut self, r: &std::result::Result<Answer, String>) {
         match r {
-            Ok(g) if g.outcome == Outcome::Solved => {
+            Ok(g) if g.outcome == Severity::Solved => {
                 self.solved += 1;
                 if let Some(c) = g.case.filter(|c| (1..=4).contains(c)) {
                     self.cases[c as usize - 1] += 1;
@@ -211,13 +178,13 @@ impl Counts {
         }
     }
 
-    fn worst(&self) -> Outcome {
+    fn worst(&self) -> Severity {
         if self.bad > 0 {
-            Outcome::Bad
+            Severity::Bad
         } else if self.no_fc > 0 {
-            Outcome::NoForceClosure
+            Severity::NoForceClosure
         } else {
-            Outcome::Solved
+            Severity::Solved
         }
     }
 
@@ -408,7 +375,7 @@ fn run_one<T: Task>(
     line: Option<u64>,
     text: Result<(&str, InputFormat)>,
     out: &mut Vec<u8>,
-) -> std::result::Result<Good, String> {
+) -> std::result::Result<Answer, String> {
     let start = out.len();
     let source = text.as_ref().ok().copied();
     let result = text.map_err(InputError::from).and_then(|(text, format)| {

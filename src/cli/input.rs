@@ -7,6 +7,7 @@
 //! ([`crate::cli::position::ValueError`]).
 
 use crate::cli::failure::{InputError, toml_position};
+pub use crate::cli::position::InputFormat;
 use anyhow::{Result, anyhow, bail};
 use grasp4::error::{Error, ErrorKind};
 use grasp4::geometry::fingers::FingerSize;
@@ -20,37 +21,6 @@ use serde::Deserialize;
 use serde::de::{self, Deserializer, IgnoredAny, Visitor};
 use std::borrow::Cow;
 use std::fmt;
-use std::path::Path;
-
-/// Input text formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum InputFormat {
-    /// TOML.
-    Toml,
-    /// JSON.
-    Json,
-}
-
-impl InputFormat {
-    /// From the text itself, for a file whose extension says neither: a JSON problem is an
-    /// object, so its first non-blank character is `{`; a TOML file never starts with one.
-    pub fn sniff(text: &str) -> Self {
-        if text.trim_start().starts_with('{') {
-            InputFormat::Json
-        } else {
-            InputFormat::Toml
-        }
-    }
-
-    /// From a file's extension.
-    pub fn from_path(path: &Path) -> Result<Self> {
-        match path.extension().and_then(|e| e.to_str()) {
-            Some(e) if e.eq_ignore_ascii_case("toml") => Ok(InputFormat::Toml),
-            Some(e) if e.eq_ignore_ascii_case("json") => Ok(InputFormat::Json),
-            _ => bail!("unknown input format: expected a .toml or .json file"),
-        }
-    }
-}
 
 /// `lambda`: a number or `"gyration"`.
 #[derive(Debug, Clone, Copy)]

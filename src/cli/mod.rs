@@ -4,6 +4,7 @@
 //! 1 = some valid input has no force closure; 2 = bad input or usage (the worst code of a batch
 //! wins).
 
+pub mod answer;
 pub mod batch;
 pub mod drawing;
 pub mod failure;
@@ -16,8 +17,9 @@ pub mod schema;
 pub mod stop;
 pub mod synth_out;
 
+use answer::Answer;
 use anyhow::Result;
-use batch::{Good, Input, Settings, Task};
+use batch::{Input, Settings, Task};
 use clap::{CommandFactory, Parser, Subcommand};
 use input::{EdgeSel, InputFormat, LoadOptions};
 use output::{Format, Precision, Record};
@@ -630,7 +632,7 @@ impl Emit {
 
     /// Appends the record in the chosen format (tables default to 4 decimals) and says what
     /// the batch counts.
-    fn record(&self, out: &mut Vec<u8>, line: Option<u64>, record: &impl Record) -> Good {
+    fn record(&self, out: &mut Vec<u8>, line: Option<u64>, record: &impl Record) -> Answer {
         match self.format {
             Format::Json => record.write_json(line, self.precision, out),
             Format::Table => {
@@ -638,7 +640,7 @@ impl Emit {
             }
             Format::Csv => record.write_csv(line, self.precision, out),
         }
-        record.good()
+        record.answer()
     }
 }
 
@@ -665,7 +667,7 @@ impl Task for SolveTask {
         "solved"
     }
 
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good, failure::InputError> {
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Answer, failure::InputError> {
         let (file, line) = (input.file, input.line);
         no_fingers_in_a_drawing(file, "solve")?;
         let loaded = input::load_at(input.text, input.format, input.first_line(), self.opts)?;
@@ -696,7 +698,7 @@ impl Task for QualityTask {
         "quality"
     }
 
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good, failure::InputError> {
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Answer, failure::InputError> {
         let (file, line) = (input.file, input.line);
         no_fingers_in_a_drawing(file, "quality")?;
         let loaded = input::load_grasp_at(input.text, input.format, input.first_line())?;
@@ -761,7 +763,7 @@ impl Task for SynthTask {
         "synth"
     }
 
-    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Good, failure::InputError> {
+    fn run(&self, input: &Input, out: &mut Vec<u8>) -> Result<Answer, failure::InputError> {
         let (file, line) = (input.file, input.line);
         let loaded =
             input::load_synth_with(input.text, input.format, input.first_line(), self.size)?;

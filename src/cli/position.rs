@@ -1,15 +1,47 @@
-//! Where a value error is in the input text: a field path (`fingers[0].at`, `fourth.edge`,
-//! `vertices`) located in the TOML (with the toml crate's spans) or JSON document (a small
-//! scanner), so that an error found after parsing — a fraction outside [0, 1], a point off the
-//! boundary — gives its line and column like a parse error does.
+//! The input text formats ([`InputFormat`]) and where a value error is in an input text: a
+//! field path (`fingers[0].at`, `fourth.edge`, `vertices`) located in the TOML (with the toml
+//! crate's spans) or JSON document (a small scanner), so that an error found after parsing — a
+//! fraction outside [0, 1], a point off the boundary — gives its line and column like a parse
+//! error does.
 //!
 //! One numbering: the records number fingers from 1 (`"finger": 1`), and so do messages:
 //! `fingers[1]` is the first `[[fingers]]` table. The library names them 0-based (its arrays);
 //! [`ValueError::new`] renumbers.
 
-use crate::cli::input::InputFormat;
+use anyhow::{Result, bail};
 use grasp4::error::Error;
 use std::fmt;
+use std::path::Path;
+
+/// Input text formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum InputFormat {
+    /// TOML.
+    Toml,
+    /// JSON.
+    Json,
+}
+
+impl InputFormat {
+    /// From the text itself, for a file whose extension says neither: a JSON problem is an
+    /// object, so its first non-blank character is `{`; a TOML file never starts with one.
+    pub fn sniff(text: &str) -> Self {
+        if text.trim_start().starts_with('{') {
+            InputFormat::Json
+        } else {
+            InputFormat::Toml
+        }
+    }
+
+    /// From a file's extension.
+    pub fn from_path(path: &Path) -> Result<Self> {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some(e) if e.eq_ignore_ascii_case("toml") => Ok(InputFormat::Toml),
+            Some(e) if e.eq_ignore_ascii_case("json") => Ok(InputFormat::Json),
+            _ => bail!("unknown input format: expected a .toml or .json file"),
+        }
+    }
+}
 
 /// A value error of an input: the message, and the field, line and column as data (for the
 /// error records' `field`, `line` and `column` keys).

@@ -1,7 +1,7 @@
 //! Output of `grasp4 synth`: the JSON record (deterministic: no timings unless `--timings`)
 //! and a text report.
 
-use crate::cli::batch::Good;
+use crate::cli::answer::Answer;
 use crate::cli::input::LoadedSynth;
 use crate::cli::output::{
     Num, Precision, Record, cells, columns, csv, fmt_num, fmt_upper, title, unit_of,
@@ -141,8 +141,8 @@ impl SynthReport<'_> {
 }
 
 impl Record for SynthReport<'_> {
-    fn good(&self) -> Good {
-        Good::new(self.result.force_closure, None)
+    fn answer(&self) -> Answer {
+        Answer::new(self.result.force_closure, None)
     }
 
     /// The CSV row ([`csv::SYNTH`]): the four contacts' edges and `at`.

@@ -11,7 +11,7 @@ pub use csv::write_error_csv;
 pub use table::write_error_table;
 pub(crate) use table::{cells, columns, fmt_num, fmt_upper, title};
 
-use crate::cli::batch::Good;
+use crate::cli::answer::Answer;
 use crate::cli::input::{Kind, Loaded, LoadedGrasp};
 use grasp4::geometry::fingers::{Clearance, Corners, clearances, point_rounding, violations};
 use grasp4::interval::Interval;
@@ -761,7 +761,7 @@ pub trait Record {
     /// Appends the CSV row (and a newline).
     fn write_csv(&self, line: Option<u64>, p: Precision, out: &mut Vec<u8>);
     /// What the batch counts (and the exit code).
-    fn good(&self) -> Good;
+    fn answer(&self) -> Answer;
 }
 
 impl Record for Report<'_> {
@@ -777,8 +777,8 @@ impl Record for Report<'_> {
         self.table(prec)
     }
 
-    fn good(&self) -> Good {
-        Good::new(self.sol.force_closure(), self.case())
+    fn answer(&self) -> Answer {
+        Answer::new(self.sol.force_closure(), self.case())
     }
 }
 
@@ -795,8 +795,8 @@ impl Record for GraspReport<'_> {
         self.table(prec)
     }
 
-    fn good(&self) -> Good {
-        Good::new(self.q.force_closure, None)
+    fn answer(&self) -> Answer {
+        Answer::new(self.q.force_closure, None)
     }
 }
 
