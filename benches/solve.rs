@@ -9,18 +9,13 @@ use grasp4::method::quality::quality_value;
 use grasp4::method::solver::{solve, solve_optimum};
 use grasp4::method::wrench::Wrench;
 use grasp4::problem::FourthFinger;
+use grasp4_testkit::oracle;
+use grasp4_testkit::rng::Rng;
 use std::hint::black_box;
-
-#[path = "../tests/all/oracle.rs"]
-mod oracle;
-
-mod common;
-
-use common::SplitMix;
 
 /// Seeded random instances with force closure, bucketed by case (index 0 = case 1).
 fn instances(per_case: usize) -> [Vec<FourthFinger>; 4] {
-    let mut rng = SplitMix::new(0xBE4C_0001);
+    let mut rng = Rng::new(0xBE4C_0001);
     let mut out: [Vec<FourthFinger>; 4] = Default::default();
     while out.iter().any(|v| v.len() < per_case) {
         let a: Vec<f64> = (0..4).map(|_| rng.unit() * std::f64::consts::TAU).collect();

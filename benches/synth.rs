@@ -4,17 +4,15 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use grasp4::synth::{SynthOptions, SynthProblem, synthesize};
+use grasp4_testkit::rng::Rng;
+use grasp4_testkit::synth_inputs::star;
 use std::hint::black_box;
-
-mod common;
-
-use common::{SplitMix, star};
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("synth_certified_1e-9");
     g.sample_size(20);
     for n in [4usize, 6, 8] {
-        let mut rng = SplitMix::new(0xB0B0 + n as u64);
+        let mut rng = Rng::new(0xB0B0 + n as u64);
         let set: Vec<SynthProblem> = (0..16).map(|_| star(&mut rng, n)).collect();
         g.bench_with_input(BenchmarkId::new("edges", n), &set, |b, set| {
             let mut k = 0;

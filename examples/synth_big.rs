@@ -8,10 +8,8 @@
 //! separation 5 % of the diameter).
 
 use grasp4::synth::{SynthOptions, synthesize};
+use grasp4_testkit::synth_inputs::{OUTLINES, outline, with_default_fingers};
 use std::time::Instant;
-
-#[path = "../benches/common/mod.rs"]
-mod common;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -35,14 +33,14 @@ fn main() {
     );
     println!("|---|---:|---:|---:|---:|---:|---:|---:|");
     for n in sizes {
-        for kind in common::OUTLINES {
+        for kind in OUTLINES {
             let (mut times, mut boxes) = (Vec::new(), Vec::new());
             let mut certified = 0;
             let mut q0 = 0.0;
             for run in 0..runs {
-                let mut p = common::outline(kind, n, 0xB16_0000 + run as u64);
+                let mut p = outline(kind, n, 0xB16_0000 + run as u64);
                 if fingers {
-                    p = common::with_default_fingers(p);
+                    p = with_default_fingers(p);
                 }
                 let t = Instant::now();
                 let r = synthesize(&p, &SynthOptions::default()).expect("valid problem");

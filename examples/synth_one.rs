@@ -4,10 +4,8 @@
 //! figures and the time.
 
 use grasp4::synth::{SynthOptions, synthesize};
+use grasp4_testkit::synth_inputs::{outline, with_default_fingers};
 use std::time::Instant;
-
-#[path = "../benches/common/mod.rs"]
-mod common;
 
 fn main() {
     let mut a: Vec<String> = std::env::args().collect();
@@ -17,9 +15,9 @@ fn main() {
     let n: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(1000);
     let tol: f64 = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(1e-9);
     let run: u64 = a.get(4).and_then(|s| s.parse().ok()).unwrap_or(0);
-    let mut p = common::outline(kind, n, 0xB16_0000 + run);
+    let mut p = outline(kind, n, 0xB16_0000 + run);
     if fingers {
-        p = common::with_default_fingers(p);
+        p = with_default_fingers(p);
     }
     let t = Instant::now();
     let r = synthesize(

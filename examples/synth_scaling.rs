@@ -6,12 +6,9 @@
 //! 48 and 64 edges).
 
 use grasp4::synth::{SynthOptions, synthesize};
+use grasp4_testkit::rng::Rng;
+use grasp4_testkit::synth_inputs::star;
 use std::time::Instant;
-
-#[path = "../benches/common/mod.rs"]
-mod common;
-
-use common::{SplitMix, star};
 
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -35,7 +32,7 @@ fn main() {
         sizes = vec![4, 5, 6, 8, 12, 16, 24, 32, 48, 64];
     }
     for n in sizes {
-        let mut rng = SplitMix::new(0x5EED_0000 + n as u64);
+        let mut rng = Rng::new(0x5EED_0000 + n as u64);
         let (mut times, mut examined, mut boxes) = (Vec::new(), Vec::new(), Vec::new());
         let (mut total, mut certified) = (0, 0);
         for _ in 0..per {

@@ -8,16 +8,10 @@
 use grasp4::Polygon;
 use grasp4::geometry::fingers::part_diameter;
 use grasp4::synth::{SynthOptions, SynthProblem, synthesize};
-use grasp4::testing::Rng;
+// The instances' polygons, from the generator the test draws them with (not a copy of it).
+use grasp4_testkit::rng::Rng;
+use grasp4_testkit::synth_oracle::random_polygon;
 use std::time::Instant;
-
-// The instances' polygons, from the test crate's own generator (not a copy of it).
-#[path = "../tests/all/rng.rs"]
-#[allow(dead_code)]
-mod rng;
-#[path = "../tests/all/synth_oracle.rs"]
-mod synth_oracle;
-use synth_oracle::random_polygon;
 
 fn main() {
     let seeds: Vec<u64> = std::env::args()

@@ -7,9 +7,7 @@
 //! cargo run --example gallery
 //! ```
 
-mod drawings;
-mod load;
-
+use grasp4_testkit::{drawings, load};
 use std::path::Path;
 
 fn main() {

@@ -3,15 +3,13 @@
 //! axis transforms the panels carry, one picture is rasterised with resvg, and the gallery in
 //! docs/ is checked to be up to date.
 
-#[path = "../../examples/gallery/load.rs"]
-mod load;
-
 use std::path::{Path, PathBuf};
 
 use grasp4::method::solver::{Solution, solve};
 use grasp4::plot::{PlotInput, curve_axes, object_transform, render};
 use grasp4::problem::FourthFinger;
 use grasp4::problem::wrench_problem;
+use grasp4_testkit::load;
 use roxmltree::{Document, Node};
 
 fn root() -> &'static Path {

@@ -1,18 +1,15 @@
-//! Seeded inputs shared by the benchmarks and `examples/synth_scaling.rs`.
+//! Seeded synthesis problems shared by the benchmarks (`benches/synth.rs`) and the examples
+//! `synth_scaling`, `synth_big` and `synth_one`.
 
-#![allow(dead_code)]
-
+use crate::rng::Rng;
 use grasp4::geometry::polygon::Polygon;
 use grasp4::synth::SynthProblem;
-
-/// The crate's seeded generator (SplitMix64), the one every test and benchmark draws from.
-pub use grasp4::testing::Rng as SplitMix;
 
 /// A random star-shaped (generally non-convex) polygon with `n` vertices: jittered angles
 /// `(k + 0.8 u_k) 2π/n` (so consecutive vertices are at least 0.2·2π/n apart) at radii in
 /// [0.5, 1], as a synthesis problem with λ = 1 and the centroid as centre. (Rejection sampling
 /// of uniform angles, used before, never finishes for large n.)
-pub fn star(rng: &mut SplitMix, n: usize) -> SynthProblem {
+pub fn star(rng: &mut Rng, n: usize) -> SynthProblem {
     let tau = std::f64::consts::TAU;
     loop {
         let v: Vec<[f64; 2]> = (0..n)
@@ -38,7 +35,7 @@ pub fn star(rng: &mut SplitMix, n: usize) -> SynthProblem {
 
 /// A closed curve `r(θ)` about the origin flattened to `n` vertices at jittered angles (no two
 /// edges collinear: the curve is strictly curved everywhere).
-fn flatten(rng: &mut SplitMix, n: usize, r: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
+fn flatten(rng: &mut Rng, n: usize, r: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
     let tau = std::f64::consts::TAU;
     (0..n)
         .map(|k| {
@@ -58,7 +55,7 @@ pub const OUTLINES: [&str; 4] = ["cam", "gear", "star", "fillet"];
 /// One of [`OUTLINES`] with `n` edges, as a synthesis problem (λ = radius of gyration, centre =
 /// centroid, margin 0), seeded.
 pub fn outline(kind: &str, n: usize, seed: u64) -> SynthProblem {
-    let mut rng = SplitMix::new(seed);
+    let mut rng = Rng::new(seed);
     let tau = std::f64::consts::TAU;
     let v = match kind {
         "cam" => flatten(&mut rng, n, |a| {

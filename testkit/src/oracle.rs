@@ -499,9 +499,7 @@ mod tests {
 
     const TAU3: f64 = 2.0 * PI / 3.0;
 
-    // benches/solve.rs includes this file, without a test harness: its tests are not built there.
-    #[allow(unused_imports)]
-    use grasp4::testing::Rng;
+    use crate::rng::Rng;
 
     /// Hand formula for the symmetric case: three wrenches at angles 0, 2π/3, 4π/3 with torque
     /// 1/2 (their plane z = 1/2 is at distance 1/2; the vertical faces through the fourth point

@@ -1,6 +1,6 @@
 //! A small loader of the shipped problem files (polygons/*.toml|json) into library types, shared
-//! by the gallery example and the plot tests (`#[path]`-included there). It reads the keys
-//! documented in README.md; the binary's own `input.rs` is the authoritative parser.
+//! by the gallery example and the plot tests. It reads the keys documented in README.md; the
+//! binary's own `input.rs` is the authoritative parser.
 
 use std::path::Path;
 

@@ -1,8 +1,7 @@
 //! Drawings written by code — DXF with the `dxf` crate's writer, SVG as text — shared by the
 //! gallery example (the filleted bracket and the plate with holes of docs/gallery.md) and the
-//! import tests (`#[path]`-included there), and the pictures the gallery makes of them.
+//! import tests, and the pictures the gallery makes of them.
 
-#![allow(dead_code)]
 // The dxf crate's entities have dozens of fields; the code sets the few it means.
 #![allow(clippy::field_reassign_with_default)]
 

@@ -31,6 +31,9 @@ fn two_prod(a: f64, b: f64) -> (f64, f64) {
     (p, a.mul_add(b, -p))
 }
 
+// Named methods rather than operator traits: every double-double step reads as a call. (Public
+// since the module moved into the testkit; the lint applies to public methods only.)
+#[allow(clippy::should_implement_trait)]
 impl Dd {
     pub fn from(x: f64) -> Dd {
         Dd { hi: x, lo: 0.0 }
