@@ -13,8 +13,8 @@
 
 use std::io::{BufWriter, Write};
 
-/// The crate's seeded generator (SplitMix64).
-use grasp4::testing::Rng;
+/// The seeded generator of the tests and examples (SplitMix64).
+use grasp4_testkit::rng::Rng;
 
 fn polygon_line(rng: &mut Rng, i: u64, out: &mut String) {
     use std::fmt::Write as _;

@@ -13,8 +13,8 @@
 //! when more than one number is given (default 5). It prints n, the best and mean times in
 //! milliseconds and Q, so two builds can be checked to agree.
 
-use grasp4::testing::Rng;
 use grasp4::{Wrench, quality};
+use grasp4_testkit::rng::Rng;
 use std::time::Instant;
 
 fn main() {

@@ -17,7 +17,7 @@
 use grasp4::Polygon;
 use grasp4::geometry::polygon::quadratic_self_intersection;
 use grasp4::import::{ImportOptions, dxf};
-use grasp4::testing::Rng;
+use grasp4_testkit::rng::Rng;
 use std::fmt::Write as _;
 use std::time::Instant;
 

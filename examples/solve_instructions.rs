@@ -11,8 +11,8 @@
 //!
 //! It prints the sum of the optimal Q, so that two builds can be checked to agree.
 
-use grasp4::testing::Rng;
 use grasp4::{FourthFinger, Interval, Wrench, solve, solve_optimum};
+use grasp4_testkit::rng::Rng;
 
 fn main() {
     let iters: usize = std::env::args()

@@ -13,8 +13,9 @@
 //!    the solver's optimum; a problem that fails to verify is counted and the worst named.
 
 use grasp4::method::verify::{MAX_BOXES, Verification, verify};
-use grasp4::testing::{Rng, fourth_finger};
 use grasp4::{FourthFinger, Interval, Wrench, solve};
+use grasp4_testkit::draw::fourth_finger;
+use grasp4_testkit::rng::Rng;
 use std::f64::consts::TAU;
 use std::time::Instant;
 

@@ -90,8 +90,8 @@ pub mod problem;
 mod rigorous;
 pub mod roots;
 pub mod synth;
-#[doc(hidden)]
-pub mod testing;
+#[cfg(test)]
+mod testing;
 
 pub use error::{Error, ErrorKind};
 pub use geometry::fingers::FingerSize;

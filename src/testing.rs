@@ -1,6 +1,10 @@
-//! The seeded generator of the crate's tests, benchmarks and examples (SplitMix64), so that
-//! every random test is reproducible from its seed and there is one copy of it. Not a
-//! general-purpose or cryptographic generator; hidden from the documentation.
+//! The seeded generator of the library's unit tests (SplitMix64), so that every random test is
+//! reproducible from its seed, and their seeded wrench-space problems. Compiled for the unit
+//! tests only. Everything outside the library (integration tests, benchmarks, examples, the
+//! binary's tests) draws from the testkit's copy (`grasp4_testkit::rng::Rng`, and
+//! `grasp4_testkit::draw::fourth_finger`): the unit tests cannot use the testkit, which depends
+//! on grasp4 and would hand them a second copy of its types. Both copies check the reference
+//! sequence. Not a general-purpose or cryptographic generator.
 
 /// SplitMix64 (Steele, Lea and Flood, 2014): a 64-bit state, full period, good enough for
 /// drawing test instances.

@@ -1,5 +1,5 @@
-//! Seeded generators shared by the integration tests: random star-shaped polygons and
-//! polynomials with known roots.
+//! Seeded generators shared by the integration tests and examples: random star-shaped
+//! polygons, polynomials with known roots, and the wrench-space problems of `solve --verify`.
 
 use crate::rng::Rng;
 use std::f64::consts::TAU;
@@ -30,4 +30,41 @@ pub fn from_roots(roots: &[f64], lead: f64) -> Vec<f64> {
         c = n;
     }
     c
+}
+
+/// A seeded wrench-space problem (three fixed wrenches, the fourth edge's α and τ range) of
+/// the tests and examples of `solve --verify`: with `Some(scale)`, random angles and torques
+/// of that scale (torques and edge range scaled together); with `None`, a degenerate one
+/// (angles on multiples of π/4, integer torques: coincident wrenches, parallel and opposite
+/// forces). `None` when the draw is not a valid problem. The same draws as the library's copy
+/// (`src/testing.rs`) that `method::verify`'s unit tests use, so `examples/verify_cost.rs` times
+/// their problems.
+pub fn fourth_finger(rng: &mut Rng, scale: Option<f64>) -> Option<grasp4::FourthFinger> {
+    use grasp4::interval::Interval;
+    use grasp4::{FourthFinger, Wrench};
+    use std::f64::consts::{FRAC_PI_4, TAU};
+    match scale {
+        Some(scale) => {
+            let lo = rng.range(-2.0, 1.0);
+            FourthFinger::new(
+                std::array::from_fn(|_| {
+                    Wrench::new(rng.range(0.0, TAU), scale * rng.range(-1.5, 1.5))
+                }),
+                rng.range(0.0, TAU),
+                Interval::new(scale * lo, scale * (lo + rng.range(0.2, 3.0))),
+            )
+            .ok()
+        }
+        None => {
+            let lo = rng.below(5) as f64 - 3.0;
+            FourthFinger::new(
+                std::array::from_fn(|_| {
+                    Wrench::new(rng.below(8) as f64 * FRAC_PI_4, rng.below(5) as f64 - 2.0)
+                }),
+                rng.below(8) as f64 * FRAC_PI_4,
+                Interval::new(lo, lo + 1.0 + rng.below(3) as f64),
+            )
+            .ok()
+        }
+    }
 }

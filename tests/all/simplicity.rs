@@ -3,11 +3,11 @@
 //! (collinear overlaps, vertices touching edges, repeated points, vertical edges), random
 //! simple polygons with one vertex moved onto another edge, and near-collinear slivers.
 
+use crate::rng::Rng;
 use grasp4::Polygon;
 use grasp4::geometry::polygon::{
     FIRST_PAIR_LIMIT, PolygonError, quadratic_self_intersection, sweep_self_intersection,
 };
-use grasp4::testing::Rng;
 
 /// The oracle's preconditions: at least 3 vertices and no zero-length edge.
 fn valid_input(v: &[[f64; 2]]) -> bool {

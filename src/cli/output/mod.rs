@@ -1230,7 +1230,7 @@ pub fn schema_error(g: &mut SchemaGenerator) -> Schema {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use grasp4::testing::Rng;
+    use grasp4_testkit::rng::Rng;
     use std::cmp::Ordering;
 
     /// The exact order of two decimals written as `[-]digits.digits` (an independent check:
