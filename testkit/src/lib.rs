@@ -13,8 +13,9 @@
 //! - [`load`]: the gallery's reader of the shipped problem files; [`drawings`]: the drawings the
 //!   gallery and the import tests write (the bracket DXF, the plate SVG).
 //!
-//! Each module's own tests (the oracles checked by hand and against each other) run with the
-//! workspace's `cargo test`. Not published; grasp4's library unit tests do not use it.
+//! Each module's own tests (the oracles checked by hand and against each other) run with
+//! `cargo test --workspace` (README.md). Not published; grasp4's library unit tests do not use
+//! it (a crate depending on grasp4 would hand them a second copy of its types).
 
 pub mod dd;
 pub mod draw;
