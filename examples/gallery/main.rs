@@ -1,7 +1,8 @@
 //! Regenerates the gallery of docs/gallery.md: one SVG (`grasp4::plot::render`, after the
 //! paper's Figs. 4 and 5) per shipped problem in polygons/, written to docs/gallery/<stem>.svg,
-//! and one (`grasp4::plot::render_part`) per drawing of `drawings.rs` (a filleted bracket, a
-//! plate with holes), imported and with its four fingers synthesised.
+//! and one (`grasp4::plot::render_part`) per drawing of the testkit's `drawings`
+//! (testkit/src/drawings.rs: a filleted bracket, a plate with holes), imported and with its four
+//! fingers synthesised; the problem files are read by the testkit's `load`.
 //!
 //! ```sh
 //! cargo run --example gallery

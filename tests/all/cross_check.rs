@@ -1,5 +1,5 @@
-//! The analytic solver against the independent brute force of `oracle.rs` (which shares no
-//! code with the library) on many seeded random instances, degenerate ones included.
+//! The analytic solver against the independent brute force of `oracle` (in the testkit, sharing
+//! no code with the library) on many seeded random instances, degenerate ones included.
 //!
 //! For each instance: the brute-force best Q over R_edge never beats the analytic Q by more than
 //! 1e-9 (relative); the analytic Q is the true Q of the returned grasp (re-evaluated by the
@@ -244,7 +244,7 @@ fn scale_of(p: &FourthFinger) -> f64 {
 /// kinds of scale): never beaten by the brute force, Q is the true Q, R_fc matches.
 ///
 /// Every comparison of Q is made twice: in double precision (the oracle's own values) and in
-/// double-double (`dd.rs`, ~106 bits) at the same two torques, the oracle's best and the
+/// double-double (`dd`, ~106 bits) at the same two torques, the oracle's best and the
 /// analytic one. The double-double comparison is the one asserted, so that where the oracle's
 /// double-precision evaluation runs out of precision no instance is dropped; how far the
 /// oracle's double-precision Q is from the double-double one is reported per kind.

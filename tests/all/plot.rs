@@ -618,7 +618,7 @@ fn gallery_is_up_to_date() {
 }
 
 /// The drawings shipped in drawings/ (for users and the `--help` examples) are what
-/// examples/gallery/drawings.rs writes now, and they import.
+/// the testkit's drawings.rs writes now, and they import.
 #[test]
 fn shipped_drawings_are_up_to_date() {
     for (name, bytes) in crate::drawings::shipped() {
@@ -632,7 +632,7 @@ fn shipped_drawings_are_up_to_date() {
     }
 }
 
-/// docs/gallery/drawing-*.svg are what the drawings of examples/gallery/drawings.rs give now:
+/// docs/gallery/drawing-*.svg are what the drawings of the testkit's drawings.rs give now:
 /// imported, synthesised, drawn with their holes.
 #[test]
 fn gallery_drawings_are_up_to_date() {

@@ -1,6 +1,7 @@
-//! `grasp4 synth` against the independent brute force of `synth_oracle.rs` (grid over the four
-//! positions of every edge multiset + local refinement; no code shared with `src/`), on seeded
-//! random simple polygons: convex and not, 3–10 edges, λ = 1 and "gyration", margins.
+//! `grasp4 synth` against the independent brute force of `synth_oracle` (in the testkit: grid
+//! over the four positions of every edge multiset + local refinement; no code shared with
+//! `src/`), on seeded random simple polygons: convex and not, 3–10 edges, λ = 1 and
+//! "gyration", margins.
 
 use crate::synth_oracle as oracle;
 use grasp4::geometry::polygon::Polygon;
