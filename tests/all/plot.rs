@@ -3,15 +3,13 @@
 //! axis transforms the panels carry, one picture is rasterised with resvg, and the gallery in
 //! docs/ is checked to be up to date.
 
-#[path = "../../examples/gallery/load.rs"]
-mod load;
-
 use std::path::{Path, PathBuf};
 
 use grasp4::method::solver::{Solution, solve};
 use grasp4::plot::{PlotInput, curve_axes, object_transform, render};
 use grasp4::problem::FourthFinger;
 use grasp4::problem::wrench_problem;
+use grasp4_testkit::load;
 use roxmltree::{Document, Node};
 
 fn root() -> &'static Path {
@@ -620,7 +618,7 @@ fn gallery_is_up_to_date() {
 }
 
 /// The drawings shipped in drawings/ (for users and the `--help` examples) are what
-/// examples/gallery/drawings.rs writes now, and they import.
+/// the testkit's drawings.rs writes now, and they import.
 #[test]
 fn shipped_drawings_are_up_to_date() {
     for (name, bytes) in crate::drawings::shipped() {
@@ -634,7 +632,7 @@ fn shipped_drawings_are_up_to_date() {
     }
 }
 
-/// docs/gallery/drawing-*.svg are what the drawings of examples/gallery/drawings.rs give now:
+/// docs/gallery/drawing-*.svg are what the drawings of the testkit's drawings.rs give now:
 /// imported, synthesised, drawn with their holes.
 #[test]
 fn gallery_drawings_are_up_to_date() {
