@@ -15,7 +15,6 @@ pub mod position;
 pub mod resume;
 pub mod schema;
 pub mod stop;
-pub mod synth_out;
 
 use answer::Answer;
 use anyhow::Result;
@@ -788,7 +787,7 @@ impl Task for SynthTask {
             };
             failure::InputError::problem(field, &e.kind().to_string())
         })?;
-        let report = crate::cli::synth_out::SynthReport {
+        let report = crate::cli::output::synth::SynthReport {
             file,
             loaded: &loaded,
             result,
