@@ -4,7 +4,9 @@
 //! Taken: LINE, ARC, CIRCLE, LWPOLYLINE (with bulges), POLYLINE (2D, R12 style, with bulges),
 //! SPLINE (rational B-splines by their control points), ELLIPSE, in model space, and INSERTed
 //! blocks expanded (insertion point, scale, rotation, arrays; entities on layer `0` inside a
-//! block take the INSERT's layer). Arcs and polylines are read in their object coordinate
+//! block take the INSERT's layer; nested at most [`MAX_BLOCK_DEPTH`] deep, at most
+//! [`MAX_EXPANDED`] entities in all, a block that inserts itself refused — checked before
+//! anything is expanded). Arcs and polylines are read in their object coordinate
 //! system: an extrusion direction of (0, 0, −1) mirrors them, as AutoCAD draws them. Everything
 //! else (TEXT, MTEXT, DIMENSION, HATCH, POINT, SOLID, 3D entities, paper-space entities, …) is
 //! skipped and counted by its DXF type name in [`Outline::skipped`](super::Outline::skipped).
@@ -25,8 +27,19 @@ use std::collections::{BTreeSet, HashMap};
 /// The first bytes of a binary DXF.
 const BINARY_SENTINEL: &[u8] = b"AutoCAD Binary DXF";
 
-/// Blocks nested deeper than this are an error (a block inserting itself, directly or not).
-const MAX_BLOCK_DEPTH: usize = 32;
+/// At most this many blocks inside one another (a block inserting a block inserting a block …):
+/// deeper is refused with [`ImportError::TooDeep`] before anything is expanded (real drawings
+/// nest a few levels). A block that inserts itself, directly or through others, is
+/// [`ImportError::Cycle`].
+pub const MAX_BLOCK_DEPTH: usize = 32;
+
+/// At most this many entities from the expansion of INSERTs: every copy of every block, nested
+/// blocks and array cells (`row_count` × `column_count`, up to 32,767² each) multiplied out.
+/// Counted before anything is expanded ([`ImportError::TooManyCopies`]): ten blocks each
+/// inserting the next ten times are 10¹⁰ entities, which the expansion would take hours and
+/// all the memory to make. The same bound as the points of all contours
+/// ([`MAX_POINTS`](super::contour::MAX_POINTS)): each entity that draws gives at least one.
+pub const MAX_EXPANDED: usize = 1_000_000;
 
 /// Reads the outline of a DXF drawing.
 ///
@@ -85,6 +98,7 @@ pub fn read(bytes: &[u8], opts: &ImportOptions) -> Result<Outline, ImportError> 
         .blocks()
         .map(|b| (b.name.to_ascii_uppercase(), b))
         .collect();
+    check_inserts(&drawing, &blocks)?;
     let mut r = Reader {
         blocks,
         layer: opts.layer.as_ref().map(|l| l.to_ascii_uppercase()),
@@ -311,10 +325,11 @@ impl Reader<'_> {
                 reason: "the INSERT names a block the drawing does not define",
             });
         };
+        // (`check_inserts` refused deeper nesting and cycles before the expansion began.)
         if depth >= MAX_BLOCK_DEPTH {
             return Err(ImportError::Block {
                 name: ins.name.clone(),
-                reason: "blocks nested more than 32 deep (a block that inserts itself?)",
+                reason: "blocks nested more than 32 deep",
             });
         }
         let n = &ins.extrusion_direction;
@@ -346,6 +361,84 @@ impl Reader<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// Refuses INSERTs that nest blocks more than [`MAX_BLOCK_DEPTH`] deep, blocks that insert
+/// themselves (directly or through others), and expansions to more than [`MAX_EXPANDED`]
+/// entities — all before anything is expanded, by one walk over the blocks reachable from
+/// model space ([`super::nesting::walk`]: iterative, each block counted once). An INSERT of a
+/// block the drawing does not define is left to the expansion to report.
+fn check_inserts(drawing: &Drawing, blocks: &HashMap<String, &Block>) -> Result<(), ImportError> {
+    use super::nesting::{Walk, cycle_names, walk};
+    // A node: `None` the model space, `Some(key)` a block (its upper-case name).
+    let entities = |n: Option<&str>| -> Vec<&Entity> {
+        match n {
+            None => drawing
+                .entities()
+                .filter(|e| !e.common.is_in_paper_space)
+                .collect(),
+            Some(k) => blocks[k].entities.iter().collect(),
+        }
+    };
+    let target = |e: &Entity| -> Option<(&str, f64)> {
+        let EntityType::Insert(ins) = &e.specific else {
+            return None;
+        };
+        let (key, _) = blocks.get_key_value(&ins.name.to_ascii_uppercase())?;
+        let cells = f64::from(ins.row_count.max(1)) * f64::from(ins.column_count.max(1));
+        Some((key.as_str(), cells))
+    };
+    let at = |n: Option<&str>| match n {
+        None => "the model space".to_string(),
+        Some(k) => format!("block {:?}", blocks[k].name),
+    };
+    // A block's value: the blocks nested in it, itself included, and the entities it expands to.
+    let r = walk(
+        None,
+        |n| {
+            entities(n)
+                .into_iter()
+                .filter_map(|e| target(e).map(|(k, cells)| (Some(k), cells)))
+                .collect()
+        },
+        |n, deps: &[(f64, &(usize, f64))]| {
+            let own = entities(n)
+                .into_iter()
+                .filter(|e| target(e).is_none())
+                .count();
+            let depth = deps.iter().map(|(_, d)| d.0).max().unwrap_or(0) + usize::from(n.is_some());
+            let copies = own as f64 + deps.iter().map(|(cells, d)| cells * d.1).sum::<f64>();
+            if depth > MAX_BLOCK_DEPTH {
+                return Err(ImportError::TooDeep {
+                    what: "DXF blocks nested (INSERTs of blocks that insert blocks)",
+                    limit: MAX_BLOCK_DEPTH,
+                    at: at(n),
+                });
+            }
+            if copies > MAX_EXPANDED as f64 {
+                return Err(ImportError::TooManyCopies {
+                    limit: MAX_EXPANDED,
+                    copies,
+                    at: at(n),
+                });
+            }
+            Ok((depth, copies))
+        },
+    );
+    match r {
+        Ok(_) => Ok(()),
+        Err(Walk::Refused(e)) => Err(e),
+        Err(Walk::Cycle(path)) => Err(ImportError::Cycle {
+            what: "each block INSERTs the next",
+            path: cycle_names(
+                &path
+                    .iter()
+                    .map(|n| n.map_or_else(String::new, |k| blocks[k].name.clone()))
+                    .collect::<Vec<_>>(),
+            ),
+            limit: MAX_BLOCK_DEPTH,
+        }),
     }
 }
 

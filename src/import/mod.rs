@@ -40,6 +40,7 @@
 
 pub mod contour;
 pub mod dxf;
+mod nesting;
 pub mod svg;
 
 use std::collections::BTreeMap;
@@ -238,6 +239,40 @@ pub enum ImportError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// The drawing nests deeper than the reader follows: SVG elements inside elements, with
+    /// the `<use>`, `href` and `url(#…)` references followed ([`svg::MAX_NESTING`]); DXF
+    /// blocks inserting blocks ([`dxf::MAX_BLOCK_DEPTH`]). Refused before the parsers that
+    /// recurse once per level (the XML parser, usvg) see it: 10⁵ levels overflowed the stack.
+    TooDeep {
+        /// What nests, for the message.
+        what: &'static str,
+        /// The limit (levels).
+        limit: usize,
+        /// Where (`line 3`, `block "A"`).
+        at: String,
+    },
+    /// A circular reference: a DXF block that inserts itself, an SVG element that uses or
+    /// references itself, directly or through others (SVG calls it an error; usvg either drops
+    /// the reference or recursed without end). It would nest past any limit.
+    Cycle {
+        /// How each node refers to the next, for the message.
+        what: &'static str,
+        /// The blocks or elements of the cycle (the first ones of a long one), each referring
+        /// to the next and the last to the first (repeated at the end).
+        path: Vec<String>,
+        /// The nesting limit it would pass.
+        limit: usize,
+    },
+    /// DXF INSERTs (nested blocks, arrays) would expand to more than `limit` entities
+    /// ([`dxf::MAX_EXPANDED`]): counted before anything is expanded.
+    TooManyCopies {
+        /// The limit.
+        limit: usize,
+        /// The entities the INSERTs would expand to.
+        copies: f64,
+        /// The block whose expansion passes the limit (`block "A"`, or `the model space`).
+        at: String,
+    },
     /// Nothing drawable: no curve at all (everything was skipped).
     NoGeometry {
         /// What was skipped, by kind.
@@ -393,6 +428,23 @@ impl fmt::Display for ImportError {
                 }
             }
             ImportError::Block { name, reason } => write!(f, "block {name:?}: {reason}"),
+            ImportError::TooDeep { what, limit, at } => write!(
+                f,
+                "{what} more than {limit} levels deep (the limit), at {at}: refused before \
+                 parsing it (no real drawing nests so deep; the parsers recurse once per level)"
+            ),
+            ImportError::Cycle { what, path, limit } => write!(
+                f,
+                "circular reference: {} ({what}): it would nest without end, past the limit \
+                 of {limit} levels",
+                path.join(" → ")
+            ),
+            ImportError::TooManyCopies { limit, copies, at } => write!(
+                f,
+                "{at} would expand to {} entities through nested INSERTs and arrays, more than \
+                 {limit} (the limit)",
+                g(*copies)
+            ),
             ImportError::NoGeometry { skipped } => {
                 f.write_str("no closed shape: the drawing has no line, arc or curve to take")?;
                 if !skipped.is_empty() {
