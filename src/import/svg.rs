@@ -76,6 +76,13 @@ use usvg::{Node, Tree};
 /// The text is not SVG ([`ImportError::Parse`]), no element has the `layer` id, the document
 /// has no closed shape, or any bad drawing of [`ImportError`].
 pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
+    // Before any parser: the XML parser recurses once per element level.
+    xml_depth(text)?;
+    on_own_stack(|| read_checked(text, opts))
+}
+
+/// [`read`] past the byte scan, on the reader's own thread.
+fn read_checked(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
     let parse_error = |e: usvg::Error| ImportError::Parse {
         format: "SVG",
         message: e.to_string(),
@@ -93,7 +100,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
         },
     )
     .map_err(|e| parse_error(usvg::Error::ParsingFailed(e)))?;
-    arc_budget(&doc)?;
+    walk_document(&doc)?;
     // The size is checked before usvg, which would ignore a size it cannot read (a root that
     // is not `svg` is left to usvg to refuse).
     let root = doc.root_element();
@@ -108,7 +115,7 @@ pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
             slice: false,
         }
     };
-    let tree = Tree::from_xmltree(&doc, &usvg::Options::default()).map_err(parse_error)?;
+    let tree = Tree::from_xmltree(&doc, &usvg_options()).map_err(parse_error)?;
     // usvg's canvas to the document's unit, y turned upwards.
     let (units, flip) = canvas_map(&root, &size, tree.size())?;
     let mut c = Collected::default();
@@ -295,89 +302,599 @@ struct Pieces {
     radius: f64,
 }
 
-/// Refuses a document that would make more than [`MAX_POINTS`] pieces inside usvg:
-/// [`ImportError::TooManyPoints`] before usvg is asked to convert it. An element's pieces: the
-/// cubics of its elliptical arcs (in `path` data, and the radii of `circle`, `ellipse` and
-/// rounded `rect`) and one per other path segment or `polygon`/`polyline` point. Each `<use>`
-/// counts its target again, recursively (usvg converts a used element once per use: found
-/// while hardening, 1,000 uses of one circle took 14 s and 530 MB, and nested uses multiply),
-/// so "billion laughs" documents are refused at once; a cycle of uses counts once (usvg
-/// refuses it). Elements inside `defs` are counted once more than they are drawn (an upper
-/// bound). A radius given with a unit is counted as if in inches (96 px, the largest factor
-/// of the common units).
-fn arc_budget(doc: &usvg::roxmltree::Document) -> Result<(), ImportError> {
-    let mut largest = 0.0f64;
-    let mut arc_capped = false;
-    let mut own = |n: &usvg::roxmltree::Node| -> Pieces {
-        let p = element_pieces(n);
-        largest = largest.max(2.0 * p.radius);
-        arc_capped |= p.count.is_infinite();
-        p
-    };
-    let ids: HashMap<&str, usvg::roxmltree::NodeId> = doc
-        .descendants()
-        .filter_map(|n| n.attribute("id").map(|id| (id, n.id())))
-        .collect();
-    let target = |n: &usvg::roxmltree::Node| -> Option<usvg::roxmltree::NodeId> {
-        if !n.has_tag_name("use") {
-            return None;
+/// At most this many levels of nesting in an SVG document: elements inside elements (the root
+/// `<svg>` is level 1), and through the references usvg follows — a `<use>` puts its target 2
+/// levels below itself (usvg counts it so), and a reference (`url(#…)` in `fill`, `stroke`,
+/// `clip-path`, `mask`, `filter`, `marker-start`, `marker-mid`, `marker-end`, given by an
+/// attribute, a `style` or a `<style>` sheet; the `href` of a pattern, gradient, filter,
+/// `feImage` or `textPath`) puts its target 1 level below the deepest element under the
+/// referring one (`fill` and the markers are inherited: their consumer may be that deep). Deeper
+/// is refused with [`ImportError::TooDeep`], a reference back to where it started with
+/// [`ImportError::Cycle`] — before any parser that recurses per level sees it: the XML parser
+/// (10⁵ nested `<g>` overflowed the main thread's 8 MiB stack) and usvg's conversion, which
+/// follows clip paths, masks, patterns, markers and filter images by recursion (a chain of 10⁵
+/// of any of them overflowed the stack, and usvg followed some cycles without end).
+///
+/// usvg itself refuses elements more than 1,024 levels below the root ("nodes limit reached");
+/// this limit is one lower, so that usvg's is never the one met: 1,023 levels of `<g>` between
+/// the root and a path are refused here, 1,022 read (and 1,000 levels of `<g>`). usvg's
+/// conversion runs on a thread of its own with a stack of [`STACK`] bytes, far above what this
+/// depth takes (measured in release: at most ≈ 6 KB per reference followed, a marker's, and
+/// ≈ 1.2 KB per plain level: ≈ 3 MB at the limit).
+pub const MAX_NESTING: usize = 1024;
+
+/// The stack of the thread the document is parsed and converted on (64 MiB: address space,
+/// touched only as deep as the document goes), so that the depth [`MAX_NESTING`] allows fits
+/// whatever thread calls [`read`] (a worker of a thread pool may have 2 MiB).
+pub const STACK: usize = 64 << 20;
+
+/// `f()` on a thread with a [`STACK`]-byte stack (in place if no thread can be started); a
+/// panic is passed on.
+fn on_own_stack<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    let f = std::sync::Mutex::new(Some(f));
+    let run = || (f.lock().expect("not poisoned").take().expect("run once"))();
+    std::thread::scope(|s| {
+        match std::thread::Builder::new()
+            .name("grasp4 svg".into())
+            .stack_size(STACK)
+            .spawn_scoped(s, run)
+        {
+            Ok(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            Err(_) => run(),
         }
-        let href = n
-            .attribute(("http://www.w3.org/1999/xlink", "href"))
-            .or_else(|| n.attribute("href"))?;
-        ids.get(href.strip_prefix('#')?).copied()
-    };
-    // Post-order over the element tree plus the use → target edges, iteratively (a deep
-    // document must not overflow the stack); `cost` memoises each node's total.
-    let mut cost: HashMap<usvg::roxmltree::NodeId, Pieces> = HashMap::new();
-    let mut open: std::collections::HashSet<usvg::roxmltree::NodeId> = Default::default();
-    let mut stack = vec![(doc.root(), false)];
-    while let Some((n, expanded)) = stack.pop() {
-        if cost.contains_key(&n.id()) {
-            continue;
-        }
-        let deps = n
-            .children()
-            .filter(|c| c.is_element())
-            .chain(target(&n).map(|t| doc.get_node(t).expect("an id of this document")));
-        if !expanded {
-            open.insert(n.id());
-            stack.push((n, true));
-            for c in deps {
-                if !cost.contains_key(&c.id()) && !open.contains(&c.id()) {
-                    stack.push((c, false));
+    })
+}
+
+/// usvg's options: the defaults, but images are never loaded — not from a file the drawing
+/// names (a drawing would make the reader open any file), not an SVG inside a `data:` URL
+/// (usvg parses it as a document of its own, which no limit here would have seen). Each image
+/// becomes a 1 × 1 pixel placeholder, so that usvg still places it and the reader counts it as
+/// skipped.
+fn usvg_options() -> usvg::Options<'static> {
+    /// A 1 × 1 transparent PNG.
+    const PIXEL: [u8; 67] = [
+        0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44,
+        0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x06, 0x00, 0x00, 0x00, 0x1f,
+        0x15, 0xc4, 0x89, 0x00, 0x00, 0x00, 0x0a, 0x49, 0x44, 0x41, 0x54, 0x78, 0x9c, 0x63, 0x00,
+        0x01, 0x00, 0x00, 0x05, 0x00, 0x01, 0x0d, 0x0a, 0x2d, 0xb4, 0x00, 0x00, 0x00, 0x00, 0x49,
+        0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
+    ];
+    let pixel = || Some(usvg::ImageKind::PNG(std::sync::Arc::new(PIXEL.to_vec())));
+    usvg::Options {
+        image_href_resolver: usvg::ImageHrefResolver {
+            resolve_data: Box::new(move |_, _, _| pixel()),
+            resolve_string: Box::new(move |_, _| pixel()),
+        },
+        ..usvg::Options::default()
+    }
+}
+
+/// Where a byte scan of XML stopped counting: the deepest element level it saw (capped just
+/// above [`MAX_NESTING`]) and the byte where that level first passed the limit.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct XmlDepth {
+    depth: usize,
+    over: Option<usize>,
+}
+
+/// The first `pat` in `b[from..end]`.
+fn find(b: &[u8], from: usize, end: usize, pat: &[u8]) -> Option<usize> {
+    b.get(from..end)?
+        .windows(pat.len())
+        .position(|w| w == pat)
+        .map(|k| from + k)
+}
+
+/// Past the quoted value starting at `b[i]` (a `"` or `'`).
+fn past_quote(b: &[u8], i: usize, end: usize) -> Option<usize> {
+    let q = b[i];
+    Some(i + 1 + b.get(i + 1..end)?.iter().position(|&c| c == q)? + 1)
+}
+
+/// The element levels of XML markup in `b[start..end]`, as roxmltree's parser reads it: a start
+/// tag opens a level (unless it closes itself, `/>`), an end tag closes one; comments, CDATA
+/// sections, processing instructions and quoted attribute values (which may hold `>`) open
+/// none. A DOCTYPE's internal subset is skipped, the replacement texts of its entities noted in
+/// `entities` (byte ranges). Where roxmltree would stop with an error (an unterminated
+/// construct, `<!` that is none of these), the scan stops too: nothing after it is parsed. So
+/// the scan counts at least the levels roxmltree's recursion reaches in the same text.
+fn scan_xml(
+    b: &[u8],
+    start: usize,
+    end: usize,
+    mut entities: Option<&mut Vec<(usize, usize)>>,
+) -> XmlDepth {
+    let mut out = XmlDepth::default();
+    let mut depth = 0usize;
+    let mut i = start;
+    while let Some(k) = b[i..end].iter().position(|&c| c == b'<') {
+        let at = i + k;
+        let rest = &b[at..end];
+        let next = if rest.starts_with(b"<!--") {
+            find(b, at + 4, end, b"-->").map(|j| j + 3)
+        } else if rest.starts_with(b"<![CDATA[") {
+            find(b, at + 9, end, b"]]>").map(|j| j + 3)
+        } else if rest.starts_with(b"<?") {
+            find(b, at + 2, end, b"?>").map(|j| j + 2)
+        } else if rest.starts_with(b"<!DOCTYPE") {
+            doctype(b, at + 9, end, entities.as_deref_mut())
+        } else if rest.starts_with(b"<!") {
+            None
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            find(b, at + 2, end, b">").map(|j| j + 1)
+        } else {
+            // A start tag: to its `>` outside quotes.
+            let mut j = at + 1;
+            let mut close = None;
+            while j < end {
+                match b[j] {
+                    b'"' | b'\'' => match past_quote(b, j, end) {
+                        Some(p) => j = p,
+                        None => break,
+                    },
+                    b'>' => {
+                        close = Some((j + 1, b[j - 1] == b'/'));
+                        break;
+                    }
+                    _ => j += 1,
                 }
             }
-            continue;
+            if let Some((_, false)) = close {
+                depth += 1;
+                out.depth = out.depth.max(depth);
+                if depth > MAX_NESTING {
+                    out.over = Some(at);
+                    return out;
+                }
+            }
+            close.map(|(j, _)| j)
+        };
+        match next {
+            Some(j) => i = j,
+            None => break,
         }
-        // A dependency still open is a cycle through `use`: counted once, elsewhere.
-        let total = deps
-            .map(|c| cost.get(&c.id()).copied().unwrap_or_default())
-            .fold(own(&n), |a, b| Pieces {
-                count: a.count + b.count,
-                work: a.work + b.work,
-                radius: a.radius.max(b.radius),
-            });
-        open.remove(&n.id());
-        let too_much_work = total.work.is_nan() || total.work > MAX_ARC_WORK;
-        if total.count.is_nan() || total.count > MAX_POINTS as f64 || too_much_work {
-            return Err(ImportError::TooManyPoints {
-                limit: if arc_capped || too_much_work {
-                    MAX_ARC_CUBICS
-                } else {
-                    MAX_POINTS
-                },
-                tolerance: None,
-                size: largest,
-            });
+    }
+    out
+}
+
+/// Past a DOCTYPE whose `<!DOCTYPE` ends at `i` (`None` where roxmltree refuses it), noting the
+/// quoted literals of its `<!ENTITY` declarations in `entities`. As roxmltree reads it: a name
+/// and an external ID (quoted literals) up to `[` or `>`; in the internal subset, entity
+/// declarations (to their `>` outside quotes), comments, processing instructions, `<!ELEMENT`,
+/// `<!ATTLIST` and `<!NOTATION` (to their first `>`), then `]` and `>`.
+fn doctype(
+    b: &[u8],
+    mut i: usize,
+    end: usize,
+    mut entities: Option<&mut Vec<(usize, usize)>>,
+) -> Option<usize> {
+    loop {
+        match *b.get(i).filter(|_| i < end)? {
+            b'"' | b'\'' => i = past_quote(b, i, end)?,
+            b'>' => return Some(i + 1),
+            b'[' => break,
+            _ => i += 1,
         }
-        cost.insert(n.id(), total);
+    }
+    i += 1;
+    loop {
+        while i < end && b[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        let rest = b.get(i..end)?;
+        if rest.starts_with(b"<!ENTITY") {
+            i += 8;
+            loop {
+                match *b.get(i).filter(|_| i < end)? {
+                    b'"' | b'\'' => {
+                        let p = past_quote(b, i, end)?;
+                        if let Some(e) = entities.as_deref_mut() {
+                            e.push((i + 1, p - 1));
+                        }
+                        i = p;
+                    }
+                    b'>' => {
+                        i += 1;
+                        break;
+                    }
+                    _ => i += 1,
+                }
+            }
+        } else if rest.starts_with(b"<!--") {
+            i = find(b, i + 4, end, b"-->")? + 3;
+        } else if rest.starts_with(b"<?") {
+            i = find(b, i + 2, end, b"?>")? + 2;
+        } else if rest.starts_with(b"]") {
+            i += 1;
+            while i < end && b[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            return (b.get(i) == Some(&b'>') && i < end).then_some(i + 1);
+        } else if rest.starts_with(b"<!ELEMENT")
+            || rest.starts_with(b"<!ATTLIST")
+            || rest.starts_with(b"<!NOTATION")
+        {
+            i = find(b, i, end, b">")? + 1;
+        } else {
+            return None;
+        }
+    }
+}
+
+/// roxmltree expands entity references at most this many levels deep (its loop detector).
+const XML_ENTITY_LEVELS: usize = 10;
+
+/// The line (1-based) of byte `at`.
+fn line_of(b: &[u8], at: usize) -> usize {
+    1 + b[..at.min(b.len())].iter().filter(|&&c| c == b'\n').count()
+}
+
+/// Refuses a text whose elements nest more than [`MAX_NESTING`] deep, before roxmltree parses
+/// it ([`scan_xml`]; its parser recurses once per level). An entity's replacement text is
+/// parsed where the entity is referenced, up to [`XML_ENTITY_LEVELS`] references deep: the
+/// document's depth plus that many times the deepest entity's is the bound then.
+fn xml_depth(text: &str) -> Result<(), ImportError> {
+    let b = text.as_bytes();
+    let mut entities = Vec::new();
+    let body = scan_xml(b, 0, b.len(), Some(&mut entities));
+    let too_deep = |what, at: usize| ImportError::TooDeep {
+        what,
+        limit: MAX_NESTING,
+        at: format!("line {}", line_of(b, at)),
+    };
+    if let Some(at) = body.over {
+        return Err(too_deep("SVG elements nested inside one another", at));
+    }
+    for &(s, e) in &entities {
+        let d = scan_xml(b, s, e, None);
+        if body.depth + XML_ENTITY_LEVELS * d.depth > MAX_NESTING {
+            return Err(too_deep(
+                "SVG elements nested inside one another (with the DOCTYPE's entities expanded \
+                 where they are referenced)",
+                s,
+            ));
+        }
     }
     Ok(())
 }
 
+/// How an element reaches another in [`walk_document`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Link {
+    /// A child element.
+    Child,
+    /// The target of a `<use>`.
+    Use,
+    /// A `url(#…)` or `href` reference.
+    Ref,
+}
+
+/// The properties whose `url(#…)` usvg follows: the first five are inherited (an element's
+/// own value, else its parent's), and followed where a shape, text or `<use>` draws with them.
+const REFERENCING: [&str; 8] = [
+    "fill",
+    "stroke",
+    "marker-start",
+    "marker-mid",
+    "marker-end",
+    "clip-path",
+    "mask",
+    "filter",
+];
+
+/// How many of [`REFERENCING`] are inherited.
+const INHERITED: usize = 5;
+
+/// The elements whose `href` usvg follows to another element (an `<image>`'s is a file).
+const HREF: [&str; 7] = [
+    "use",
+    "feImage",
+    "pattern",
+    "linearGradient",
+    "radialGradient",
+    "filter",
+    "textPath",
+];
+
+/// The elements that draw with an inherited `fill`, `stroke` or marker (a `<use>` for its copy).
+const CONSUMERS: [&str; 12] = [
+    "path", "rect", "circle", "ellipse", "line", "polyline", "polygon", "text", "tspan",
+    "textPath", "tref", "use",
+];
+
+/// The ids of every `url(#id)` in `v` (more candidates than svgtypes reads: extra ones name
+/// no element or a real target; none is missed).
+fn url_ids(v: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut rest = v;
+    while let Some(k) = rest.find("url(") {
+        rest = &rest[k + 4..];
+        let r = rest.trim_start();
+        let (r, quote) = match r.chars().next() {
+            Some(q @ ('"' | '\'')) => (r[1..].trim_start(), Some(q)),
+            _ => (r, None),
+        };
+        let Some(r) = r.strip_prefix('#') else {
+            continue;
+        };
+        let upto = |stop: &dyn Fn(char) -> bool| r.find(stop).map_or(r, |e| &r[..e]);
+        match quote {
+            Some(q) => out.push(upto(&|c| c == q).trim_end()),
+            None => {
+                out.push(upto(&|c| c == ' ' || c == ')'));
+                out.push(upto(&|c| c == ')').trim_end());
+            }
+        }
+    }
+    out.retain(|id| !id.is_empty());
+    out
+}
+
+/// A roxmltree element as simplecss matches it (usvg's own adapter, so that a `<style>` rule
+/// applies here to the elements it applies to in usvg).
+struct XmlNode<'a, 'input>(usvg::roxmltree::Node<'a, 'input>);
+
+impl simplecss::Element for XmlNode<'_, '_> {
+    fn parent_element(&self) -> Option<Self> {
+        self.0.parent_element().map(XmlNode)
+    }
+    fn prev_sibling_element(&self) -> Option<Self> {
+        self.0.prev_sibling_element().map(XmlNode)
+    }
+    fn has_local_name(&self, name: &str) -> bool {
+        self.0.tag_name().name() == name
+    }
+    fn attribute_matches(&self, name: &str, operator: simplecss::AttributeOperator) -> bool {
+        self.0.attribute(name).is_some_and(|v| operator.matches(v))
+    }
+    fn pseudo_class_matches(&self, class: simplecss::PseudoClass) -> bool {
+        matches!(class, simplecss::PseudoClass::FirstChild) && self.prev_sibling_element().is_none()
+    }
+}
+
+/// The references each element makes ([`Link::Use`] or [`Link::Ref`] to each target), over
+/// what usvg follows: the `href` of [`HREF`] elements; `url(#…)` in the [`REFERENCING`]
+/// properties, from the element's attributes (no namespace or SVG's), its `style` and the
+/// `<style>` sheets' rules that match it (simplecss, as usvg matches them); the inherited ones
+/// (the first [`INHERITED`]) from the nearest ancestor that sets them, on the elements that draw
+/// with them ([`CONSUMERS`]). A target id names the first and the last element with that id
+/// (usvg resolves `<use>` to the first, other references to the last).
+fn references<'a>(
+    doc: &'a usvg::roxmltree::Document,
+) -> HashMap<usvg::roxmltree::NodeId, Vec<(usvg::roxmltree::NodeId, Link)>> {
+    use usvg::roxmltree::NodeId;
+    let mut ids: HashMap<&str, (NodeId, NodeId)> = HashMap::new();
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        if let Some(id) = n.attribute("id") {
+            ids.entry(id).or_insert((n.id(), n.id())).1 = n.id();
+        }
+    }
+    let mut sheet = simplecss::StyleSheet::new();
+    for n in doc.descendants().filter(|n| n.has_tag_name("style")) {
+        if matches!(n.attribute("type"), None | Some("text/css"))
+            && let Some(t) = n.text()
+        {
+            sheet.parse_more(t);
+        }
+    }
+    sheet
+        .rules
+        .retain(|r| r.declarations.iter().any(|d| d.value.contains("url(")));
+    // The inherited properties' ids in force at each element (shared with the parent when the
+    // element sets none of them).
+    type Inherited<'t> = std::rc::Rc<[Vec<&'t str>; INHERITED]>;
+    let mut inherited: HashMap<NodeId, Inherited> = HashMap::new();
+    let mut out: HashMap<NodeId, Vec<(NodeId, Link)>> = HashMap::new();
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        let mut own: [Option<Vec<&str>>; REFERENCING.len()] = Default::default();
+        let mut set = |name: &str, value: &'a str| {
+            let names: &[&str] = if name == "marker" {
+                &["marker-start", "marker-mid", "marker-end"]
+            } else {
+                std::slice::from_ref(&name)
+            };
+            for name in names {
+                if let Some(k) = REFERENCING.iter().position(|p| p == name) {
+                    own[k].get_or_insert_with(Vec::new).extend(url_ids(value));
+                }
+            }
+        };
+        for a in n.attributes() {
+            if matches!(a.namespace(), None | Some(SVG_NS)) && a.value().contains("url(") {
+                if a.name() == "style" {
+                    for d in simplecss::DeclarationTokenizer::from(a.value()) {
+                        set(d.name, d.value);
+                    }
+                } else {
+                    set(a.name(), a.value());
+                }
+            }
+        }
+        for r in &sheet.rules {
+            if r.selector.matches(&XmlNode(n)) {
+                for d in &r.declarations {
+                    set(d.name, d.value);
+                }
+            }
+        }
+        let parent = n.parent().and_then(|p| inherited.get(&p.id()).cloned());
+        let mine: Option<Inherited> = if own[..INHERITED].iter().any(Option::is_some) {
+            let mut v: [Vec<&str>; INHERITED] = parent.as_deref().cloned().unwrap_or_default();
+            for (k, o) in own[..INHERITED].iter_mut().enumerate() {
+                if let Some(o) = o.take() {
+                    v[k] = o;
+                }
+            }
+            Some(std::rc::Rc::new(v))
+        } else {
+            parent
+        };
+        let mut targets: Vec<(&str, Link)> = Vec::new();
+        if let Some(m) = &mine {
+            if CONSUMERS.contains(&n.tag_name().name()) {
+                targets.extend(m.iter().flatten().map(|&id| (id, Link::Ref)));
+            }
+            inherited.insert(n.id(), m.clone());
+        }
+        targets.extend(
+            own[INHERITED..]
+                .iter()
+                .flatten()
+                .flatten()
+                .map(|&id| (id, Link::Ref)),
+        );
+        if HREF.contains(&n.tag_name().name())
+            && let Some(href) = n
+                .attribute(("http://www.w3.org/1999/xlink", "href"))
+                .or_else(|| n.attribute("href"))
+            && let Ok(iri) = svgtypes::IRI::from_str(href)
+        {
+            let link = if n.has_tag_name("use") {
+                Link::Use
+            } else {
+                Link::Ref
+            };
+            targets.push((iri.0, link));
+        }
+        let mut edges = Vec::new();
+        for (id, link) in targets {
+            if let Some(&(first, last)) = ids.get(id) {
+                edges.push((first, link));
+                if last != first && link == Link::Ref {
+                    edges.push((last, link));
+                }
+            }
+        }
+        if !edges.is_empty() {
+            out.insert(n.id(), edges);
+        }
+    }
+    out
+}
+
+/// What [`walk_document`] computes for an element: what usvg converts under it, and how deep.
+#[derive(Debug, Clone, Copy, Default)]
+struct Reach {
+    /// Its pieces, with its children's and its `<use>` copies'.
+    pieces: Pieces,
+    /// The levels below it, children, `<use>` copies and references followed.
+    depth: usize,
+    /// The levels below it through children and `<use>` copies only.
+    inner: usize,
+}
+
+/// The checks on the parsed document, before usvg converts it, in one walk over its elements
+/// and the references between them ([`super::nesting::walk`]: iterative, each element once):
+///
+/// - **nesting**: at most [`MAX_NESTING`] levels from the root through children, `<use>`
+///   targets and references ([`references`]), else [`ImportError::TooDeep`]; a reference that
+///   comes back to where it started is [`ImportError::Cycle`] (usvg drops some, and recursed
+///   or looped without end on others: a `feImage` of an element filtered by it, a pattern whose
+///   content inherits a `fill` of that pattern, a gradient whose `href`s loop);
+/// - **pieces**: at most [`MAX_POINTS`] pieces inside usvg, else
+///   [`ImportError::TooManyPoints`] before usvg is asked to convert them. An element's pieces:
+///   the cubics of its elliptical arcs (in `path` data, and the radii of `circle`, `ellipse`
+///   and rounded `rect`) and one per other path segment or `polygon`/`polyline` point. Each
+///   `<use>` counts its target again, recursively (usvg converts a used element once per use:
+///   found while hardening, 1,000 uses of one circle took 14 s and 530 MB, and nested uses
+///   multiply), so "billion laughs" documents are refused at once. Elements inside `defs` are
+///   counted once more than they are drawn (an upper bound). A radius given with a unit is
+///   counted as if in inches (96 px, the largest factor of the common units).
+fn walk_document(doc: &usvg::roxmltree::Document) -> Result<(), ImportError> {
+    use super::nesting::{Walk, cycle_names, walk};
+    let refs = references(doc);
+    let mut largest = 0.0f64;
+    let mut arc_capped = false;
+    let node = |id| doc.get_node(id).expect("a node of this document");
+    let line = |id| doc.text_pos_at(node(id).range().start).row;
+    let r = walk(
+        doc.root().id(),
+        |id| {
+            let mut e: Vec<_> = node(id)
+                .children()
+                .filter(|c| c.is_element())
+                .map(|c| (c.id(), Link::Child))
+                .collect();
+            if let Some(r) = refs.get(&id) {
+                e.extend_from_slice(r);
+            }
+            e
+        },
+        |id, deps: &[(Link, &Reach)]| {
+            let own = element_pieces(&node(id));
+            largest = largest.max(2.0 * own.radius);
+            arc_capped |= own.count.is_infinite();
+            let mut total = Reach {
+                pieces: own,
+                ..Reach::default()
+            };
+            for &(link, d) in deps {
+                let (depth, inner) = match link {
+                    Link::Child => (1 + d.depth, 1 + d.inner),
+                    Link::Use => (2 + d.depth, 2 + d.inner),
+                    Link::Ref => (0, 0),
+                };
+                total.depth = total.depth.max(depth);
+                total.inner = total.inner.max(inner);
+                if link != Link::Ref {
+                    let p = &mut total.pieces;
+                    p.count += d.pieces.count;
+                    p.work += d.pieces.work;
+                    p.radius = p.radius.max(d.pieces.radius);
+                }
+            }
+            // A reference is followed from the deepest element under this one.
+            for &(link, d) in deps {
+                if link == Link::Ref {
+                    total.depth = total.depth.max(total.inner + 1 + d.depth);
+                }
+            }
+            if total.depth > MAX_NESTING {
+                return Err(ImportError::TooDeep {
+                    what: "SVG elements nested inside one another and through `<use>`, `href` \
+                           and `url(#…)` references",
+                    limit: MAX_NESTING,
+                    at: format!("line {}", line(id)),
+                });
+            }
+            let p = total.pieces;
+            let too_much_work = p.work.is_nan() || p.work > MAX_ARC_WORK;
+            if p.count.is_nan() || p.count > MAX_POINTS as f64 || too_much_work {
+                return Err(ImportError::TooManyPoints {
+                    limit: if arc_capped || too_much_work {
+                        MAX_ARC_CUBICS
+                    } else {
+                        MAX_POINTS
+                    },
+                    tolerance: None,
+                    size: largest,
+                });
+            }
+            Ok(total)
+        },
+    );
+    match r {
+        Ok(_) => Ok(()),
+        Err(Walk::Refused(e)) => Err(e),
+        Err(Walk::Cycle(path)) => Err(ImportError::Cycle {
+            what: "each element uses or references the next, by `<use>`, `href` or `url(#…)`",
+            path: cycle_names(
+                &path
+                    .iter()
+                    .map(|&n| match node(n).attribute("id") {
+                        Some(id) => format!("#{id}"),
+                        None => format!("<{}> (line {})", node(n).tag_name().name(), line(n)),
+                    })
+                    .collect::<Vec<_>>(),
+            ),
+            limit: MAX_NESTING,
+        }),
+    }
+}
+
 /// The pieces usvg makes of one element by itself (not its children) and its largest radius
-/// ([`arc_budget`]).
+/// ([`walk_document`]).
 fn element_pieces(n: &usvg::roxmltree::Node) -> Pieces {
     let radius = |a: &str| -> f64 {
         n.attribute(a)
@@ -791,24 +1308,32 @@ fn canvas_map(
     Ok((units, map))
 }
 
+/// The ids of the nodes under `g`, in document order (iteratively: no recursion per level).
 fn group_ids(g: &usvg::Group, out: &mut Vec<String>) {
-    for n in g.children() {
+    let mut stack: Vec<&Node> = g.children().iter().rev().collect();
+    while let Some(n) = stack.pop() {
         if !n.id().is_empty() {
             out.push(n.id().to_string());
         }
         if let Node::Group(g) = n {
-            group_ids(g, out);
+            stack.extend(g.children().iter().rev());
         }
     }
 }
 
+/// Collects the paths under `node` and counts what is skipped, in document order
+/// (iteratively: no recursion per level).
 fn visit(node: &Node, flip: Affine, c: &mut Collected) {
+    let mut stack = vec![node];
+    while let Some(node) = stack.pop() {
+        visit_one(node, flip, c, &mut stack);
+    }
+}
+
+/// One node of [`visit`]: a group's children pushed (last first), a path collected.
+fn visit_one<'a>(node: &'a Node, flip: Affine, c: &mut Collected, stack: &mut Vec<&'a Node>) {
     match node {
-        Node::Group(g) => {
-            for n in g.children() {
-                visit(n, flip, c);
-            }
-        }
+        Node::Group(g) => stack.extend(g.children().iter().rev()),
         Node::Path(p) => {
             let t = p.abs_transform();
             let abs = Affine([
