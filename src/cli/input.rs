@@ -464,11 +464,9 @@ fn parse<T: de::DeserializeOwned>(text: &str, format: InputFormat, first_line: u
                 }
                 None => (None, None),
             };
-            anyhow::Error::new(InputError::parse(
-                e.to_string().trim_end().to_string(),
-                line,
-                column,
-            ))
+            let message = crate::cli::nesting::toml_too_deep(&e, line, column)
+                .unwrap_or_else(|| e.to_string().trim_end().to_string());
+            anyhow::Error::new(InputError::parse(message, line, column))
         }),
         InputFormat::Json => {
             serde_json::from_str(text).map_err(|e| json_error(text, &e, first_line))
@@ -502,6 +500,7 @@ fn json_error(text: &str, e: &serde_json::Error, first_line: usize) -> anyhow::E
     let msg = msg
         .strip_suffix(&format!(" at line {line} column {col}"))
         .unwrap_or(&msg);
+    let msg = crate::cli::nesting::json_message(msg);
     let Some(src) = line.checked_sub(1).and_then(|i| text.lines().nth(i)) else {
         return InputError::parse(format!("JSON parse error: {msg}"), None, None).into();
     };
@@ -585,11 +584,17 @@ pub fn load_at(
 /// `grasp4 solve` or `grasp4 synth` (its four contacts, re-evaluated from scratch).
 pub fn load_grasp_at(text: &str, format: InputFormat, first_line: usize) -> Result<LoadedGrasp> {
     // A record starts with its `file` key, which no problem file has.
-    if format == InputFormat::Json
-        && text.trim_start().starts_with("{\"file\"")
-        && let Ok(serde_json::Value::Object(rec)) = serde_json::from_str(text)
-    {
-        return grasp_from_record(&rec).map_err(|e| anyhow!("invalid record: {e}"));
+    if format == InputFormat::Json && text.trim_start().starts_with("{\"file\"") {
+        match serde_json::from_str(text) {
+            Ok(serde_json::Value::Object(rec)) => {
+                return grasp_from_record(&rec).map_err(|e| anyhow!("invalid record: {e}"));
+            }
+            // A record nested too deep: that, not its `file` key, is what is wrong.
+            Err(e) if crate::cli::nesting::json_too_deep(&e) => {
+                return Err(json_error(text, &e, first_line));
+            }
+            _ => {}
+        }
     }
     let raw: RawGrasp = parse(text, format, first_line)?;
     if raw.outline.is_some() {

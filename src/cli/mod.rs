@@ -9,6 +9,7 @@ pub mod drawing;
 pub mod failure;
 pub mod input;
 pub mod lines;
+pub mod nesting;
 pub mod output;
 pub mod position;
 pub mod resume;

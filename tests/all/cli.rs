@@ -3558,7 +3558,7 @@ fn deeply_nested_arrays_are_refused() {
     let r = quality_text("deep.toml", &toml, &[]);
     assert_eq!(r.code, Some(2), "{}", r.stderr);
     assert!(
-        r.stderr.contains("deep.toml") && r.stderr.contains("recursion"),
+        r.stderr.contains("deep.toml") && r.stderr.contains("more than 80 levels deep"),
         "{}",
         r.stderr
     );

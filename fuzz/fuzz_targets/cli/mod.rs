@@ -1,5 +1,5 @@
 //! The command line's own reader sources (`src/cli/input.rs`, `failure.rs`, `position.rs`,
-//! `lines.rs`),
+//! `lines.rs`, `nesting.rs`),
 //! compiled into the reader targets as they are: the fuzzed path is the one `grasp4 solve`,
 //! `quality` and `synth` run on a problem file or a JSON Lines stream, not a copy. Plus the
 //! checks every reader target applies to what parses.
@@ -11,6 +11,8 @@ pub mod failure;
 pub mod input;
 #[path = "../../../src/cli/lines.rs"]
 pub mod lines;
+#[path = "../../../src/cli/nesting.rs"]
+pub mod nesting;
 #[path = "../../../src/cli/position.rs"]
 pub mod position;
 
