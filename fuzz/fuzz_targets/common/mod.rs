@@ -3,6 +3,8 @@
 //! polygons of the `synth` and `solve_polygon` targets.
 #![allow(dead_code)]
 
+pub mod nest;
+
 use arbitrary::Arbitrary;
 use grasp4::{FourthFinger, Interval, Polygon, Solution, Wrench, quality, solve};
 
