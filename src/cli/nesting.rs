@@ -3,7 +3,8 @@
 //!
 //! Both parsers bound their own recursion, so a deeply nested file is an error, never a stack
 //! overflow: the toml crate's parser refuses arrays and inline tables nested more than
-//! [`TOML_MAX_DEPTH`] deep (and dotted keys of more than [`TOML_MAX_DEPTH`] + 1 parts),
+//! [`TOML_MAX_DEPTH`] deep, and keys (dotted, or a table's header) of more than
+//! [`TOML_MAX_DEPTH`] parts,
 //! serde_json refuses arrays and objects nested more than [`JSON_MAX_DEPTH`] deep — for typed
 //! reads and for `serde_json::Value` alike (the drawing rewrite of `outline = "part.dxf"`, a
 //! batch's `problem_name`, a `quality` record are such reads; a value serde ignores is skipped
@@ -20,8 +21,12 @@ pub const TOML_MAX_DEPTH: usize = 80;
 /// included, at most this many deep (its recursion limit of 128 is reached by the 128th).
 pub const JSON_MAX_DEPTH: usize = 127;
 
-/// The toml parser's own message for its limit.
-const TOML_DEPTH_MESSAGE: &str = "cannot recurse further; max recursion depth met";
+/// The toml crate's own messages for its limit: its parser's (nesting; a key of 82 parts or
+/// more), its deserialiser's (a key of 81 parts, without a position).
+const TOML_DEPTH_MESSAGES: [&str; 2] = [
+    "cannot recurse further; max recursion depth met",
+    "recursion limit",
+];
 
 /// The message for a TOML parse error `e` that is the nesting limit (`None`: another error),
 /// at `line`:`column` (1-based, as the toml crate counts them).
@@ -30,7 +35,7 @@ pub fn toml_too_deep(
     line: Option<u64>,
     column: Option<u64>,
 ) -> Option<String> {
-    if !e.message().contains(TOML_DEPTH_MESSAGE) {
+    if !TOML_DEPTH_MESSAGES.contains(&e.message().trim()) {
         return None;
     }
     let at = match (line, column) {
@@ -39,9 +44,8 @@ pub fn toml_too_deep(
     };
     Some(format!(
         "TOML parse error{at}: nested too deep: arrays and inline tables inside one another \
-         more than {TOML_MAX_DEPTH} levels deep, or a dotted key of more than {} parts (the \
-         limit of the TOML parser); no problem file nests so deep",
-        TOML_MAX_DEPTH + 1
+         more than {TOML_MAX_DEPTH} levels deep, or a key of more than {TOML_MAX_DEPTH} parts \
+         (the limit of the TOML parser); no problem file nests so deep"
     ))
 }
 
@@ -88,11 +92,19 @@ mod tests {
             let m = toml_too_deep(&e, Some(1), Some(5)).expect("the nesting limit");
             assert!(m.contains("more than 80 levels deep"), "{m}");
         }
-        // Dotted keys count too: 81 parts read, 82 do not.
-        let key = |parts: usize| format!("{} = 1", vec!["k"; parts].join("."));
-        toml::from_str::<toml::Table>(&key(TOML_MAX_DEPTH + 1)).unwrap();
-        let e = toml::from_str::<toml::Table>(&key(TOML_MAX_DEPTH + 2)).unwrap_err();
-        assert!(toml_too_deep(&e, None, None).is_some(), "{e}");
+        // Keys count too, dotted or in a header: 80 parts read, 81 and 82 do not (the
+        // deserialiser's message, then the parser's).
+        let key = |parts: usize| vec!["k"; parts].join(".");
+        for text in [
+            |k: &str| format!("{k} = 1"),
+            |k: &str| format!("[{k}]\na = 1"),
+        ] {
+            toml::from_str::<toml::Table>(&text(&key(TOML_MAX_DEPTH))).unwrap();
+            for parts in [TOML_MAX_DEPTH + 1, TOML_MAX_DEPTH + 2] {
+                let e = toml::from_str::<toml::Table>(&text(&key(parts))).unwrap_err();
+                assert!(toml_too_deep(&e, None, None).is_some(), "{parts}: {e}");
+            }
+        }
         // Another error is left alone.
         let e = toml::from_str::<toml::Table>("a = [1, ").unwrap_err();
         assert!(toml_too_deep(&e, None, None).is_none(), "{e}");
