@@ -44,8 +44,11 @@ pub const MAX_EXPANDED: usize = 1_000_000;
 /// Reads the outline of a DXF drawing.
 ///
 /// # Errors
-/// The file cannot be read ([`ImportError::Parse`]), the layer is empty, or any bad drawing of
-/// [`ImportError`] (open contours with the gap, branches, crossing contours, several parts).
+/// The file cannot be read ([`ImportError::Parse`]), its blocks nest too deep, insert
+/// themselves or expand to too many entities ([`ImportError::TooDeep`],
+/// [`ImportError::Cycle`], [`ImportError::TooManyCopies`]), the layer is empty, or any bad
+/// drawing of [`ImportError`] (open contours with the gap, branches, crossing contours, several
+/// parts).
 ///
 /// # Example
 /// ```

@@ -72,9 +72,14 @@ use usvg::{Node, Tree};
 
 /// Reads the outline of an SVG document.
 ///
+/// The document is parsed and converted on a thread of its own ([`STACK`]); images are never
+/// loaded (each counts as skipped).
+///
 /// # Errors
-/// The text is not SVG ([`ImportError::Parse`]), no element has the `layer` id, the document
-/// has no closed shape, or any bad drawing of [`ImportError`].
+/// The text is not SVG ([`ImportError::Parse`]), it nests more than [`MAX_NESTING`] levels
+/// deep ([`ImportError::TooDeep`]) or refers to itself ([`ImportError::Cycle`]), no element
+/// has the `layer` id, the document has no closed shape, or any bad drawing of
+/// [`ImportError`].
 pub fn read(text: &str, opts: &ImportOptions) -> Result<Outline, ImportError> {
     // Before any parser: the XML parser recurses once per element level.
     xml_depth(text)?;
